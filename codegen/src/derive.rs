@@ -1,0 +1,59 @@
+//! `#[derive(Robot)]`: tokens in, tokens out. The proc-macro crate only converts between
+//! `proc_macro` and `proc_macro2` and calls [`expand`].
+
+use proc_macro2::TokenStream;
+use quote::quote;
+
+use crate::attr;
+use crate::generate::generate_impl;
+
+/// Expands `#[derive(Robot)]` on `input` (the item the derive is on).
+///
+/// Never panics on user input. On errors it returns them as `compile_error!` invocations plus,
+/// when the chain count is known, a stub `impl` so uses of the type do not pile up follow-on
+/// errors.
+pub fn expand(input: TokenStream) -> TokenStream {
+    let input: syn::DeriveInput = match syn::parse2(input) {
+        Ok(i) => i,
+        Err(e) => return e.to_compile_error(),
+    };
+    match attr::parse_robot(&input) {
+        Ok(robot) => match generate_impl(&robot) {
+            Ok(tokens) => tokens,
+            Err(message) => syn::Error::new_spanned(&input.ident, message).to_compile_error(),
+        },
+        Err(e) => {
+            let mut out = e.to_compile_error();
+            out.extend(stub(&input));
+            out
+        }
+    }
+}
+
+/// `impl ParallelRobot<N, 2>` with unreachable bodies, for a plain struct with at least two
+/// `#[chain]` attributes; nothing otherwise.
+fn stub(input: &syn::DeriveInput) -> TokenStream {
+    let n = input.attrs.iter().filter(|a| a.path().is_ident(attr::sym::CHAIN)).count();
+    if n < 2 || !matches!(input.data, syn::Data::Struct(_)) || !input.generics.params.is_empty() {
+        return TokenStream::new();
+    }
+    let name = &input.ident;
+    let rt = quote!(::kinegen);
+    let v = quote!(#rt::nalgebra::SVector);
+    let m = quote!(#rt::nalgebra::SMatrix);
+    quote! {
+        #[automatically_derived]
+        impl #rt::ParallelRobot<#n, 2> for #name {
+            fn chains(&self) -> [#rt::ChainGeometry; #n] { ::core::unreachable!() }
+            fn inverse_kinematics<T: #rt::Real>(&self, _: &#v<T, 2>) -> #v<T, #n> { ::core::unreachable!() }
+            fn passive_joints<T: #rt::Real>(&self, _: &#v<T, 2>) -> [#v<T, 2>; #n] { ::core::unreachable!() }
+            fn distal_directions<T: #rt::Real>(&self, _: &#v<T, 2>) -> [#v<T, 2>; #n] { ::core::unreachable!() }
+            fn moment_arms<T: #rt::Real>(&self, _: &#v<T, 2>) -> #v<T, #n> { ::core::unreachable!() }
+            fn deviation_angles<T: #rt::Real>(&self, _: &#v<T, 2>) -> #v<T, #n> { ::core::unreachable!() }
+            fn link_angles<T: #rt::Real>(&self, _: &#v<T, 2>) -> #v<T, #n> { ::core::unreachable!() }
+            fn jacobian<T: #rt::Real>(&self, _: &#v<T, 2>) -> #m<T, #n, 2> { ::core::unreachable!() }
+            fn hessian<T: #rt::Real>(&self, _: &#v<T, 2>) -> [#m<T, #n, 2>; 2] { ::core::unreachable!() }
+            fn jacobian_and_hessian<T: #rt::Real>(&self, _: &#v<T, 2>) -> (#m<T, #n, 2>, [#m<T, #n, 2>; 2]) { ::core::unreachable!() }
+        }
+    }
+}

@@ -1,0 +1,205 @@
+//! Symbolic differentiation. Derivatives are built with the smart constructors of
+//! [`crate::simplify`] in the same pool, so a function and its derivatives share subexpressions
+//! (a derivative of `1/b` reuses the node `1/b`, a derivative of `sqrt(a)` reuses `sqrt(a)`), and
+//! results are memoized per `(node, symbol)`.
+
+use crate::expr::{ExprId, ExprPool, Node, SymId};
+
+impl ExprPool {
+    /// `∂e/∂s` for the symbol behind `wrt`.
+    ///
+    /// # Panics
+    /// If `wrt` is not a symbol node.
+    pub fn diff(&mut self, e: ExprId, wrt: ExprId) -> ExprId {
+        let sym = self.as_symbol(wrt).expect("differentiate with respect to a symbol node");
+        self.diff_sym(e, sym)
+    }
+
+    /// `∂e/∂sym`. Iterative over the arena (children have smaller ids), so deep expressions do
+    /// not recurse.
+    pub fn diff_sym(&mut self, e: ExprId, sym: SymId) -> ExprId {
+        if let Some(&d) = self.diff_memo.get(&(e, sym)) {
+            return d;
+        }
+        // Walk the sub-DAG below `e` in id order, differentiating each node once.
+        let mut needed = vec![false; e.index() + 1];
+        needed[e.index()] = true;
+        for i in (0..=e.index()).rev() {
+            if needed[i] && !self.diff_memo.contains_key(&(ExprId(i as u32), sym)) {
+                for c in self.node(ExprId(i as u32)).children() {
+                    needed[c.index()] = true;
+                }
+            }
+        }
+        for i in 0..=e.index() {
+            let id = ExprId(i as u32);
+            if needed[i] && !self.diff_memo.contains_key(&(id, sym)) {
+                let d = self.diff_node(id, sym);
+                self.diff_memo.insert((id, sym), d);
+            }
+        }
+        self.diff_memo[&(e, sym)]
+    }
+
+    /// One rule per node kind; the children's derivatives are already memoized.
+    fn diff_node(&mut self, id: ExprId, sym: SymId) -> ExprId {
+        let d = |p: &Self, c: ExprId| p.diff_memo[&(c, sym)];
+        match self.node(id) {
+            // ∂c = 0; ∂s/∂s = 1, ∂t/∂s = 0 for another symbol t.
+            Node::Const(_) => self.constant(0.0),
+            Node::Sym(s) => self.constant(if s == sym { 1.0 } else { 0.0 }),
+            // ∂(a + b) = ∂a + ∂b
+            Node::Add(a, b) => {
+                let (da, db) = (d(self, a), d(self, b));
+                self.add(da, db)
+            }
+            // ∂(a·b) = ∂a·b + a·∂b
+            Node::Mul(a, b) => {
+                let (da, db) = (d(self, a), d(self, b));
+                let l = self.mul(da, b);
+                let r = self.mul(a, db);
+                self.add(l, r)
+            }
+            // ∂(−a) = −∂a
+            Node::Neg(a) => {
+                let da = d(self, a);
+                self.neg(da)
+            }
+            // ∂(1/a) = −(1/a)²·∂a, reusing the reciprocal
+            Node::Recip(a) => {
+                let da = d(self, a);
+                let r2 = self.powi(id, 2);
+                let p = self.mul(r2, da);
+                self.neg(p)
+            }
+            // ∂(aⁿ) = n·aⁿ⁻¹·∂a
+            Node::Powi(a, n) => {
+                let da = d(self, a);
+                let p = self.powi(a, n - 1);
+                let k = self.constant(f64::from(n));
+                let kp = self.mul(k, p);
+                self.mul(kp, da)
+            }
+            // ∂√a = ∂a / (2√a), reusing √a
+            Node::Sqrt(a) => {
+                let da = d(self, a);
+                let r = self.recip(id);
+                let half = self.constant(0.5);
+                let hr = self.mul(half, r);
+                self.mul(hr, da)
+            }
+            // ∂atan2(y, x) = (x·∂y − y·∂x) / (x² + y²)
+            Node::Atan2(y, x) => {
+                let (dy, dx) = (d(self, y), d(self, x));
+                let l = self.mul(x, dy);
+                let r = self.mul(y, dx);
+                let num = self.sub(l, r);
+                let x2 = self.powi(x, 2);
+                let y2 = self.powi(y, 2);
+                let den = self.add(x2, y2);
+                self.div(num, den)
+            }
+            // ∂sin a = cos a·∂a
+            Node::Sin(a) => {
+                let da = d(self, a);
+                let c = self.cos(a);
+                self.mul(c, da)
+            }
+            // ∂cos a = −sin a·∂a
+            Node::Cos(a) => {
+                let da = d(self, a);
+                let s = self.sin(a);
+                let p = self.mul(s, da);
+                self.neg(p)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::expr::ExprPool;
+
+    /// Central difference of `f` at `x` with step `h`.
+    fn central(f: impl Fn(f64) -> f64, x: f64, h: f64) -> f64 {
+        (f(x + h) - f(x - h)) / (2.0 * h)
+    }
+
+    /// Builds `f(a)` in a fresh pool, differentiates it, and compares with a central difference.
+    fn check(build: impl Fn(&mut ExprPool, crate::expr::ExprId) -> crate::expr::ExprId, x: f64) {
+        let mut p = ExprPool::new();
+        let a = p.symbol("a");
+        let f = build(&mut p, a);
+        let df = p.diff(f, a);
+        let exact = p.eval(df, &[x]);
+        let numeric = central(|v| p.eval(f, &[v]), x, 1e-5);
+        assert!((exact - numeric).abs() <= 1e-7 * (1.0 + exact.abs()), "{exact} vs {numeric}");
+    }
+
+    #[test]
+    fn rule_add_mul() {
+        check(
+            |p, a| {
+                let a2 = p.mul(a, a);
+                let three = p.constant(3.0);
+                let t = p.mul(three, a);
+                p.add(a2, t)
+            },
+            1.3,
+        );
+    }
+
+    #[test]
+    fn rule_recip_and_powi() {
+        check(|p, a| p.powi(a, -3), 0.7);
+        check(|p, a| p.recip(a), -1.9);
+        check(|p, a| p.powi(a, 5), 1.1);
+    }
+
+    #[test]
+    fn rule_sqrt() {
+        check(|p, a| p.sqrt(a), 2.5);
+    }
+
+    #[test]
+    fn rule_atan2() {
+        check(
+            |p, a| {
+                let one = p.constant(1.5);
+                let y = p.mul(a, a);
+                let x = p.sub(one, a);
+                p.atan2(y, x)
+            },
+            0.4,
+        );
+    }
+
+    #[test]
+    fn rule_trig() {
+        check(|p, a| p.sin(a), 0.3);
+        check(|p, a| p.cos(a), 2.0);
+    }
+
+    #[test]
+    fn rule_other_symbol_is_zero() {
+        let mut p = ExprPool::new();
+        let a = p.symbol("a");
+        let b = p.symbol("b");
+        let f = p.mul(b, b);
+        let d = p.diff(f, a);
+        assert_eq!(p.as_const(d), Some(0.0));
+    }
+
+    #[test]
+    fn derivative_of_recip_reuses_it() {
+        let mut p = ExprPool::new();
+        let a = p.symbol("a");
+        let s = p.sqrt(a);
+        let r = p.recip(s);
+        let before = p.len();
+        let _ = p.diff(r, a);
+        // 1/√a appears again inside its own derivative: no second reciprocal of √a.
+        assert_eq!(p.recip(s), r);
+        assert!(p.len() > before);
+    }
+}

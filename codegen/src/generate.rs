@@ -1,0 +1,226 @@
+//! Model to tokens: the `impl ParallelRobot<N, M>` for a [`Robot`], one lowered [`Program`] per
+//! method, all from one expression graph so the programs share their construction.
+
+use proc_macro2::{Ident, Span, TokenStream};
+use quote::{format_ident, quote};
+
+use crate::emit::{emit_program, float_literal};
+use crate::expr::ExprId;
+use crate::kinematics::PointKinematics;
+use crate::lower::{lower, OpCounts, Program};
+use crate::model::{Elbow, Robot, Value};
+
+/// One generated method: its name and its program (for operation counts and tests).
+#[derive(Clone, Debug)]
+pub struct GeneratedFunction {
+    /// The method name, e.g. `jacobian`.
+    pub name: &'static str,
+    /// The straight-line program of its body.
+    pub program: Program,
+}
+
+impl GeneratedFunction {
+    /// The operation counts of the body.
+    pub fn counts(&self) -> OpCounts {
+        self.program.counts()
+    }
+}
+
+/// What a method returns, so the emitter can build the value from the program's outputs.
+enum Shape {
+    /// `SVector<T, N>` from one output per chain.
+    Vector,
+    /// `[SVector<T, 2>; N]` from two outputs per chain.
+    Points,
+    /// `SMatrix<T, N, M>` from `N·M` outputs, row-major.
+    Matrix,
+    /// `[SMatrix<T, N, M>; M]`, slice-major then row-major.
+    Slices,
+    /// `(SMatrix<T, N, M>, [SMatrix<T, N, M>; M])`.
+    MatrixAndSlices,
+}
+
+struct Method {
+    name: &'static str,
+    shape: Shape,
+    outputs: Vec<ExprId>,
+}
+
+fn methods(k: &PointKinematics) -> Vec<Method> {
+    let per_chain = |f: &dyn Fn(&crate::kinematics::ChainExprs) -> Vec<ExprId>| {
+        k.chains.iter().flat_map(f).collect::<Vec<_>>()
+    };
+    let jac = per_chain(&|c| c.jacobian_row.to_vec());
+    let hess: Vec<ExprId> =
+        (0..2).flat_map(|s| k.chains.iter().flat_map(move |c| c.hessian[s].to_vec())).collect();
+    let both = jac.iter().chain(&hess).copied().collect();
+    vec![
+        Method {
+            name: "inverse_kinematics",
+            shape: Shape::Vector,
+            outputs: per_chain(&|c| vec![c.theta]),
+        },
+        Method {
+            name: "passive_joints",
+            shape: Shape::Points,
+            outputs: per_chain(&|c| c.passive.to_vec()),
+        },
+        Method {
+            name: "distal_directions",
+            shape: Shape::Points,
+            outputs: per_chain(&|c| c.distal_direction.to_vec()),
+        },
+        Method {
+            name: "moment_arms",
+            shape: Shape::Vector,
+            outputs: per_chain(&|c| vec![c.moment_arm]),
+        },
+        Method {
+            name: "deviation_angles",
+            shape: Shape::Vector,
+            outputs: per_chain(&|c| vec![c.deviation]),
+        },
+        Method {
+            name: "link_angles",
+            shape: Shape::Vector,
+            outputs: per_chain(&|c| vec![c.link_angle]),
+        },
+        Method { name: "jacobian", shape: Shape::Matrix, outputs: jac },
+        Method { name: "hessian", shape: Shape::Slices, outputs: hess },
+        Method { name: "jacobian_and_hessian", shape: Shape::MatrixAndSlices, outputs: both },
+    ]
+}
+
+/// Lowers every method of `robot` without emitting tokens: the operation counts and programs.
+pub fn functions(robot: &Robot) -> Vec<GeneratedFunction> {
+    let k = PointKinematics::build(robot);
+    methods(&k)
+        .into_iter()
+        .map(|m| GeneratedFunction { name: m.name, program: lower_method(&k, &m) })
+        .collect()
+}
+
+fn lower_method(k: &PointKinematics, m: &Method) -> Program {
+    let named: Vec<(String, ExprId)> =
+        m.outputs.iter().enumerate().map(|(i, id)| (format!("out{i}"), *id)).collect();
+    lower(&k.pool, &named)
+}
+
+/// Generates the `impl ParallelRobot<N, M> for Name` block (and nothing else) for a valid robot.
+///
+/// # Errors
+/// A message when a runtime expression or the runtime path of the model does not parse as Rust
+/// (the attribute front end never produces such a model; a hand-built one can).
+pub fn generate_impl(robot: &Robot) -> Result<TokenStream, String> {
+    let rt: syn::Path = syn::parse_str(&robot.runtime_path)
+        .map_err(|e| format!("runtime path `{}`: {e}", robot.runtime_path))?;
+    let name = Ident::new(&robot.name, Span::call_site());
+    let n = robot.chains.len();
+    let m = robot.task.dimension();
+    let k = PointKinematics::build(robot);
+    let params = k
+        .params
+        .iter()
+        .map(|(id, src)| {
+            let expr: syn::Expr =
+                syn::parse_str(src).map_err(|e| format!("runtime value `{src}`: {e}"))?;
+            Ok((*id, expr))
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+
+    let vector = quote!(#rt::nalgebra::SVector);
+    let matrix = quote!(#rt::nalgebra::SMatrix);
+    let mut fns = TokenStream::new();
+    for method in methods(&k) {
+        let program = lower_method(&k, &method);
+        let body = emit_program(&k.pool, &program);
+        let statements = body.statements;
+        let out = &body.outputs;
+        // Bind only the symbols this body reads, so no local is unused.
+        let mut bindings = TokenStream::new();
+        for (i, input) in k.input.iter().enumerate() {
+            let sym = k.pool.as_symbol(*input).expect("input is a symbol");
+            if program.symbols.contains(&sym) {
+                let local = format_ident!("{}", k.pool.symbol_name(sym));
+                bindings.extend(quote!(let #local: T = x[#i];));
+            }
+        }
+        for (id, expr) in &params {
+            let sym = k.pool.as_symbol(*id).expect("parameter is a symbol");
+            if program.symbols.contains(&sym) {
+                let local = format_ident!("{}", k.pool.symbol_name(sym));
+                bindings.extend(quote!(let #local: T = __k::c::<T>(#expr);));
+            }
+        }
+        let mat = |vals: &[TokenStream]| {
+            // nalgebra's `From<[[T; R]; C]>` takes columns; outputs are row-major.
+            let cols = (0..m).map(|c| {
+                let col = (0..n).map(|r| &vals[r * m + c]);
+                quote!([#(#col),*])
+            });
+            quote!(#matrix::<T, #n, #m>::from([#(#cols),*]))
+        };
+        let (ret, value) = match method.shape {
+            Shape::Vector => (quote!(#vector<T, #n>), quote!(#vector::<T, #n>::from([#(#out),*]))),
+            Shape::Points => {
+                let pts = out.chunks(2).map(|p| {
+                    let (a, b) = (&p[0], &p[1]);
+                    quote!(#vector::<T, 2>::new(#a, #b))
+                });
+                (quote!([#vector<T, 2>; #n]), quote!([#(#pts),*]))
+            }
+            Shape::Matrix => (quote!(#matrix<T, #n, #m>), mat(out)),
+            Shape::Slices => {
+                let slices = out.chunks(n * m).map(mat);
+                (quote!([#matrix<T, #n, #m>; #m]), quote!([#(#slices),*]))
+            }
+            Shape::MatrixAndSlices => {
+                let (j, h) = out.split_at(n * m);
+                let j = mat(j);
+                let slices = h.chunks(n * m).map(mat);
+                (
+                    quote!((#matrix<T, #n, #m>, [#matrix<T, #n, #m>; #m])),
+                    quote!((#j, [#(#slices),*])),
+                )
+            }
+        };
+        let fname = Ident::new(method.name, Span::call_site());
+        fns.extend(quote! {
+            #[inline]
+            fn #fname<T: #rt::Real>(&self, x: &#vector<T, #m>) -> #ret {
+                #[allow(unused_imports)]
+                use #rt::__private as __k;
+                #bindings
+                #statements
+                #value
+            }
+        });
+    }
+
+    let chains = robot.chains.iter().map(|c| {
+        let v = |v: &Value| match v {
+            Value::Literal(c) => float_literal(*c),
+            Value::Runtime(src) => {
+                let e: syn::Expr = syn::parse_str(src).expect("checked above");
+                quote!(#e)
+            }
+        };
+        let (bx, by, a, b) = (v(&c.base[0]), v(&c.base[1]), v(&c.proximal), v(&c.distal));
+        let elbow = match c.elbow {
+            Elbow::Left => quote!(#rt::Elbow::Left),
+            Elbow::Right => quote!(#rt::Elbow::Right),
+        };
+        quote!(#rt::ChainGeometry { base: [#bx, #by], proximal: #a, distal: #b, elbow: #elbow })
+    });
+
+    Ok(quote! {
+        #[automatically_derived]
+        #[allow(clippy::all, clippy::pedantic, clippy::nursery)]
+        impl #rt::ParallelRobot<#n, #m> for #name {
+            fn chains(&self) -> [#rt::ChainGeometry; #n] {
+                [#(#chains),*]
+            }
+            #fns
+        }
+    })
+}

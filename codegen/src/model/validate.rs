@@ -1,0 +1,97 @@
+//! Checks of a [`Robot`] that hold whatever syntax it was written in: chain count, finite and
+//! positive literal lengths, and literal bases close enough for every pair of chains to meet.
+
+use super::{Robot, Value};
+
+/// Which value of a chain a [`Problem`] is about, so the front end can point at it.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Field {
+    /// `base`.
+    Base,
+    /// `proximal`.
+    Proximal,
+    /// `distal`.
+    Distal,
+}
+
+/// One validation failure.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Problem {
+    /// The chains involved (empty for robot-level problems), 0-based.
+    pub chains: Vec<usize>,
+    /// The value at fault, when one is.
+    pub field: Option<Field>,
+    /// A lower-case message with keys in backticks.
+    pub message: String,
+}
+
+/// Returns every problem of `robot` (empty when it is valid).
+pub fn validate(robot: &Robot) -> Vec<Problem> {
+    let mut problems = Vec::new();
+    if robot.chains.len() < 2 {
+        problems.push(Problem {
+            chains: vec![],
+            field: None,
+            message: format!(
+                "a point robot needs at least two `#[chain(..)]` attributes, found {}",
+                robot.chains.len()
+            ),
+        });
+    }
+    for (i, chain) in robot.chains.iter().enumerate() {
+        for (field, key, value) in [
+            (Field::Proximal, "proximal", &chain.proximal),
+            (Field::Distal, "distal", &chain.distal),
+        ] {
+            if let Value::Literal(v) = value {
+                if !v.is_finite() || *v <= 0.0 {
+                    problems.push(Problem {
+                        chains: vec![i],
+                        field: Some(field),
+                        message: format!("`{key}` must be a finite length > 0 mm, found {v}"),
+                    });
+                }
+            }
+        }
+        for c in &chain.base {
+            if let Value::Literal(v) = c {
+                if !v.is_finite() {
+                    problems.push(Problem {
+                        chains: vec![i],
+                        field: Some(Field::Base),
+                        message: format!("`base` coordinates must be finite, found {v}"),
+                    });
+                }
+            }
+        }
+    }
+    // Two chains can share an end-effector point only if their bases are within the sum of their
+    // reaches; checked where everything involved is a literal.
+    let reach = |i: usize| {
+        let c = &robot.chains[i];
+        Some((
+            c.base[0].literal()?,
+            c.base[1].literal()?,
+            c.proximal.literal()? + c.distal.literal()?,
+        ))
+    };
+    for i in 0..robot.chains.len() {
+        for j in i + 1..robot.chains.len() {
+            if let (Some((xi, yi, ri)), Some((xj, yj, rj))) = (reach(i), reach(j)) {
+                let d = ((xi - xj).powi(2) + (yi - yj).powi(2)).sqrt();
+                if d.is_finite() && ri.is_finite() && rj.is_finite() && d > ri + rj {
+                    problems.push(Problem {
+                        chains: vec![i, j],
+                        field: Some(Field::Base),
+                        message: format!(
+                            "chains {i} and {j} can never meet: their bases are {d} mm apart but \
+                             their combined reach is {} mm",
+                            ri + rj
+                        ),
+                    });
+                }
+            }
+        }
+    }
+    problems
+}

@@ -1,0 +1,115 @@
+//! Checked evaluation: typed errors for unreachable, singular and non-finite poses (SPEC §4).
+
+use core::fmt;
+
+use nalgebra::{ComplexField, SMatrix, SVector};
+
+use crate::ParallelRobot;
+
+/// A chain is singular at a pose when `|r_i| ≤ SINGULAR_RATIO · a_i`, that is when
+/// `|sin ψ_i| ≤ 1e-9`: the distal link points at the base joint (within 1e-9 rad) and the chain's
+/// row of `J` exceeds `1e9 / a_i`, past where torques mean anything.
+pub const SINGULAR_RATIO: f64 = 1e-9;
+
+/// Why a checked evaluation failed.
+#[derive(Copy, Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum KinematicsError {
+    /// An input coordinate is NaN or infinite.
+    NonFiniteInput,
+    /// A runtime geometry value is not a finite positive length (or a base is not finite).
+    InvalidGeometry {
+        /// The chain (0-based).
+        chain: usize,
+    },
+    /// The chain cannot close at this pose: `|C − A_i|` is outside `[|a_i − b_i|, a_i + b_i]`.
+    Unreachable {
+        /// The chain (0-based).
+        chain: usize,
+        /// How far outside its annulus the point is, in mm (> 0).
+        by: f64,
+    },
+    /// The chain is at (or within [`SINGULAR_RATIO`] of) a singularity: its moment arm vanishes.
+    Singular {
+        /// The chain (0-based).
+        chain: usize,
+        /// The signed moment arm `r_i` there, in mm.
+        moment_arm: f64,
+    },
+    /// The pose passed the checks but a result still overflowed to a non-finite number.
+    NonFiniteResult,
+}
+
+impl fmt::Display for KinematicsError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            KinematicsError::NonFiniteInput => write!(f, "the pose has a non-finite coordinate"),
+            KinematicsError::InvalidGeometry { chain } => {
+                write!(f, "chain {chain} has a non-finite or non-positive length or base")
+            }
+            KinematicsError::Unreachable { chain, by } => {
+                write!(
+                    f,
+                    "chain {chain} cannot reach the pose: it is {by:.6} mm outside its workspace"
+                )
+            }
+            KinematicsError::Singular { chain, moment_arm } => {
+                write!(f, "chain {chain} is singular at the pose (moment arm {moment_arm:e} mm)")
+            }
+            KinematicsError::NonFiniteResult => write!(f, "a result is not finite"),
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for KinematicsError {}
+
+pub(crate) fn check_pose<R, const N: usize, const M: usize>(
+    robot: &R,
+    x: &SVector<f64, M>,
+) -> Result<(), KinematicsError>
+where
+    R: ParallelRobot<N, M> + ?Sized,
+{
+    if x.iter().any(|v| !v.is_finite()) || M < 2 {
+        return Err(KinematicsError::NonFiniteInput);
+    }
+    let chains = robot.chains();
+    for (i, c) in chains.iter().enumerate() {
+        let ok = c.proximal.is_finite()
+            && c.proximal > 0.0
+            && c.distal.is_finite()
+            && c.distal > 0.0
+            && c.base.iter().all(|v| v.is_finite());
+        if !ok {
+            return Err(KinematicsError::InvalidGeometry { chain: i });
+        }
+        let d = ComplexField::hypot(x[0] - c.base[0], x[1] - c.base[1]);
+        let outer = c.proximal + c.distal;
+        let inner = ComplexField::abs(c.proximal - c.distal);
+        if d > outer {
+            return Err(KinematicsError::Unreachable { chain: i, by: d - outer });
+        }
+        if d < inner {
+            return Err(KinematicsError::Unreachable { chain: i, by: inner - d });
+        }
+    }
+    let r = robot.moment_arms(x);
+    for (i, c) in chains.iter().enumerate() {
+        // `!(a > b)` rather than `a <= b` so a NaN moment arm counts as singular.
+        if !(ComplexField::abs(r[i]) > SINGULAR_RATIO * c.proximal) {
+            return Err(KinematicsError::Singular { chain: i, moment_arm: r[i] });
+        }
+    }
+    Ok(())
+}
+
+pub(crate) fn finite<const R: usize, const C: usize>(
+    m: SMatrix<f64, R, C>,
+) -> Result<SMatrix<f64, R, C>, KinematicsError> {
+    if m.iter().all(|v| v.is_finite()) {
+        Ok(m)
+    } else {
+        Err(KinematicsError::NonFiniteResult)
+    }
+}

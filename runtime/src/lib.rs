@@ -1,0 +1,75 @@
+//! # kinegen
+//!
+//! Closed-form, branch-free kinematics and statics for planar parallel robots built from RRR
+//! chains, generated at build time, plus the runtime that uses them.
+//!
+//! Declare a robot with `#[derive(Robot)]`; the macro builds every quantity symbolically
+//! (inverse kinematics, passive joints, moment arms, link angles, the Jacobian `J` and its
+//! derivative `H`), simplifies it, shares common subexpressions and emits straight-line Rust that
+//! is generic over the scalar, so the same function runs on `f64`, `f32` or SIMD lanes.
+//!
+//! ```
+//! use kinegen::nalgebra::Vector2;
+//! use kinegen::{ParallelRobot, Robot};
+//!
+//! /// The reference robot R0: equilateral base of side 400 mm, all links 200 mm.
+//! #[derive(Robot)]
+//! #[robot(task = "point")]
+//! #[chain(base = [0.0, 0.0], proximal = 200.0, distal = 200.0, elbow = "left")]
+//! #[chain(base = [400.0, 0.0], proximal = 200.0, distal = 200.0, elbow = "left")]
+//! #[chain(base = [200.0, 346.41016151377545], proximal = 200.0, distal = 200.0, elbow = "left")]
+//! pub struct Reference;
+//!
+//! let x = Vector2::new(200.0, 115.47005383792515); // the base centroid, mm
+//! let psi = Reference.link_angles(&x);              // interior angles at B_i, rad
+//! assert!((psi[0].to_degrees() - 70.53).abs() < 0.01);
+//! let j = Reference.jacobian(&x);                   // θ̇ = J ẋ, 1/mm
+//! let r = Reference.moment_arms(&x);                // signed, mm
+//! assert!((j[(0, 0)] * r[0] - Reference.distal_directions(&x)[0].x).abs() < 1e-12);
+//! ```
+//!
+//! ## Conventions
+//! Lengths in mm, forces in N, torques in N·mm, angles in rad (counter-clockwise), actuator
+//! stiffness in N·mm/rad. `cross(u, v) = u.x·v.y − u.y·v.x`, `perp(v) = (−v.y, v.x)`.
+//! Chain `i` has base joint `A_i` (actuated), proximal link `a_i` to the passive elbow `B_i`,
+//! distal link `b_i` to the end-effector `C`, and elbow sign `σ_i` (+1 left of `A_i → C`).
+//! `J` has row `i` = `s_iᵀ / r_i` with `s_i` the unit distal direction and `r_i` the signed moment
+//! arm (`sign(r_i) = −σ_i`); statics are `F = Jᵀ τ`.
+//!
+//! ## Failure modes
+//! The generated functions never panic and never branch: at an unreachable pose (a chain cannot
+//! close) or a singular one (`r_i = 0`) they return non-finite numbers. The `try_` methods of
+//! [`ParallelRobot`] check the pose first and return a [`KinematicsError`] instead; an `Ok` from
+//! them holds only finite numbers.
+#![cfg_attr(not(feature = "std"), no_std)]
+#![warn(missing_docs)]
+
+mod checked;
+mod robot;
+pub mod testing;
+
+#[doc(hidden)]
+#[path = "private.rs"]
+pub mod __private;
+
+pub use checked::KinematicsError;
+pub use robot::{ChainGeometry, Elbow, ParallelRobot};
+
+/// The derive macro: implements [`ParallelRobot`] for a struct declared with `#[robot(..)]` and
+/// one `#[chain(..)]` per chain.
+///
+/// `#[robot(task = "point")]` (optionally `crate = path` to rename the runtime) and, per chain,
+/// `#[chain(base = [x, y], proximal = a, distal = b, elbow = "left" | "right")]`. Each number is
+/// a literal (folded into the generated code) or an `f64` expression on `self` such as
+/// `self.a[0]`, read once per call. Mistakes are compile errors pointing at the offending key.
+#[cfg(feature = "derive")]
+pub use kinegen_derive::Robot;
+
+pub use nalgebra;
+pub use simba;
+
+/// The scalar bound of every generated function: `f32`, `f64` and simba's SIMD lanes (such as
+/// `simba::simd::WideF64x4`) qualify.
+pub trait Real: nalgebra::SimdRealField + Copy {}
+
+impl<T: nalgebra::SimdRealField + Copy> Real for T {}

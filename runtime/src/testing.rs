@@ -1,0 +1,98 @@
+//! Test helpers for downstream users: check any robot's `J` and `H` against central differences.
+//!
+//! ```
+//! # use kinegen::{Robot, nalgebra::Vector2};
+//! #[derive(Robot)]
+//! #[robot(task = "point")]
+//! #[chain(base = [0.0, 0.0], proximal = 200.0, distal = 200.0, elbow = "left")]
+//! #[chain(base = [400.0, 0.0], proximal = 200.0, distal = 200.0, elbow = "right")]
+//! struct Pair;
+//!
+//! let report = kinegen::testing::check_derivatives(&Pair, &[Vector2::new(200.0, 100.0)]);
+//! assert!(report.worst() < 1e-6, "{report:?}");
+//! ```
+
+use nalgebra::{ComplexField, SVector};
+
+use crate::ParallelRobot;
+
+/// The worst relative errors of [`check_derivatives`] over the poses it was given.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct DerivativeReport {
+    /// `max |J − J_cd| / max |J|` over the poses, with `J_cd` central differences of `θ`.
+    pub jacobian: f64,
+    /// `max |H − H_cd| / max |H|`, with `H_cd` central differences of `J`.
+    pub hessian: f64,
+    /// How many poses were checked.
+    pub poses: usize,
+}
+
+impl DerivativeReport {
+    /// The larger of the two errors.
+    pub fn worst(&self) -> f64 {
+        self.jacobian.max(self.hessian)
+    }
+}
+
+/// Compares `J` with central differences of the inverse kinematics and `H` with central
+/// differences of `J` at each pose, and returns the worst relative errors (each relative to the
+/// largest entry of the exact matrix at that pose).
+///
+/// The step is `1e-4 · L` with `L` the mean link length: the truncation error of a central
+/// difference is about `(h/L)²` relative (1e-8), the rounding error about `ε·L/h` (2e-12), so an
+/// error above 1e-6 is a real disagreement. Poses should be reachable and away from singularities
+/// (where derivatives blow up and any finite difference is meaningless); a non-finite result there
+/// is reported as an infinite error.
+pub fn check_derivatives<R, const N: usize, const M: usize>(
+    robot: &R,
+    poses: &[SVector<f64, M>],
+) -> DerivativeReport
+where
+    R: ParallelRobot<N, M> + ?Sized,
+{
+    let chains = robot.chains();
+    let scale = chains.iter().map(|c| c.proximal + c.distal).sum::<f64>() / (2 * N) as f64;
+    let h = 1e-4 * scale;
+    let mut report = DerivativeReport { jacobian: 0.0, hessian: 0.0, poses: poses.len() };
+    for x in poses {
+        let (j, hess) = robot.jacobian_and_hessian(x);
+        let j_scale = j.amax();
+        let mut j_err: f64 = 0.0;
+        let mut h_err: f64 = 0.0;
+        let h_scale = hess.iter().map(|m| m.amax()).fold(0.0, f64::max);
+        for k in 0..M {
+            let mut step = SVector::<f64, M>::zeros();
+            step[k] = h;
+            // Angles wrap at ±π: take the difference modulo 2π before dividing.
+            let dtheta = (robot.inverse_kinematics(&(x + step))
+                - robot.inverse_kinematics(&(x - step)))
+            .map(wrap)
+                / (2.0 * h);
+            let dj = (robot.jacobian(&(x + step)) - robot.jacobian(&(x - step))) / (2.0 * h);
+            for i in 0..N {
+                j_err = j_err.max(rel(j[(i, k)], dtheta[i], j_scale));
+                for p in 0..M {
+                    h_err = h_err.max(rel(hess[k][(i, p)], dj[(i, p)], h_scale));
+                }
+            }
+        }
+        report.jacobian = report.jacobian.max(j_err);
+        report.hessian = report.hessian.max(h_err);
+    }
+    report
+}
+
+/// `a` reduced to `[−π, π]`.
+fn wrap(a: f64) -> f64 {
+    let tau = 2.0 * core::f64::consts::PI;
+    a - tau * ComplexField::floor(a / tau + 0.5)
+}
+
+fn rel(exact: f64, numeric: f64, scale: f64) -> f64 {
+    let e = ComplexField::abs(exact - numeric) / scale;
+    if e.is_nan() {
+        f64::INFINITY
+    } else {
+        e
+    }
+}

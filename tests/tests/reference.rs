@@ -1,0 +1,28 @@
+//! R0 of SPEC §6 at its base centroid: the numbers the paper's geometry and SPEC state.
+
+use kinegen::nalgebra::Vector2;
+use kinegen::ParallelRobot;
+use kinegen_tests::robots::Reference;
+
+fn centroid() -> Vector2<f64> {
+    Vector2::new(200.0, 115.47005383792515)
+}
+
+#[test]
+fn link_angles_and_moment_arms_at_centroid() {
+    let psi = Reference.link_angles(&centroid());
+    let r = Reference.moment_arms(&centroid());
+    for i in 0..3 {
+        // SPEC §6: ψ_i = 70.53°, r_i = −188.56 (elbows left: sign(r) = −σ = −1).
+        assert!((psi[i].to_degrees() - 70.53).abs() < 0.01, "ψ_{i} = {}", psi[i].to_degrees());
+        assert!((r[i] + 188.56).abs() < 0.01, "r_{i} = {}", r[i]);
+    }
+}
+
+#[test]
+fn jacobian_is_isotropic_at_centroid() {
+    let j = Reference.jacobian(&centroid());
+    let sv = j.singular_values();
+    let cond = sv.max() / sv.min();
+    assert!((cond - 1.0).abs() < 1e-9, "cond(J) = {cond}");
+}
