@@ -54,6 +54,10 @@ fn stub(input: &syn::DeriveInput) -> TokenStream {
             fn jacobian<T: #rt::Real>(&self, _: &#v<T, 2>) -> #m<T, #n, 2> { ::core::unreachable!() }
             fn hessian<T: #rt::Real>(&self, _: &#v<T, 2>) -> [#m<T, #n, 2>; 2] { ::core::unreachable!() }
             fn jacobian_and_hessian<T: #rt::Real>(&self, _: &#v<T, 2>) -> (#m<T, #n, 2>, [#m<T, #n, 2>; 2]) { ::core::unreachable!() }
+            fn distal_lines<T: #rt::Real>(&self, _: &#v<T, 2>) -> [#v<T, 3>; #n] { ::core::unreachable!() }
+            fn line_forces<T: #rt::Real>(&self, _: &#v<T, 2>, _: &#v<T, #n>) -> #v<T, #n> { ::core::unreachable!() }
+            fn stiffness<T: #rt::Real>(&self, _: &#v<T, 2>, _: &#v<T, #n>, _: &#v<T, #n>) -> #m<T, 2, 2> { ::core::unreachable!() }
+            fn screw_stiffness<T: #rt::Real>(&self, _: &#v<T, 2>, _: &#v<T, #n>, _: &#v<T, #n>) -> #m<T, 2, 2> { ::core::unreachable!() }
         }
     }
 }

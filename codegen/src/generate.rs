@@ -34,16 +34,43 @@ enum Shape {
     Points,
     /// `SMatrix<T, N, M>` from `N·M` outputs, row-major.
     Matrix,
+    /// `SMatrix<T, M, M>` from `M·M` outputs, row-major.
+    Square,
+    /// `[SVector<T, 3>; N]` from three outputs per chain.
+    Lines,
     /// `[SMatrix<T, N, M>; M]`, slice-major then row-major.
     Slices,
     /// `(SMatrix<T, N, M>, [SMatrix<T, N, M>; M])`.
     MatrixAndSlices,
 }
 
+/// The arguments after `x`.
+#[derive(Copy, Clone, PartialEq, Eq)]
+enum Args {
+    /// `(&self, x)`.
+    Pose,
+    /// `(&self, x, tau)`.
+    Torques,
+    /// `(&self, x, tau, k)`.
+    TorquesAndStiffnesses,
+}
+
 struct Method {
     name: &'static str,
     shape: Shape,
+    args: Args,
     outputs: Vec<ExprId>,
+}
+
+impl Method {
+    fn new(name: &'static str, shape: Shape, outputs: Vec<ExprId>) -> Self {
+        Method { name, shape, args: Args::Pose, outputs }
+    }
+
+    fn with(mut self, args: Args) -> Self {
+        self.args = args;
+        self
+    }
 }
 
 fn methods(k: &PointKinematics) -> Vec<Method> {
@@ -54,40 +81,24 @@ fn methods(k: &PointKinematics) -> Vec<Method> {
     let hess: Vec<ExprId> =
         (0..2).flat_map(|s| k.chains.iter().flat_map(move |c| c.hessian[s].to_vec())).collect();
     let both = jac.iter().chain(&hess).copied().collect();
+    let square = |m: &[[ExprId; 2]; 2]| m.iter().flatten().copied().collect::<Vec<_>>();
     vec![
-        Method {
-            name: "inverse_kinematics",
-            shape: Shape::Vector,
-            outputs: per_chain(&|c| vec![c.theta]),
-        },
-        Method {
-            name: "passive_joints",
-            shape: Shape::Points,
-            outputs: per_chain(&|c| c.passive.to_vec()),
-        },
-        Method {
-            name: "distal_directions",
-            shape: Shape::Points,
-            outputs: per_chain(&|c| c.distal_direction.to_vec()),
-        },
-        Method {
-            name: "moment_arms",
-            shape: Shape::Vector,
-            outputs: per_chain(&|c| vec![c.moment_arm]),
-        },
-        Method {
-            name: "deviation_angles",
-            shape: Shape::Vector,
-            outputs: per_chain(&|c| vec![c.deviation]),
-        },
-        Method {
-            name: "link_angles",
-            shape: Shape::Vector,
-            outputs: per_chain(&|c| vec![c.link_angle]),
-        },
-        Method { name: "jacobian", shape: Shape::Matrix, outputs: jac },
-        Method { name: "hessian", shape: Shape::Slices, outputs: hess },
-        Method { name: "jacobian_and_hessian", shape: Shape::MatrixAndSlices, outputs: both },
+        Method::new("inverse_kinematics", Shape::Vector, per_chain(&|c| vec![c.theta])),
+        Method::new("passive_joints", Shape::Points, per_chain(&|c| c.passive.to_vec())),
+        Method::new("distal_directions", Shape::Points, per_chain(&|c| c.distal_direction.to_vec())),
+        Method::new("moment_arms", Shape::Vector, per_chain(&|c| vec![c.moment_arm])),
+        Method::new("deviation_angles", Shape::Vector, per_chain(&|c| vec![c.deviation])),
+        Method::new("link_angles", Shape::Vector, per_chain(&|c| vec![c.link_angle])),
+        Method::new("jacobian", Shape::Matrix, jac),
+        Method::new("hessian", Shape::Slices, hess),
+        Method::new("jacobian_and_hessian", Shape::MatrixAndSlices, both),
+        Method::new("distal_lines", Shape::Lines, per_chain(&|c| c.line.to_vec())),
+        Method::new("line_forces", Shape::Vector, per_chain(&|c| vec![c.line_force]))
+            .with(Args::Torques),
+        Method::new("stiffness", Shape::Square, square(&k.stiffness))
+            .with(Args::TorquesAndStiffnesses),
+        Method::new("screw_stiffness", Shape::Square, square(&k.screw_stiffness))
+            .with(Args::TorquesAndStiffnesses),
     ]
 }
 
@@ -145,6 +156,17 @@ pub fn generate_impl(robot: &Robot) -> Result<TokenStream, String> {
                 bindings.extend(quote!(let #local: T = x[#i];));
             }
         }
+        let vectors = [("tau", &k.torques), ("k", &k.stiffnesses)];
+        for (arg, symbols) in vectors {
+            for (i, id) in symbols.iter().enumerate() {
+                let sym = k.pool.as_symbol(*id).expect("argument is a symbol");
+                if program.symbols.contains(&sym) {
+                    let local = format_ident!("{}", k.pool.symbol_name(sym));
+                    let arg = Ident::new(arg, Span::call_site());
+                    bindings.extend(quote!(let #local: T = #arg[#i];));
+                }
+            }
+        }
         for (id, expr) in &params {
             let sym = k.pool.as_symbol(*id).expect("parameter is a symbol");
             if program.symbols.contains(&sym) {
@@ -152,14 +174,15 @@ pub fn generate_impl(robot: &Robot) -> Result<TokenStream, String> {
                 bindings.extend(quote!(let #local: T = __k::c::<T>(#expr);));
             }
         }
-        let mat = |vals: &[TokenStream]| {
+        let matrix_of = |vals: &[TokenStream], rows: usize| {
             // nalgebra's `From<[[T; R]; C]>` takes columns; outputs are row-major.
             let cols = (0..m).map(|c| {
-                let col = (0..n).map(|r| &vals[r * m + c]);
+                let col = (0..rows).map(|r| &vals[r * m + c]);
                 quote!([#(#col),*])
             });
-            quote!(#matrix::<T, #n, #m>::from([#(#cols),*]))
+            quote!(#matrix::<T, #rows, #m>::from([#(#cols),*]))
         };
+        let mat = |vals: &[TokenStream]| matrix_of(vals, n);
         let (ret, value) = match method.shape {
             Shape::Vector => (quote!(#vector<T, #n>), quote!(#vector::<T, #n>::from([#(#out),*]))),
             Shape::Points => {
@@ -170,6 +193,14 @@ pub fn generate_impl(robot: &Robot) -> Result<TokenStream, String> {
                 (quote!([#vector<T, 2>; #n]), quote!([#(#pts),*]))
             }
             Shape::Matrix => (quote!(#matrix<T, #n, #m>), mat(out)),
+            Shape::Square => (quote!(#matrix<T, #m, #m>), matrix_of(out, m)),
+            Shape::Lines => {
+                let lines = out.chunks(3).map(|l| {
+                    let (a, b, c) = (&l[0], &l[1], &l[2]);
+                    quote!(#vector::<T, 3>::new(#a, #b, #c))
+                });
+                (quote!([#vector<T, 3>; #n]), quote!([#(#lines),*]))
+            }
             Shape::Slices => {
                 let slices = out.chunks(n * m).map(mat);
                 (quote!([#matrix<T, #n, #m>; #m]), quote!([#(#slices),*]))
@@ -185,9 +216,14 @@ pub fn generate_impl(robot: &Robot) -> Result<TokenStream, String> {
             }
         };
         let fname = Ident::new(method.name, Span::call_site());
+        let extra = match method.args {
+            Args::Pose => quote!(),
+            Args::Torques => quote!(, tau: &#vector<T, #n>),
+            Args::TorquesAndStiffnesses => quote!(, tau: &#vector<T, #n>, k: &#vector<T, #n>),
+        };
         fns.extend(quote! {
             #[inline]
-            fn #fname<T: #rt::Real>(&self, x: &#vector<T, #m>) -> #ret {
+            fn #fname<T: #rt::Real>(&self, x: &#vector<T, #m> #extra) -> #ret {
                 #[allow(unused_imports)]
                 use #rt::__private as __k;
                 #bindings

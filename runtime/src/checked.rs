@@ -15,7 +15,7 @@ pub const SINGULAR_RATIO: f64 = 1e-9;
 #[derive(Copy, Clone, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum KinematicsError {
-    /// An input coordinate is NaN or infinite.
+    /// An input (coordinate, torque or stiffness) is NaN or infinite.
     NonFiniteInput,
     /// A runtime geometry value is not a finite positive length (or a base is not finite).
     InvalidGeometry {
@@ -111,5 +111,13 @@ pub(crate) fn finite<const R: usize, const C: usize>(
         Ok(m)
     } else {
         Err(KinematicsError::NonFiniteResult)
+    }
+}
+
+pub(crate) fn finite_input<const R: usize>(v: &SVector<f64, R>) -> Result<(), KinematicsError> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(KinematicsError::NonFiniteInput)
     }
 }

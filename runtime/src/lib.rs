@@ -20,7 +20,7 @@
 //! #[chain(base = [200.0, 346.41016151377545], proximal = 200.0, distal = 200.0, elbow = "left")]
 //! pub struct Reference;
 //!
-//! let x = Vector2::new(200.0, 115.47005383792515); // the base centroid, mm
+//! let x = Vector2::<f64>::new(200.0, 115.47005383792515); // the base centroid, mm
 //! let psi = Reference.link_angles(&x);              // interior angles at B_i, rad
 //! assert!((psi[0].to_degrees() - 70.53).abs() < 0.01);
 //! let j = Reference.jacobian(&x);                   // θ̇ = J ẋ, 1/mm

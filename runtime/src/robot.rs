@@ -84,6 +84,50 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
         x: &SVector<T, M>,
     ) -> (SMatrix<T, N, M>, [SMatrix<T, N, M>; M]);
 
+    /// Planar Plücker coordinates of each distal line (the paper's screws ŝ_i):
+    /// `[s_x, s_y, cross(C, s_i)]`, the unit direction and its moment about the origin (mm).
+    fn distal_lines<T: Real>(&self, x: &SVector<T, M>) -> [SVector<T, 3>; N];
+
+    /// `f_i = τ_i / r_i`: the force (N) each distal line carries for actuator torques `tau`
+    /// (N·mm), signed along `s_i`; the load balanced is `F = Σ f_i s_i = Jᵀ τ`.
+    fn line_forces<T: Real>(&self, x: &SVector<T, M>, tau: &SVector<T, N>) -> SVector<T, N>;
+
+    /// `K`, the exact Cartesian stiffness (N/mm) for actuator torques `tau` (N·mm) and actuator
+    /// stiffnesses `k` (N·mm/rad), in the conservative-congruence form
+    /// `K = Jᵀ diag(k) J + Σ_i τ_i ∂(J_iᵀ)/∂x`.
+    ///
+    /// It is the derivative at `x0` of the restoring load
+    /// `F(x) = J(x)ᵀ (τ0 + diag(k)(θ(x) − θ(x0)))` and is symmetric (each `∂J_i/∂x` is a
+    /// Hessian of `θ_i`). The second term, the *active* stiffness, depends on the torques only:
+    /// preload changes the stiffness of a redundantly actuated robot even where `J` does not.
+    /// This is the form to use for anything quantitative; see
+    /// [`screw_stiffness`](Self::screw_stiffness) for the paper's model.
+    fn stiffness<T: Real>(
+        &self,
+        x: &SVector<T, M>,
+        tau: &SVector<T, N>,
+        k: &SVector<T, N>,
+    ) -> SMatrix<T, M, M>;
+
+    /// `Ks`, the paper's screw-theory stiffness (its Eq. 7 reduced to the plane), N/mm:
+    /// `Ks = Jᵀ diag(k) J + Σ_i (τ_i / (r_i b_i)) s_i⊥ s_i⊥ᵀ`, `s_i⊥ = perp(s_i)`.
+    ///
+    /// Each distal line is a spring of stiffness `k_i / r_i²` along `s_i` carrying the force
+    /// `f_i = τ_i / r_i` and pivoting about `B_i`, which the model holds fixed. It is **not** the
+    /// exact stiffness [`stiffness`](Self::stiffness): it drops `∂r_i/∂x` and the motion of
+    /// `B_i`. The difference is independent of `k`,
+    /// `K − Ks = Σ_i τ_i cot φ_i / (r_i b_i) · [(cot φ_i + b_i / r_i) s_i s_iᵀ − (s_i s_i⊥ᵀ + s_i⊥ s_iᵀ)]`,
+    /// and term `i` vanishes where `ψ_i = 90°`. On the reference robot R0 along its circle with
+    /// the minimum-norm torques for `F = [1, 1]` N the relative gap `‖Ks − K‖/‖K‖` is about
+    /// 5e-4 for `k = 1e5` N·mm/rad and 5e-2 for `k = 1e3`: small for stiff actuators, not for
+    /// compliant ones, where the torque-dependent part of `Ks` is off by about half.
+    fn screw_stiffness<T: Real>(
+        &self,
+        x: &SVector<T, M>,
+        tau: &SVector<T, N>,
+        k: &SVector<T, N>,
+    ) -> SMatrix<T, M, M>;
+
     /// Checks that every chain can reach `x` and none is singular there.
     ///
     /// # Errors
@@ -116,6 +160,39 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
     fn try_jacobian(&self, x: &SVector<f64, M>) -> Result<SMatrix<f64, N, M>, KinematicsError> {
         self.check_pose(x)?;
         checked::finite(self.jacobian(x))
+    }
+
+    /// [`stiffness`](Self::stiffness) after [`check_pose`](Self::check_pose).
+    ///
+    /// # Errors
+    /// As [`try_inverse_kinematics`](Self::try_inverse_kinematics), and
+    /// [`KinematicsError::NonFiniteInput`] for a non-finite torque or stiffness.
+    fn try_stiffness(
+        &self,
+        x: &SVector<f64, M>,
+        tau: &SVector<f64, N>,
+        k: &SVector<f64, N>,
+    ) -> Result<SMatrix<f64, M, M>, KinematicsError> {
+        checked::finite_input(tau)?;
+        checked::finite_input(k)?;
+        self.check_pose(x)?;
+        checked::finite(self.stiffness(x, tau, k))
+    }
+
+    /// [`screw_stiffness`](Self::screw_stiffness) after [`check_pose`](Self::check_pose).
+    ///
+    /// # Errors
+    /// As [`try_stiffness`](Self::try_stiffness).
+    fn try_screw_stiffness(
+        &self,
+        x: &SVector<f64, M>,
+        tau: &SVector<f64, N>,
+        k: &SVector<f64, N>,
+    ) -> Result<SMatrix<f64, M, M>, KinematicsError> {
+        checked::finite_input(tau)?;
+        checked::finite_input(k)?;
+        self.check_pose(x)?;
+        checked::finite(self.screw_stiffness(x, tau, k))
     }
 
     /// [`hessian`](Self::hessian) after [`check_pose`](Self::check_pose).

@@ -38,11 +38,12 @@ impl DerivativeReport {
 /// differences of `J` at each pose, and returns the worst relative errors (each relative to the
 /// largest entry of the exact matrix at that pose).
 ///
-/// The step is `1e-4 · L` with `L` the mean link length: the truncation error of a central
-/// difference is about `(h/L)²` relative (1e-8), the rounding error about `ε·L/h` (2e-12), so an
-/// error above 1e-6 is a real disagreement. Poses should be reachable and away from singularities
-/// (where derivatives blow up and any finite difference is meaningless); a non-finite result there
-/// is reported as an infinite error.
+/// The differences are fourth-order (the five-point stencil) with the step `h = 1e-3 · L`, `L`
+/// the mean link length. Their truncation error is about `(h/D)⁴` relative, `D` the shortest
+/// base-to-end-effector distance (below 1e-9 for `D ≥ L/5`), the rounding error about `ε·L/h`
+/// (2e-13), so an error above 1e-6 is a real disagreement. Poses should be reachable and away
+/// from singularities (where derivatives blow up and any finite difference is meaningless); a
+/// non-finite result there is reported as an infinite error.
 pub fn check_derivatives<R, const N: usize, const M: usize>(
     robot: &R,
     poses: &[SVector<f64, M>],
@@ -52,7 +53,7 @@ where
 {
     let chains = robot.chains();
     let scale = chains.iter().map(|c| c.proximal + c.distal).sum::<f64>() / (2 * N) as f64;
-    let h = 1e-4 * scale;
+    let h = 1e-3 * scale;
     let mut report = DerivativeReport { jacobian: 0.0, hessian: 0.0, poses: poses.len() };
     for x in poses {
         let (j, hess) = robot.jacobian_and_hessian(x);
@@ -63,12 +64,12 @@ where
         for k in 0..M {
             let mut step = SVector::<f64, M>::zeros();
             step[k] = h;
-            // Angles wrap at ±π: take the difference modulo 2π before dividing.
-            let dtheta = (robot.inverse_kinematics(&(x + step))
-                - robot.inverse_kinematics(&(x - step)))
-            .map(wrap)
-                / (2.0 * h);
-            let dj = (robot.jacobian(&(x + step)) - robot.jacobian(&(x - step))) / (2.0 * h);
+            // Angles wrap at ±π: differences of θ are taken modulo 2π.
+            let th = |t: f64| robot.inverse_kinematics(&(x + step * t));
+            let jac = |t: f64| robot.jacobian(&(x + step * t));
+            let dtheta = ((th(1.0) - th(-1.0)).map(wrap) * 8.0 - (th(2.0) - th(-2.0)).map(wrap))
+                / (12.0 * h);
+            let dj = ((jac(1.0) - jac(-1.0)) * 8.0 - (jac(2.0) - jac(-2.0))) / (12.0 * h);
             for i in 0..N {
                 j_err = j_err.max(rel(j[(i, k)], dtheta[i], j_scale));
                 for p in 0..M {

@@ -6,3 +6,4 @@
 #![deny(warnings)]
 
 pub mod robots;
+pub mod sample;

@@ -33,6 +33,11 @@ pub struct ChainExprs {
     pub jacobian_row: [ExprId; 2],
     /// `∂J_i/∂x_k`, indexed `[k][p]`: `hessian[k][p] = ∂J_ip/∂x_k`.
     pub hessian: [[ExprId; 2]; 2],
+    /// `f_i = τ_i / r_i`, the force along the distal line (N).
+    pub line_force: ExprId,
+    /// Planar Plücker coordinates of the distal line: `[s_x, s_y, cross(C, s)]` (moment about the
+    /// origin in mm).
+    pub line: [ExprId; 3],
 }
 
 /// All symbolic quantities of a point robot, sharing one [`ExprPool`].
@@ -46,6 +51,14 @@ pub struct PointKinematics {
     pub params: Vec<(ExprId, String)>,
     /// Per chain.
     pub chains: Vec<ChainExprs>,
+    /// The actuator torques `τ_i` (N·mm), symbols `__tau{i}`.
+    pub torques: Vec<ExprId>,
+    /// The actuator stiffnesses `k_i` (N·mm/rad), symbols `__k{i}`.
+    pub stiffnesses: Vec<ExprId>,
+    /// `K = Jᵀ diag(k) J + Σ τ_i ∂(J_iᵀ)/∂x`, row-major 2×2 (N/mm).
+    pub stiffness: [[ExprId; 2]; 2],
+    /// `Ks = Jᵀ diag(k) J + Σ (τ_i/(r_i b_i)) s_i⊥ s_i⊥ᵀ`, row-major 2×2 (N/mm).
+    pub screw_stiffness: [[ExprId; 2]; 2],
 }
 
 impl PointKinematics {
@@ -63,16 +76,70 @@ impl PointKinematics {
                 s
             }),
         };
-        let mut chains = Vec::with_capacity(robot.chains.len());
-        for chain in &robot.chains {
+        let n = robot.chains.len();
+        let torques: Vec<ExprId> = (0..n).map(|i| pool.symbol(format!("__tau{i}"))).collect();
+        let stiffnesses: Vec<ExprId> = (0..n).map(|i| pool.symbol(format!("__k{i}"))).collect();
+        let mut chains = Vec::with_capacity(n);
+        let mut inv_b = Vec::with_capacity(n);
+        for (i, chain) in robot.chains.iter().enumerate() {
             let ax = value(&mut pool, &chain.base[0]);
             let ay = value(&mut pool, &chain.base[1]);
             let a = value(&mut pool, &chain.proximal);
             let b = value(&mut pool, &chain.distal);
-            chains.push(build_chain(&mut pool, input, [ax, ay], a, b, chain.elbow.sigma()));
+            let sigma = chain.elbow.sigma();
+            chains.push(build_chain(&mut pool, input, [ax, ay], a, b, sigma, torques[i]));
+            inv_b.push(pool.recip(b));
         }
-        PointKinematics { pool, input, params, chains }
+        let (stiffness, screw_stiffness) =
+            build_stiffness(&mut pool, &chains, &torques, &stiffnesses, &inv_b);
+        PointKinematics { pool, input, params, chains, torques, stiffnesses, stiffness, screw_stiffness }
     }
+}
+
+/// `K` and `Ks` (SPEC §3), sharing the passive part `Jᵀ diag(k) J`.
+fn build_stiffness(
+    p: &mut ExprPool,
+    chains: &[ChainExprs],
+    tau: &[ExprId],
+    k: &[ExprId],
+    inv_b: &[ExprId],
+) -> ([[ExprId; 2]; 2], [[ExprId; 2]; 2]) {
+    let zero = p.constant(0.0);
+    let mut passive = [[zero; 2]; 2];
+    let mut active = [[zero; 2]; 2];
+    let mut screw = [[zero; 2]; 2];
+    for (i, c) in chains.iter().enumerate() {
+        let j = c.jacobian_row;
+        // s⊥ = perp(s) = (−s_y, s_x); weight τ_i/(r_i b_i) = f_i / b_i.
+        let s = c.distal_direction;
+        let sp = [p.neg(s[1]), s[0]];
+        let w = p.mul(c.line_force, inv_b[i]);
+        for a in 0..2 {
+            for b in a..2 {
+                let kj = p.mul(k[i], j[a]);
+                let kjj = p.mul(kj, j[b]);
+                passive[a][b] = p.add(passive[a][b], kjj);
+                // ∂(J_iᵀ)/∂x has entry (a, b) = ∂J_ia/∂x_b.
+                let th = p.mul(tau[i], c.hessian[b][a]);
+                active[a][b] = p.add(active[a][b], th);
+                let ws = p.mul(w, sp[a]);
+                let wss = p.mul(ws, sp[b]);
+                screw[a][b] = p.add(screw[a][b], wss);
+            }
+        }
+    }
+    let mut stiffness = [[zero; 2]; 2];
+    let mut screw_stiffness = [[zero; 2]; 2];
+    for a in 0..2 {
+        for b in a..2 {
+            stiffness[a][b] = p.add(passive[a][b], active[a][b]);
+            screw_stiffness[a][b] = p.add(passive[a][b], screw[a][b]);
+        }
+    }
+    // Both are symmetric by construction (H_i is a Hessian); emit the upper triangle once.
+    stiffness[1][0] = stiffness[0][1];
+    screw_stiffness[1][0] = screw_stiffness[0][1];
+    (stiffness, screw_stiffness)
 }
 
 fn build_chain(
@@ -82,6 +149,7 @@ fn build_chain(
     a: ExprId,
     b: ExprId,
     sigma: f64,
+    tau: ExprId,
 ) -> ChainExprs {
     let sig = p.constant(sigma);
     let half = p.constant(0.5);
@@ -137,7 +205,13 @@ fn build_chain(
         [p.diff(jacobian_row[0], c[0]), p.diff(jacobian_row[1], c[0])],
         [p.diff(jacobian_row[0], c[1]), p.diff(jacobian_row[1], c[1])],
     ];
+    let line_force = p.mul(tau, inv_r);
+    let cs1 = p.mul(c[0], s[1]);
+    let cs0 = p.mul(c[1], s[0]);
+    let moment = p.sub(cs1, cs0);
     ChainExprs {
+        line_force,
+        line: [s[0], s[1], moment],
         passive,
         distal_direction: s,
         theta,

@@ -1,0 +1,40 @@
+//! Random but well-posed robots for property tests: a pose first, then each chain placed around
+//! it, so every sample is reachable with a chosen interior angle and no rejection is needed.
+
+use kinegen::nalgebra::Vector2;
+
+use crate::robots::{Param3, Param4};
+
+/// One chain's free parameters, each in `[0, 1]` (mapped to physical ranges by [`place`]).
+pub type ChainSeed = [f64; 4];
+
+/// Places a chain around the end-effector `c`: `a, b ∈ [100, 300]` mm, interior angle
+/// `ψ ∈ [30°, 150°]` (so `|r|/a = sin ψ ≥ 0.5`), base in direction `α ∈ [0, 2π)` from `c`.
+/// Returns `(base, a, b)`.
+pub fn place(c: Vector2<f64>, seed: ChainSeed) -> ([f64; 2], f64, f64) {
+    let a = 100.0 + 200.0 * seed[0];
+    let b = 100.0 + 200.0 * seed[1];
+    let psi = (30.0 + 120.0 * seed[2]).to_radians();
+    let alpha = 2.0 * core::f64::consts::PI * seed[3];
+    // Law of cosines at B: |C − A|² = a² + b² − 2ab cos ψ.
+    let d = (a * a + b * b - 2.0 * a * b * psi.cos()).sqrt();
+    ([c.x - d * alpha.cos(), c.y - d * alpha.sin()], a, b)
+}
+
+/// A [`Param3`] whose chains all reach `c` well away from singularities.
+pub fn param3(c: Vector2<f64>, seeds: [ChainSeed; 3]) -> Param3 {
+    let mut r = Param3 { base: [[0.0; 2]; 3], a: [0.0; 3], b: [0.0; 3] };
+    for (i, s) in seeds.into_iter().enumerate() {
+        (r.base[i], r.a[i], r.b[i]) = place(c, s);
+    }
+    r
+}
+
+/// A [`Param4`] whose chains all reach `c` well away from singularities.
+pub fn param4(c: Vector2<f64>, seeds: [ChainSeed; 4]) -> Param4 {
+    let mut r = Param4 { base: [[0.0; 2]; 4], a: [0.0; 4], b: [0.0; 4] };
+    for (i, s) in seeds.into_iter().enumerate() {
+        (r.base[i], r.a[i], r.b[i]) = place(c, s);
+    }
+    r
+}
