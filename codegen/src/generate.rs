@@ -9,6 +9,7 @@ use crate::expr::ExprId;
 use crate::kinematics::PointKinematics;
 use crate::lower::{lower, OpCounts, Program};
 use crate::model::{Elbow, Robot, Value};
+use crate::share_reciprocals;
 
 /// One generated method: its name and its program (for operation counts and tests).
 #[derive(Clone, Debug)]
@@ -85,7 +86,11 @@ fn methods(k: &PointKinematics) -> Vec<Method> {
     vec![
         Method::new("inverse_kinematics", Shape::Vector, per_chain(&|c| vec![c.theta])),
         Method::new("passive_joints", Shape::Points, per_chain(&|c| c.passive.to_vec())),
-        Method::new("distal_directions", Shape::Points, per_chain(&|c| c.distal_direction.to_vec())),
+        Method::new(
+            "distal_directions",
+            Shape::Points,
+            per_chain(&|c| c.distal_direction.to_vec()),
+        ),
         Method::new("moment_arms", Shape::Vector, per_chain(&|c| vec![c.moment_arm])),
         Method::new("deviation_angles", Shape::Vector, per_chain(&|c| vec![c.deviation])),
         Method::new("link_angles", Shape::Vector, per_chain(&|c| vec![c.link_angle])),
@@ -104,16 +109,17 @@ fn methods(k: &PointKinematics) -> Vec<Method> {
 
 /// Lowers every method of `robot` without emitting tokens: the operation counts and programs.
 pub fn functions(robot: &Robot) -> Vec<GeneratedFunction> {
-    let k = PointKinematics::build(robot);
+    let mut k = PointKinematics::build(robot);
     methods(&k)
         .into_iter()
-        .map(|m| GeneratedFunction { name: m.name, program: lower_method(&k, &m) })
+        .map(|m| GeneratedFunction { name: m.name, program: lower_method(&mut k, &m) })
         .collect()
 }
 
-fn lower_method(k: &PointKinematics, m: &Method) -> Program {
+fn lower_method(k: &mut PointKinematics, m: &Method) -> Program {
+    let outputs = share_reciprocals(&mut k.pool, &m.outputs);
     let named: Vec<(String, ExprId)> =
-        m.outputs.iter().enumerate().map(|(i, id)| (format!("out{i}"), *id)).collect();
+        outputs.iter().enumerate().map(|(i, id)| (format!("out{i}"), *id)).collect();
     lower(&k.pool, &named)
 }
 
@@ -128,7 +134,7 @@ pub fn generate_impl(robot: &Robot) -> Result<TokenStream, String> {
     let name = Ident::new(&robot.name, Span::call_site());
     let n = robot.chains.len();
     let m = robot.task.dimension();
-    let k = PointKinematics::build(robot);
+    let mut k = PointKinematics::build(robot);
     let params = k
         .params
         .iter()
@@ -143,7 +149,7 @@ pub fn generate_impl(robot: &Robot) -> Result<TokenStream, String> {
     let matrix = quote!(#rt::nalgebra::SMatrix);
     let mut fns = TokenStream::new();
     for method in methods(&k) {
-        let program = lower_method(&k, &method);
+        let program = lower_method(&mut k, &method);
         let body = emit_program(&k.pool, &program);
         let statements = body.statements;
         let out = &body.outputs;

@@ -30,4 +30,7 @@ pub mod generate;
 pub mod kinematics;
 pub mod lower;
 pub mod model;
+mod share;
 mod simplify;
+
+pub use share::share_reciprocals;

@@ -7,7 +7,8 @@
 //! - neutral and absorbing elements: `0 + a = a`, `1 · a = a`, `0 · a = 0`, `−1 · a = −a`, `a^1 = a`;
 //! - canonical order of commutative operands (ascending id);
 //! - signs move outwards: `(−a) · b = −(a · b)`, `−(−a) = a`, `1/(−a) = −(1/a)`;
-//! - like terms: `c₁·t + c₂·t = (c₁ + c₂)·t` (so `a − a = 0`), `c₁ · (c₂ · t) = (c₁c₂) · t`;
+//! - like terms: `c₁·t + c₂·t = (c₁ + c₂)·t` (so `a − a = 0`), `c₁ · (c₂ · t) = (c₁c₂) · t`
+//!   (a constant inside a product of non-constants stays where it is, so `(½D²)·x` reuses `½D²`);
 //! - powers: `a · a = a²`, `aᵐ · aⁿ = aᵐ⁺ⁿ`, `(aᵐ)ⁿ = aᵐⁿ`, `(√a)²ᵏ = aᵏ`, `a · (1/a) = 1`,
 //!   `1/(1/a) = a`, `a⁻ⁿ = 1/aⁿ = (1/a)ⁿ` (stored as a power of the one reciprocal of `a`).
 
@@ -103,15 +104,6 @@ impl ExprPool {
         if let Node::Neg(y) = self.node(b) {
             let p = self.mul(a, y);
             return self.neg(p);
-        }
-        // A constant factor nested in either operand moves to the top: c·(t·u) stays one scale.
-        for (p, q) in [(a, b), (b, a)] {
-            if let (c, Some(t)) = self.split_coefficient(p) {
-                if c != 1.0 {
-                    let inner = self.mul(t, q);
-                    return self.scale(c, inner);
-                }
-            }
         }
         let (base_a, exp_a) = self.split_power(a);
         let (base_b, exp_b) = self.split_power(b);
@@ -286,7 +278,8 @@ mod tests {
         assert_eq!(p.mul(one, a), a);
         assert_eq!(p.mul(a, zero), zero);
         assert_eq!(p.powi(a, 1), a);
-        assert_eq!(p.as_const(p.clone().powi(a, 0)), Some(1.0));
+        let a0 = p.powi(a, 0);
+        assert_eq!(p.as_const(a0), Some(1.0));
     }
 
     #[test]
@@ -294,7 +287,8 @@ mod tests {
         let (mut p, a, b) = pool();
         let na = p.neg(a);
         assert_eq!(p.neg(na), a);
-        assert_eq!(p.as_const(p.clone().sub(a, a)), Some(0.0));
+        let zero = p.sub(a, a);
+        assert_eq!(p.as_const(zero), Some(0.0));
         let ab = p.mul(a, b);
         let two_ab = p.add(ab, ab);
         let three = p.constant(3.0);

@@ -1,13 +1,16 @@
 //! The robot's symbolic quantities (SPEC §3) built in one expression graph: `B`, `u`, `s`, `θ`,
 //! `r`, `φ`, `ψ`, `J`, and `H` by symbolic differentiation of `J`.
 //!
-//! Everything is trig-free except the three angles. Two exact rewrites keep the graph small, and
-//! the property tests check both against central differences:
-//! - with `al = along/D = (a² − b² + D²)/(2D²)` and `hd = h/D = sqrt(a²/D² − al²)`, only `D²` is
-//!   needed, never `D`: `B − A = al·d + σ·hd·perp(d)` and `C − B = (1 − al)·d − σ·hd·perp(d)`;
-//! - with `cross(d, perp(d)) = D²` these give `cross(B − A, C − B) = −σ·hd·D²` and
-//!   `(B − A)·(C − B) = D²·(al(1 − al) − hd²)`, so `r = −σ·hd·D²/b`, and the angles are `atan2`s of
-//!   those (positive common factors cancel in `atan2`).
+//! Everything is trig-free except the three angles, and division-light: one reciprocal per chain
+//! serves `J`. Exact rewrites of SPEC §3, checked by the property tests against central
+//! differences and the interpreter:
+//! - with `g = along·D = (a² − b² + D²)/2` and `H = h·D = sqrt(a²D² − g²)` (polynomials in `C`,
+//!   so `D` itself is never needed): `D²(B − A) = g·d + σH·perp(d)` and
+//!   `D²(C − B) = (D² − g)·d − σH·perp(d)`;
+//! - with `cross(d, perp(d)) = D²` these give `cross(B − A, C − B) = −σH` and
+//!   `(B − A)·(C − B) = (g(D² − g) − H²)/D²`, so `r = −σH/b`,
+//!   `J_i = (H·perp(d) − σ(D² − g)·d)/(D²H)`, and the angles are `atan2`s of those (positive
+//!   common factors cancel in `atan2`).
 
 use std::collections::HashMap;
 
@@ -92,7 +95,16 @@ impl PointKinematics {
         }
         let (stiffness, screw_stiffness) =
             build_stiffness(&mut pool, &chains, &torques, &stiffnesses, &inv_b);
-        PointKinematics { pool, input, params, chains, torques, stiffnesses, stiffness, screw_stiffness }
+        PointKinematics {
+            pool,
+            input,
+            params,
+            chains,
+            torques,
+            stiffnesses,
+            stiffness,
+            screw_stiffness,
+        }
     }
 }
 
@@ -153,58 +165,66 @@ fn build_chain(
 ) -> ChainExprs {
     let sig = p.constant(sigma);
     let half = p.constant(0.5);
-    let one = p.constant(1.0);
-    // d = C − A, D² = |d|², inv = 1/D².
+    // d = C − A, D² = |d|².
     let dx = p.sub(c[0], base[0]);
     let dy = p.sub(c[1], base[1]);
     let dx2 = p.powi(dx, 2);
     let dy2 = p.powi(dy, 2);
     let d2 = p.add(dx2, dy2);
-    let inv = p.recip(d2);
-    // al = (a² − b² + D²)/(2D²) = 1/2 + (a² − b²)/(2D²).
+    // g = along·D = (a² − b² + D²)/2 and H = h·D = sqrt(a²D² − g²): polynomials in C, no division.
     let a2 = p.powi(a, 2);
     let b2 = p.powi(b, 2);
     let diff = p.sub(a2, b2);
-    let t = p.mul(diff, inv);
-    let t = p.mul(half, t);
-    let al = p.add(half, t);
-    // hd = sqrt(a²/D² − al²).
-    let a2inv = p.mul(a2, inv);
-    let al2 = p.powi(al, 2);
-    let hd2 = p.sub(a2inv, al2);
-    let hd = p.sqrt(hd2);
-    let shd = p.mul(sig, hd);
-    // perp(d) = (−dy, dx).
+    let sum = p.add(diff, d2);
+    let g = p.mul(half, sum);
+    let a2d2 = p.mul(a2, d2);
+    let g2 = p.powi(g, 2);
+    let hh2 = p.sub(a2d2, g2);
+    let hh = p.sqrt(hh2);
+    let shh = p.mul(sig, hh);
+    // D²·(B − A) = g·d + σ·H·perp(d) and D²·(C − B) = (D² − g)·d − σ·H·perp(d), perp(d) = (−dy, dx).
     let px = p.neg(dy);
     let py = dx;
-    // B − A = al·d + σ·hd·perp(d); C − B = d − (B − A).
-    let ba = [lin(p, al, dx, shd, px), lin(p, al, dy, shd, py)];
-    let cb = [p.sub(dx, ba[0]), p.sub(dy, ba[1])];
-    let passive = [p.add(base[0], ba[0]), p.add(base[1], ba[1])];
+    let rest = p.sub(d2, g);
+    let ba_d2 = [lin(p, g, dx, shh, px), lin(p, g, dy, shh, py)];
+    let nshh = p.neg(shh);
+    let cb_d2 = [lin(p, rest, dx, nshh, px), lin(p, rest, dy, nshh, py)];
+    let inv_d2 = p.recip(d2);
+    let passive = [0, 1].map(|k| {
+        let ba = p.mul(ba_d2[k], inv_d2);
+        p.add(base[k], ba)
+    });
     let inv_b = p.recip(b);
-    let s = [p.mul(cb[0], inv_b), p.mul(cb[1], inv_b)];
-    let theta = p.atan2(ba[1], ba[0]);
-    // r = cross(B − A, s) = −σ·hd·D²/b.
-    let hd_d2 = p.mul(hd, d2);
-    let r = p.mul(hd_d2, inv_b);
-    let nsig = p.constant(-sigma);
-    let r = p.mul(nsig, r);
-    // φ = atan2(cross(u, s), u·s) = atan2(−σ·hd, al(1 − al) − hd²).
-    let one_minus_al = p.sub(one, al);
-    let al_oma = p.mul(al, one_minus_al);
-    let dot = p.sub(al_oma, hd2);
-    let nshd = p.neg(shd);
-    let deviation = p.atan2(nshd, dot);
-    // ψ = π − |φ| = atan2(|cross|, −dot) = atan2(hd, −dot), since hd ≥ 0.
+    let s = [0, 1].map(|k| {
+        let cb = p.mul(cb_d2[k], inv_d2);
+        p.mul(cb, inv_b)
+    });
+    // θ = atan2 of B − A; the positive factor 1/D² cancels.
+    let theta = p.atan2(ba_d2[1], ba_d2[0]);
+    // r = cross(B − A, s) = −σ·H/b.
+    let r = p.mul(nshh, inv_b);
+    // φ = atan2(cross(u, s), u·s) = atan2(−σ·H·D², g(D² − g) − H²), scaled by a·b·D² > 0.
+    let g_rest = p.mul(g, rest);
+    let dot = p.sub(g_rest, hh2);
+    let cross = p.mul(nshh, d2);
+    let deviation = p.atan2(cross, dot);
+    // ψ = π − |φ| = atan2(|cross|, −dot) = atan2(H·D², −dot), since H ≥ 0.
+    let abs_cross = p.mul(hh, d2);
     let ndot = p.neg(dot);
-    let link_angle = p.atan2(hd, ndot);
-    // J_i = s_iᵀ / r_i.
-    let inv_r = p.recip(r);
-    let jacobian_row = [p.mul(s[0], inv_r), p.mul(s[1], inv_r)];
+    let link_angle = p.atan2(abs_cross, ndot);
+    // J_i = s_iᵀ / r_i = (H·perp(d) − σ(D² − g)·d) / (D²·H): one reciprocal per chain.
+    let inv_d2h = p.recip(abs_cross);
+    let nsig = p.constant(-sigma);
+    let jacobian_row = [0, 1].map(|k| {
+        let num = p.mul(nsig, cb_d2[k]);
+        p.mul(num, inv_d2h)
+    });
     let hessian = [
         [p.diff(jacobian_row[0], c[0]), p.diff(jacobian_row[1], c[0])],
         [p.diff(jacobian_row[0], c[1]), p.diff(jacobian_row[1], c[1])],
     ];
+    // f_i = τ_i / r_i = −σ·b·τ_i / H.
+    let inv_r = p.recip(r);
     let line_force = p.mul(tau, inv_r);
     let cs1 = p.mul(c[0], s[1]);
     let cs0 = p.mul(c[1], s[0]);
