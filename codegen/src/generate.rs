@@ -1,7 +1,7 @@
 //! Model to tokens: the `impl ParallelRobot<N, M>` for a [`Robot`], one lowered [`Program`] per
 //! method, all from one expression graph so the programs share their construction.
 
-use proc_macro2::{Ident, Span, TokenStream};
+use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
 use crate::emit::{emit_program, float_literal};
@@ -132,8 +132,9 @@ pub fn generate_impl(robot: &Robot) -> Result<TokenStream, String> {
     let rt: syn::Path = syn::parse_str(&robot.runtime_path)
         .map_err(|e| format!("runtime path `{}`: {e}", robot.runtime_path))?;
     let name = Ident::new(&robot.name, Span::call_site());
-    let n = robot.chains.len();
-    let m = robot.task.dimension();
+    let (n, m) = (robot.chains.len(), robot.task.dimension());
+    // Unsuffixed literals read better in the generated code than `3usize`.
+    let (nl, ml) = (Literal::usize_unsuffixed(n), Literal::usize_unsuffixed(m));
     let mut k = PointKinematics::build(robot);
     let params = k
         .params
@@ -159,6 +160,7 @@ pub fn generate_impl(robot: &Robot) -> Result<TokenStream, String> {
             let sym = k.pool.as_symbol(*input).expect("input is a symbol");
             if program.symbols.contains(&sym) {
                 let local = format_ident!("{}", k.pool.symbol_name(sym));
+                let i = Literal::usize_unsuffixed(i);
                 bindings.extend(quote!(let #local: T = x[#i];));
             }
         }
@@ -169,6 +171,7 @@ pub fn generate_impl(robot: &Robot) -> Result<TokenStream, String> {
                 if program.symbols.contains(&sym) {
                     let local = format_ident!("{}", k.pool.symbol_name(sym));
                     let arg = Ident::new(arg, Span::call_site());
+                    let i = Literal::usize_unsuffixed(i);
                     bindings.extend(quote!(let #local: T = #arg[#i];));
                 }
             }
@@ -186,37 +189,40 @@ pub fn generate_impl(robot: &Robot) -> Result<TokenStream, String> {
                 let col = (0..rows).map(|r| &vals[r * m + c]);
                 quote!([#(#col),*])
             });
-            quote!(#matrix::<T, #rows, #m>::from([#(#cols),*]))
+            let rows = Literal::usize_unsuffixed(rows);
+            quote!(#matrix::<T, #rows, #ml>::from([#(#cols),*]))
         };
         let mat = |vals: &[TokenStream]| matrix_of(vals, n);
         let (ret, value) = match method.shape {
-            Shape::Vector => (quote!(#vector<T, #n>), quote!(#vector::<T, #n>::from([#(#out),*]))),
+            Shape::Vector => {
+                (quote!(#vector<T, #nl>), quote!(#vector::<T, #nl>::from([#(#out),*])))
+            }
             Shape::Points => {
                 let pts = out.chunks(2).map(|p| {
                     let (a, b) = (&p[0], &p[1]);
                     quote!(#vector::<T, 2>::new(#a, #b))
                 });
-                (quote!([#vector<T, 2>; #n]), quote!([#(#pts),*]))
+                (quote!([#vector<T, 2>; #nl]), quote!([#(#pts),*]))
             }
-            Shape::Matrix => (quote!(#matrix<T, #n, #m>), mat(out)),
-            Shape::Square => (quote!(#matrix<T, #m, #m>), matrix_of(out, m)),
+            Shape::Matrix => (quote!(#matrix<T, #nl, #ml>), mat(out)),
+            Shape::Square => (quote!(#matrix<T, #ml, #ml>), matrix_of(out, m)),
             Shape::Lines => {
                 let lines = out.chunks(3).map(|l| {
                     let (a, b, c) = (&l[0], &l[1], &l[2]);
                     quote!(#vector::<T, 3>::new(#a, #b, #c))
                 });
-                (quote!([#vector<T, 3>; #n]), quote!([#(#lines),*]))
+                (quote!([#vector<T, 3>; #nl]), quote!([#(#lines),*]))
             }
             Shape::Slices => {
                 let slices = out.chunks(n * m).map(mat);
-                (quote!([#matrix<T, #n, #m>; #m]), quote!([#(#slices),*]))
+                (quote!([#matrix<T, #nl, #ml>; #ml]), quote!([#(#slices),*]))
             }
             Shape::MatrixAndSlices => {
                 let (j, h) = out.split_at(n * m);
                 let j = mat(j);
                 let slices = h.chunks(n * m).map(mat);
                 (
-                    quote!((#matrix<T, #n, #m>, [#matrix<T, #n, #m>; #m])),
+                    quote!((#matrix<T, #nl, #ml>, [#matrix<T, #nl, #ml>; #ml])),
                     quote!((#j, [#(#slices),*])),
                 )
             }
@@ -224,12 +230,12 @@ pub fn generate_impl(robot: &Robot) -> Result<TokenStream, String> {
         let fname = Ident::new(method.name, Span::call_site());
         let extra = match method.args {
             Args::Pose => quote!(),
-            Args::Torques => quote!(, tau: &#vector<T, #n>),
-            Args::TorquesAndStiffnesses => quote!(, tau: &#vector<T, #n>, k: &#vector<T, #n>),
+            Args::Torques => quote!(, tau: &#vector<T, #nl>),
+            Args::TorquesAndStiffnesses => quote!(, tau: &#vector<T, #nl>, k: &#vector<T, #nl>),
         };
         fns.extend(quote! {
             #[inline]
-            fn #fname<T: #rt::Real>(&self, x: &#vector<T, #m> #extra) -> #ret {
+            fn #fname<T: #rt::Real>(&self, x: &#vector<T, #ml> #extra) -> #ret {
                 #[allow(unused_imports)]
                 use #rt::__private as __k;
                 #bindings
@@ -258,8 +264,8 @@ pub fn generate_impl(robot: &Robot) -> Result<TokenStream, String> {
     Ok(quote! {
         #[automatically_derived]
         #[allow(clippy::all, clippy::pedantic, clippy::nursery)]
-        impl #rt::ParallelRobot<#n, #m> for #name {
-            fn chains(&self) -> [#rt::ChainGeometry; #n] {
+        impl #rt::ParallelRobot<#nl, #ml> for #name {
+            fn chains(&self) -> [#rt::ChainGeometry; #nl] {
                 [#(#chains),*]
             }
             #fns

@@ -22,9 +22,13 @@
 #![warn(missing_docs)]
 
 pub mod attr;
+#[cfg(feature = "build")]
+pub mod build;
 pub mod derive;
 mod diff;
 pub mod emit;
+#[cfg(feature = "build")]
+mod error;
 pub mod expr;
 pub mod generate;
 pub mod kinematics;
@@ -32,5 +36,8 @@ pub mod lower;
 pub mod model;
 mod share;
 mod simplify;
+
+#[cfg(feature = "build")]
+pub use error::Error;
 
 pub use share::share_reciprocals;

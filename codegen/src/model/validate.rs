@@ -33,7 +33,7 @@ pub fn validate(robot: &Robot) -> Vec<Problem> {
             chains: vec![],
             field: None,
             message: format!(
-                "a point robot needs at least two `#[chain(..)]` attributes, found {}",
+                "a point robot needs at least two chains, found {}",
                 robot.chains.len()
             ),
         });

@@ -1,0 +1,110 @@
+//! TOML robot descriptions (the build-script path): errors with file, line and column, and the
+//! same code as the equivalent derive.
+
+use std::path::{Path, PathBuf};
+
+use kinegen_codegen::build::Builder;
+use kinegen_codegen::Error;
+
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/toml").join(name)
+}
+
+/// `(line, column, message)` of the error for a bad fixture.
+fn error_of(name: &str) -> (usize, usize, String) {
+    match Builder::new().emit_rerun_if_changed(false).generate_to_string(fixture(name)) {
+        Err(Error::Description { line, column, message, path }) => {
+            assert!(path.ends_with(name), "{}", path.display());
+            (line, column, message)
+        }
+        Err(e) => panic!("{name}: expected a description error, got {e}"),
+        Ok(_) => panic!("{name}: expected an error"),
+    }
+}
+
+#[test]
+fn bad_descriptions_point_at_the_mistake() {
+    // Lines and columns are 1-based; each points at the key or value at fault.
+    let cases: &[(&str, usize, usize, &str)] = &[
+        ("unknown_key.toml", 5, 1, "unknown field `proximl`"),
+        ("missing_key.toml", 3, 1, "missing field `distal`"),
+        (
+            "wrong_type.toml",
+            5,
+            12,
+            "`proximal` expects a number (mm) or a \"self.\" expression string, found boolean",
+        ),
+        ("negative_length.toml", 6, 10, "`distal` must be a finite length > 0 mm, found -5"),
+        ("zero_length.toml", 5, 12, "`proximal` must be a finite length > 0 mm, found 0"),
+        ("one_chain.toml", 3, 1, "a point robot needs at least two chains, found 1"),
+        ("bad_elbow.toml", 7, 9, "`elbow` expects \"left\" or \"right\", found \"up\""),
+        ("non_finite.toml", 5, 12, "`proximal` must be a finite length > 0 mm, found inf"),
+        ("malformed.toml", 5, 1, "missing comma between array elements"),
+        ("base_not_pair.toml", 4, 8, "`base` expects a pair [x, y]"),
+        ("too_far_apart.toml", 4, 8, "chains 0 and 1 can never meet"),
+        ("bad_task.toml", 2, 8, "unknown task `spatial`"),
+        ("bad_expression.toml", 5, 12, "is not a Rust expression"),
+    ];
+    let mut failures = Vec::new();
+    for &(file, line, column, message) in cases {
+        let got = error_of(file);
+        println!("{file}: {}:{}: {}", got.0, got.1, got.2);
+        if (got.0, got.1) != (line, column) || !got.2.contains(message) {
+            failures.push(format!("{file}: expected {line}:{column} `{message}`, got {got:?}"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn errors_display_as_file_line_column() {
+    let e =
+        Builder::new().emit_rerun_if_changed(false).generate_to_string(fixture("bad_elbow.toml"));
+    let text = e.expect_err("bad elbow").to_string();
+    assert!(text.contains("bad_elbow.toml:7:9: `elbow` expects"), "{text}");
+}
+
+#[test]
+fn a_missing_file_is_an_io_error() {
+    let e = Builder::new().emit_rerun_if_changed(false).generate_to_string(fixture("nope.toml"));
+    assert!(matches!(e, Err(Error::Io { .. })));
+}
+
+#[test]
+fn toml_and_derive_generate_the_same_impl() {
+    let from_toml =
+        Builder::new().emit_rerun_if_changed(false).load(fixture("reference.toml")).expect("valid");
+    let derive_src = include_str!("../src/robots.rs");
+    let file = syn::parse_file(derive_src).expect("robots.rs parses");
+    let item = file
+        .items
+        .iter()
+        .find_map(|i| match i {
+            syn::Item::Struct(s) if s.ident == "Reference" => Some(s.clone()),
+            _ => None,
+        })
+        .expect("Reference is declared");
+    let input: syn::DeriveInput = syn::parse_quote!(#item);
+    let from_derive = kinegen_codegen::attr::parse_robot(&input).expect("valid");
+    assert_eq!(from_toml, from_derive);
+    let a = kinegen_codegen::generate::generate_impl(&from_toml).expect("generates").to_string();
+    let b = kinegen_codegen::generate::generate_impl(&from_derive).expect("generates").to_string();
+    assert_eq!(a, b);
+}
+
+#[test]
+fn compile_writes_only_when_the_content_changes() {
+    let dir = std::env::temp_dir().join(format!("kinegen-toml-{}", std::process::id()));
+    let mut builder = Builder::new();
+    builder.emit_rerun_if_changed(false).out_dir(&dir);
+    let out = builder.compile(fixture("reference.toml")).expect("compiles");
+    assert!(out.ends_with("reference.rs"));
+    let code = std::fs::read_to_string(&out).expect("written");
+    assert!(code.starts_with("// @generated"));
+    let stamp = std::fs::metadata(&out).and_then(|m| m.modified()).expect("mtime");
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    builder.compile(fixture("reference.toml")).expect("compiles again");
+    let again = std::fs::metadata(&out).and_then(|m| m.modified()).expect("mtime");
+    assert_eq!(stamp, again, "an unchanged file is not rewritten");
+    std::fs::remove_dir_all(&dir).ok();
+}
