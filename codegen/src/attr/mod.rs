@@ -54,11 +54,11 @@ pub fn parse_robot(input: &syn::DeriveInput) -> Result<Robot, syn::Error> {
     for attr in &input.attrs {
         if attr.path().is_ident(sym::ROBOT) {
             if let Some(first) = seen_robot {
-                let mut e = syn::Error::new(attr.span(), "duplicate `#[robot(..)]` attribute");
+                let mut e = syn::Error::new(attr_span(attr), "duplicate `#[robot(..)]` attribute");
                 e.combine(syn::Error::new(first, "the first `#[robot(..)]` is here"));
                 errors.push(e);
             }
-            seen_robot = Some(attr.span());
+            seen_robot = Some(attr_span(attr));
             for (key, value) in pairs(attr, sym::ROBOT_KEYS, &mut errors) {
                 match key.to_string().as_str() {
                     // task = "point"
@@ -92,10 +92,10 @@ pub fn parse_robot(input: &syn::DeriveInput) -> Result<Robot, syn::Error> {
                 // Keep indices aligned with the declaration order for later messages.
                 chains.push(placeholder_chain());
                 spans.push(ChainSpans {
-                    attr: attr.span(),
-                    base: attr.span(),
-                    proximal: attr.span(),
-                    distal: attr.span(),
+                    attr: attr_span(attr),
+                    base: attr_span(attr),
+                    proximal: attr_span(attr),
+                    distal: attr_span(attr),
                 });
             }
         }
@@ -143,10 +143,10 @@ fn parse_chain(attr: &Attribute, index: usize, errors: &mut Errors) -> Option<(C
     let mut distal = None;
     let mut elbow = None;
     let mut spans = ChainSpans {
-        attr: attr.span(),
-        base: attr.span(),
-        proximal: attr.span(),
-        distal: attr.span(),
+        attr: attr_span(attr),
+        base: attr_span(attr),
+        proximal: attr_span(attr),
+        distal: attr_span(attr),
     };
     let mut ok = true;
     for (key, value) in pairs(attr, sym::CHAIN_KEYS, errors) {
@@ -208,7 +208,7 @@ fn parse_chain(attr: &Attribute, index: usize, errors: &mut Errors) -> Option<(C
         (sym::ELBOW, elbow.is_none()),
     ] {
         if missing && !attr_mentions(attr, key) {
-            errors.error(attr.span(), format!("chain {index} is missing `{key}`"));
+            errors.error(attr_span(attr), format!("chain {index} is missing `{key}`"));
             ok = false;
         }
     }
@@ -351,4 +351,10 @@ fn edit_distance(a: &str, b: &str) -> usize {
         }
     }
     row[b.len()]
+}
+
+/// The span of a whole attribute, `[chain(..)]` (the bracket group; on stable a span cannot join
+/// the leading `#` with it).
+fn attr_span(attr: &Attribute) -> Span {
+    attr.bracket_token.span.join()
 }

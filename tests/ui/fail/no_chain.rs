@@ -1,0 +1,7 @@
+use kinegen::Robot;
+
+#[derive(Robot)]
+#[robot(task = "point")]
+struct R;
+
+fn main() {}
