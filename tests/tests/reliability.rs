@@ -1,0 +1,235 @@
+//! Reliability: the attribute parser never panics on garbage, and checked evaluation never leaks
+//! a non-finite number.
+//!
+//! Case counts: `KINEGEN_FUZZ_CASES` (default 1,000 per fuzz test) and `KINEGEN_POSES` (default
+//! 100,000 poses per robot, about a second in a debug build; raise it for a soak run, e.g.
+//! `KINEGEN_POSES=1000000 cargo test --release -p kinegen-tests --test reliability`).
+
+use std::str::FromStr;
+
+use kinegen::distribution::{distribute, Method};
+use kinegen::nalgebra::Vector2;
+use kinegen::{KinematicsError, ParallelRobot};
+use kinegen_codegen::{attr, derive};
+use kinegen_tests::robots::{Param3, Reference};
+use proptest::prelude::*;
+use proptest::test_runner::{Config, TestRunner};
+
+fn env_count(name: &str, default: u32) -> u32 {
+    std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
+}
+
+/// Pieces of attribute contents: real keys and misspelt ones, every kind of value, punctuation.
+fn piece() -> impl Strategy<Value = &'static str> {
+    prop::sample::select(vec![
+        "base",
+        "proximal",
+        "distal",
+        "elbow",
+        "task",
+        "crate",
+        "proximl",
+        "self",
+        "=",
+        ",",
+        ",",
+        "[",
+        "]",
+        "(",
+        ")",
+        "[0.0, 0.0]",
+        "[1, 2, 3]",
+        "200.0",
+        "-200.0",
+        "0",
+        "1e999",
+        "-0.0",
+        "\"left\"",
+        "\"right\"",
+        "\"point\"",
+        "\"up\"",
+        "self.a",
+        "self.a[0]",
+        "self.b()",
+        "::kinegen",
+        "'c'",
+        "true",
+        "NaN",
+        "-",
+        ".",
+        "#",
+        "{}",
+        "1u8",
+        "0x10",
+        "b\"x\"",
+    ])
+}
+
+fn contents() -> impl Strategy<Value = String> {
+    prop::collection::vec(piece(), 0..14).prop_map(|p| p.join(" "))
+}
+
+/// Builds a derive input from random attribute contents; `None` if it does not tokenize.
+fn derive_input(robot: &str, chains: &[String], item: &str) -> Option<proc_macro2::TokenStream> {
+    let mut src = format!("#[robot({robot})]\n");
+    for c in chains {
+        src += &format!("#[chain({c})]\n");
+    }
+    src += item;
+    proc_macro2::TokenStream::from_str(&src).ok()
+}
+
+#[test]
+fn random_attribute_contents_never_panic() {
+    let mut runner = TestRunner::new(Config::with_cases(env_count("KINEGEN_FUZZ_CASES", 1000)));
+    let items = prop::sample::select(vec![
+        "struct R;",
+        "pub struct R { a: f64 }",
+        "enum R { A }",
+        "struct R<T>(T);",
+        "union R { a: f64 }",
+    ]);
+    runner
+        .run(
+            &(contents(), prop::collection::vec(contents(), 0..4), items),
+            |(robot, chains, item)| {
+                if let Some(tokens) = derive_input(&robot, &chains, item) {
+                    // Either a model or errors; the expansion is never empty.
+                    if let Ok(input) = syn::parse2::<syn::DeriveInput>(tokens.clone()) {
+                        let _ = attr::parse_robot(&input);
+                    }
+                    prop_assert!(!derive::expand(tokens).is_empty());
+                }
+                Ok(())
+            },
+        )
+        .unwrap();
+}
+
+#[test]
+fn random_token_streams_never_panic() {
+    let mut runner = TestRunner::new(Config::with_cases(env_count("KINEGEN_FUZZ_CASES", 1000)));
+    runner
+        .run(&prop::collection::vec(piece(), 0..30), |pieces| {
+            if let Ok(tokens) = proc_macro2::TokenStream::from_str(&pieces.join(" ")) {
+                let out = derive::expand(tokens);
+                // Garbage is a compile error, never a panic and never silence.
+                prop_assert!(out.to_string().contains("compile_error"));
+            }
+            Ok(())
+        })
+        .unwrap();
+}
+
+/// SplitMix64: a few lines of deterministic randomness for the pose soak.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+/// A pose inside, outside or on the boundary of some chain's annulus, or a plain non-finite.
+fn random_pose<R: ParallelRobot<N, 2>, const N: usize>(robot: &R, rng: &mut Rng) -> Vector2<f64> {
+    let chains = robot.chains();
+    let c = &chains[(rng.next() * N as f64) as usize % N];
+    let angle = rng.range(0.0, std::f64::consts::TAU);
+    let outer = c.proximal + c.distal;
+    let inner = (c.proximal - c.distal).abs();
+    let radius = match (rng.next() * 6.0) as u32 {
+        0 => outer * (1.0 + rng.range(-1e-9, 1e-9)),
+        1 => inner * (1.0 + rng.range(-1e-9, 1e-9)),
+        2 => rng.range(0.0, 3.0 * outer),
+        3 => outer + rng.range(0.0, 1e-6),
+        _ => rng.range(inner, outer),
+    };
+    let x = Vector2::new(c.base[0] + radius * angle.cos(), c.base[1] + radius * angle.sin());
+    match (rng.next() * 200.0) as u32 {
+        0 => Vector2::new(f64::NAN, x.y),
+        1 => Vector2::new(x.x, f64::INFINITY),
+        _ => x,
+    }
+}
+
+/// Every checked call on every pose: `Ok` holds finite numbers only, a pose outside a chain's
+/// reach is `Unreachable`, nothing panics. Returns how many poses were `Ok`.
+fn soak<R: ParallelRobot<N, 2>, const N: usize>(robot: &R, seed: u64) -> usize {
+    let mut rng = Rng(seed);
+    let count = env_count("KINEGEN_POSES", 100_000);
+    let chains = robot.chains();
+    let tau = kinegen::nalgebra::SVector::<f64, N>::repeat(10.0);
+    let k = kinegen::nalgebra::SVector::<f64, N>::repeat(1e4);
+    let (mut ok, mut unreachable, mut singular, mut non_finite) = (0, 0, 0, 0);
+    for _ in 0..count {
+        let x = random_pose(robot, &mut rng);
+        let outside = chains.iter().position(|c| {
+            let d = (x - Vector2::from(c.base)).norm();
+            d > c.proximal + c.distal || d < (c.proximal - c.distal).abs()
+        });
+        let ik = robot.try_inverse_kinematics(&x);
+        match (&ik, outside) {
+            (Err(KinematicsError::NonFiniteInput), _) => {
+                assert!(!x.iter().all(|v| v.is_finite()));
+                non_finite += 1;
+            }
+            (Err(KinematicsError::Unreachable { chain, by }), Some(_)) => {
+                assert!(*chain < N && *by > 0.0);
+                unreachable += 1;
+            }
+            (_, Some(i)) => panic!("{x:?} is outside chain {i} but gave {ik:?}"),
+            (Ok(theta), None) => {
+                assert!(theta.iter().all(|v| v.is_finite()));
+                ok += 1;
+            }
+            (Err(KinematicsError::Singular { .. }), None) => singular += 1,
+            (Err(e), None) => panic!("{x:?}: unexpected {e:?}"),
+        }
+        let finite = |m: &[f64]| m.iter().all(|v| v.is_finite());
+        if let Ok(j) = robot.try_jacobian(&x) {
+            assert!(finite(j.as_slice()), "{x:?}");
+        }
+        if let Ok(h) = robot.try_hessian(&x) {
+            assert!(h.iter().all(|m| finite(m.as_slice())), "{x:?}");
+        }
+        if let Ok(m) = robot.try_stiffness(&x, &tau, &k) {
+            assert!(finite(m.as_slice()), "{x:?}");
+        }
+        if let Ok(m) = robot.try_screw_stiffness(&x, &tau, &k) {
+            assert!(finite(m.as_slice()), "{x:?}");
+        }
+        for method in
+            [Method::MinNorm, Method::WeightedPseudoInverse, Method::Geometric, Method::MinMax]
+        {
+            if let Ok(t) = distribute(robot, &x, &Vector2::new(1.0, -2.0), method) {
+                assert!(finite(t.as_slice()), "{x:?} {method:?}");
+            }
+        }
+    }
+    println!(
+        "{count} poses: {ok} ok, {unreachable} unreachable, {singular} singular, \
+         {non_finite} non-finite input"
+    );
+    ok
+}
+
+#[test]
+fn checked_evaluation_never_leaks_non_finite_numbers() {
+    let ok = soak(&Reference, 1);
+    // The sampler puts most poses inside an annulus, so a healthy share must be accepted.
+    assert!(ok > 0, "no pose was accepted");
+    let param = Param3 {
+        base: [[0.0, 0.0], [300.0, 20.0], [120.0, 280.0]],
+        a: [180.0, 150.0, 200.0],
+        b: [150.0, 210.0, 170.0],
+    };
+    assert!(soak(&param, 2) > 0);
+}
