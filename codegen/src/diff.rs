@@ -31,9 +31,9 @@ impl ExprPool {
                 }
             }
         }
-        for i in 0..=e.index() {
+        for (i, &need) in needed.iter().enumerate() {
             let id = ExprId(i as u32);
-            if needed[i] && !self.diff_memo.contains_key(&(id, sym)) {
+            if need && !self.diff_memo.contains_key(&(id, sym)) {
                 let d = self.diff_node(id, sym);
                 self.diff_memo.insert((id, sym), d);
             }

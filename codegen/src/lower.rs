@@ -173,10 +173,10 @@ pub fn lower(pool: &ExprPool, outputs: &[(String, ExprId)]) -> Program {
     let is_neg = |n: Node| matches!(n, Node::Neg(_));
     let mut skipped = vec![false; max.index() + 1];
     let mut fused_operand: HashMap<ExprId, (ExprId, ExprId)> = HashMap::new();
-    for i in 0..=max.index() {
+    for (i, &live) in reached.iter().enumerate() {
         let id = ExprId(i as u32);
         let want: fn(Node) -> bool = match pool.node(id) {
-            _ if !reached[i] => continue,
+            _ if !live => continue,
             Node::Mul(..) => is_recip,
             Node::Add(..) => is_neg,
             _ => continue,

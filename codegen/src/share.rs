@@ -28,8 +28,8 @@ pub fn share_reciprocals(pool: &mut ExprPool, outputs: &[ExprId]) -> Vec<ExprId>
     }
     // For each factor x of a reciprocal 1/(x·y): its cofactor y.
     let mut cofactor: HashMap<ExprId, ExprId> = HashMap::new();
-    for i in 0..=max.index() {
-        if let (true, Node::Recip(u)) = (reached[i], pool.node(ExprId(i as u32))) {
+    for (i, &live) in reached.iter().enumerate() {
+        if let (true, Node::Recip(u)) = (live, pool.node(ExprId(i as u32))) {
             if let Node::Mul(x, y) = pool.node(u) {
                 cofactor.entry(x).or_insert(y);
                 cofactor.entry(y).or_insert(x);

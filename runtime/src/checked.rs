@@ -71,7 +71,8 @@ pub(crate) fn check_pose<R, const N: usize, const M: usize>(
 where
     R: ParallelRobot<N, M> + ?Sized,
 {
-    if x.iter().any(|v| !v.is_finite()) || M < 2 {
+    const { assert!(M >= 2, "the end-effector point is x[0], x[1]") };
+    if x.iter().any(|v| !v.is_finite()) {
         return Err(KinematicsError::NonFiniteInput);
     }
     let chains = robot.chains();
@@ -96,8 +97,9 @@ where
     }
     let r = robot.moment_arms(x);
     for (i, c) in chains.iter().enumerate() {
-        // `!(a > b)` rather than `a <= b` so a NaN moment arm counts as singular.
-        if !(ComplexField::abs(r[i]) > SINGULAR_RATIO * c.proximal) {
+        // A NaN moment arm must count as singular too, hence not `abs(r) <= limit`.
+        let regular = ComplexField::abs(r[i]) > SINGULAR_RATIO * c.proximal;
+        if !regular {
             return Err(KinematicsError::Singular { chain: i, moment_arm: r[i] });
         }
     }

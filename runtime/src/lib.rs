@@ -41,10 +41,13 @@
 //! close) or a singular one (`r_i = 0`) they return non-finite numbers. The `try_` methods of
 //! [`ParallelRobot`] check the pose first and return a [`KinematicsError`] instead; an `Ok` from
 //! them holds only finite numbers.
+//!
+//! [`distribution`] splits a load over redundant actuators: min-norm, weighted, exact min-max.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 
 mod checked;
+pub mod distribution;
 mod robot;
 pub mod testing;
 
@@ -52,7 +55,7 @@ pub mod testing;
 #[path = "private.rs"]
 pub mod __private;
 
-pub use checked::KinematicsError;
+pub use checked::{KinematicsError, SINGULAR_RATIO};
 pub use robot::{ChainGeometry, Elbow, ParallelRobot};
 
 /// The derive macro: implements [`ParallelRobot`] for a struct declared with `#[robot(..)]` and

@@ -135,7 +135,7 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
     /// [`KinematicsError::InvalidGeometry`] for a runtime length that is not a finite positive
     /// number, [`KinematicsError::Unreachable`] when `|C − A_i|` is outside
     /// `[|a_i − b_i|, a_i + b_i]`, [`KinematicsError::Singular`] when
-    /// `|r_i| ≤` [`SINGULAR_RATIO`](checked::SINGULAR_RATIO)` · a_i`.
+    /// `|r_i| ≤` [`SINGULAR_RATIO`](crate::SINGULAR_RATIO)` · a_i`.
     fn check_pose(&self, x: &SVector<f64, M>) -> Result<(), KinematicsError> {
         checked::check_pose(self, x)
     }

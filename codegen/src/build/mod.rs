@@ -2,10 +2,8 @@
 //! `OUT_DIR`, the way `prost-build` does for protobuf files.
 //!
 //! ```no_run
-//! // build.rs
-//! fn main() {
-//!     kinegen_codegen::build::compile_robot("robot.toml").expect("robot.toml");
-//! }
+//! // build.rs: `fn main` calls
+//! kinegen_codegen::build::compile_robot("robot.toml").expect("robot.toml");
 //! ```
 //! and in the crate (the file is named after the robot, in snake case):
 //! ```ignore

@@ -1,0 +1,75 @@
+//! The paper's geometric method (Sec. 3.2), as SPEC §5 reads it ("interpretation A").
+
+use nalgebra::{RealField, SMatrix, SVector};
+
+use super::linear::{min_norm, null_space_projector};
+
+/// The paper's proposed distribution (Sec. 3.2 and Eq. (10) with a geometric `Z`), read as SPEC
+/// §5's "interpretation A".
+///
+/// 1. `ψ_i = π − |φ_i|`; take the chains `h` and `l` with the largest and the smallest `ψ_i`
+///    (ties: the lowest index) and the virtual interior angle `ψ_v = (ψ_h + ψ_l) / 2` (the
+///    paper's `ψ_virtual = (ψ_max + ψ_min)/2`).
+/// 2. Build a virtual Jacobian `J_v`: for `i ∈ {h, l}` rotate the distal direction about `B_i`,
+///    keeping the elbow side, so that the interior angle becomes `ψ_v`:
+///    `φ_v,i = sign(φ_i)(π − ψ_v)`, `s_v,i = rot(φ_v,i) u_i`, `r_v,i = a_i sin φ_v,i`, and row
+///    `i` of `J_v` is `s_v,iᵀ / r_v,i`; the other rows are those of `J`.
+/// 3. `τ_v = J_v (J_vᵀJ_v)⁻¹ F` (the virtual geometry's minimum-norm torques) is the paper's
+///    arbitrary vector `Z`, and `τ = τ_m + (I − J(JᵀJ)⁻¹Jᵀ) τ_v` (Eq. (10)).
+///
+/// It optimises nothing exactly: the paper's aim is a smaller `max|τ_i|` than minimum norm
+/// (Eq. (17)). Where all `ψ_i` are equal it returns `τ_m` (bit for bit).
+///
+/// Measured on the reference robot R0 (SPEC §6) it is not better than minimum norm. At the base
+/// centroid with `F = [1, 1]` N both give `max|τ_i| = 175.218` N·mm (the exact
+/// [`min_max`](super::min_max): 144.431). The peak of `max|τ_i|` over the circular path is
+/// 244.69 N·mm against 234.86 (minimum norm), 196.29 ([`paper_weighted`](super::paper_weighted))
+/// and 184.19 (exact min-max); over the repeated line 165.34 against 154.41, 131.69 and 128.34.
+/// The paper reports the opposite ordering for its own geometry; its virtual geometry is not
+/// fully specified, and this is the project's reading of it, kept for comparison.
+///
+/// Inputs per chain: `phi` the signed deviation angles `φ_i` (rad,
+/// [`deviation_angles`](crate::ParallelRobot::deviation_angles)), `u` the proximal directions
+/// `u_i = (B_i − A_i)/a_i` (unit), `a` the proximal lengths (mm). Units: `J` in 1/mm, `F` in N,
+/// `τ` in N·mm.
+///
+/// Unlike the other methods this one branches (to pick the two chains), so it is generic over
+/// scalar `RealField` types (`f32`, `f64`) rather than SIMD lanes.
+///
+/// # Panics
+/// Never; non-finite at a singular pose (real or virtual: `φ_v,i = 0` needs `ψ_v = π`).
+pub fn geometric<T: RealField + Copy, const N: usize>(
+    j: &SMatrix<T, N, 2>,
+    f: &SVector<T, 2>,
+    phi: &SVector<T, N>,
+    u: &[SVector<T, 2>; N],
+    a: &SVector<T, N>,
+) -> SVector<T, N> {
+    let psi = phi.map(|p| T::pi() - p.abs());
+    let (mut high, mut low) = (0, 0);
+    for i in 1..N {
+        if psi[i] > psi[high] {
+            high = i;
+        }
+        if psi[i] < psi[low] {
+            low = i;
+        }
+    }
+    let tau_m = min_norm(j, f);
+    if psi[high] == psi[low] {
+        return tau_m;
+    }
+    let two = T::one() + T::one();
+    let psi_v = (psi[high] + psi[low]) / two;
+    let mut virtual_j = *j;
+    for i in [high, low] {
+        let phi_v = (T::pi() - psi_v).copysign(phi[i]);
+        let (sin, cos) = phi_v.sin_cos();
+        let s = SVector::<T, 2>::new(cos * u[i][0] - sin * u[i][1], sin * u[i][0] + cos * u[i][1]);
+        let r = a[i] * sin;
+        virtual_j[(i, 0)] = s[0] / r;
+        virtual_j[(i, 1)] = s[1] / r;
+    }
+    let tau_v = min_norm(&virtual_j, f);
+    tau_m + null_space_projector(j) * tau_v
+}
