@@ -2,7 +2,7 @@
 //! `proc_macro` and `proc_macro2` and calls [`expand`].
 
 use proc_macro2::TokenStream;
-use quote::quote;
+use quote::{quote, ToTokens};
 
 use crate::attr;
 use crate::generate::generate_impl;
@@ -38,26 +38,33 @@ fn stub(input: &syn::DeriveInput) -> TokenStream {
         return TokenStream::new();
     }
     let name = &input.ident;
+    // The task decides `M`; read it loosely, since the attribute itself may be what failed.
+    let pose = input.attrs.iter().any(|a| {
+        a.path().is_ident(attr::sym::ROBOT)
+            && a.meta.to_token_stream().to_string().contains("\"pose\"")
+    });
+    let m: usize = if pose { 3 } else { 2 };
     let rt = quote!(::kinegen);
     let v = quote!(#rt::nalgebra::SVector);
-    let m = quote!(#rt::nalgebra::SMatrix);
+    let mat = quote!(#rt::nalgebra::SMatrix);
     quote! {
         #[automatically_derived]
-        impl #rt::ParallelRobot<#n, 2> for #name {
+        impl #rt::ParallelRobot<#n, #m> for #name {
             fn chains(&self) -> [#rt::ChainGeometry; #n] { ::core::unreachable!() }
-            fn inverse_kinematics<T: #rt::Real>(&self, _: &#v<T, 2>) -> #v<T, #n> { ::core::unreachable!() }
-            fn passive_joints<T: #rt::Real>(&self, _: &#v<T, 2>) -> [#v<T, 2>; #n] { ::core::unreachable!() }
-            fn distal_directions<T: #rt::Real>(&self, _: &#v<T, 2>) -> [#v<T, 2>; #n] { ::core::unreachable!() }
-            fn moment_arms<T: #rt::Real>(&self, _: &#v<T, 2>) -> #v<T, #n> { ::core::unreachable!() }
-            fn deviation_angles<T: #rt::Real>(&self, _: &#v<T, 2>) -> #v<T, #n> { ::core::unreachable!() }
-            fn link_angles<T: #rt::Real>(&self, _: &#v<T, 2>) -> #v<T, #n> { ::core::unreachable!() }
-            fn jacobian<T: #rt::Real>(&self, _: &#v<T, 2>) -> #m<T, #n, 2> { ::core::unreachable!() }
-            fn hessian<T: #rt::Real>(&self, _: &#v<T, 2>) -> [#m<T, #n, 2>; 2] { ::core::unreachable!() }
-            fn jacobian_and_hessian<T: #rt::Real>(&self, _: &#v<T, 2>) -> (#m<T, #n, 2>, [#m<T, #n, 2>; 2]) { ::core::unreachable!() }
-            fn distal_lines<T: #rt::Real>(&self, _: &#v<T, 2>) -> [#v<T, 3>; #n] { ::core::unreachable!() }
-            fn line_forces<T: #rt::Real>(&self, _: &#v<T, 2>, _: &#v<T, #n>) -> #v<T, #n> { ::core::unreachable!() }
-            fn stiffness<T: #rt::Real>(&self, _: &#v<T, 2>, _: &#v<T, #n>, _: &#v<T, #n>) -> #m<T, 2, 2> { ::core::unreachable!() }
-            fn screw_stiffness<T: #rt::Real>(&self, _: &#v<T, 2>, _: &#v<T, #n>, _: &#v<T, #n>) -> #m<T, 2, 2> { ::core::unreachable!() }
+            fn inverse_kinematics<T: #rt::Real>(&self, _: &#v<T, #m>) -> #v<T, #n> { ::core::unreachable!() }
+            fn attachment_points<T: #rt::Real>(&self, _: &#v<T, #m>) -> [#v<T, 2>; #n] { ::core::unreachable!() }
+            fn passive_joints<T: #rt::Real>(&self, _: &#v<T, #m>) -> [#v<T, 2>; #n] { ::core::unreachable!() }
+            fn distal_directions<T: #rt::Real>(&self, _: &#v<T, #m>) -> [#v<T, 2>; #n] { ::core::unreachable!() }
+            fn moment_arms<T: #rt::Real>(&self, _: &#v<T, #m>) -> #v<T, #n> { ::core::unreachable!() }
+            fn deviation_angles<T: #rt::Real>(&self, _: &#v<T, #m>) -> #v<T, #n> { ::core::unreachable!() }
+            fn link_angles<T: #rt::Real>(&self, _: &#v<T, #m>) -> #v<T, #n> { ::core::unreachable!() }
+            fn jacobian<T: #rt::Real>(&self, _: &#v<T, #m>) -> #mat<T, #n, #m> { ::core::unreachable!() }
+            fn hessian<T: #rt::Real>(&self, _: &#v<T, #m>) -> [#mat<T, #n, #m>; #m] { ::core::unreachable!() }
+            fn jacobian_and_hessian<T: #rt::Real>(&self, _: &#v<T, #m>) -> (#mat<T, #n, #m>, [#mat<T, #n, #m>; #m]) { ::core::unreachable!() }
+            fn distal_lines<T: #rt::Real>(&self, _: &#v<T, #m>) -> [#v<T, 3>; #n] { ::core::unreachable!() }
+            fn line_forces<T: #rt::Real>(&self, _: &#v<T, #m>, _: &#v<T, #n>) -> #v<T, #n> { ::core::unreachable!() }
+            fn stiffness<T: #rt::Real>(&self, _: &#v<T, #m>, _: &#v<T, #n>, _: &#v<T, #n>) -> #mat<T, #m, #m> { ::core::unreachable!() }
+            fn screw_stiffness<T: #rt::Real>(&self, _: &#v<T, #m>, _: &#v<T, #n>, _: &#v<T, #n>) -> #mat<T, #m, #m> { ::core::unreachable!() }
         }
     }
 }

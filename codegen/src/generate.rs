@@ -78,13 +78,15 @@ fn methods(k: &PointKinematics) -> Vec<Method> {
     let per_chain = |f: &dyn Fn(&crate::kinematics::ChainExprs) -> Vec<ExprId>| {
         k.chains.iter().flat_map(f).collect::<Vec<_>>()
     };
-    let jac = per_chain(&|c| c.jacobian_row.to_vec());
+    let jac = per_chain(&|c| c.jacobian_row.clone());
+    let m = k.input.len();
     let hess: Vec<ExprId> =
-        (0..2).flat_map(|s| k.chains.iter().flat_map(move |c| c.hessian[s].to_vec())).collect();
+        (0..m).flat_map(|s| k.chains.iter().flat_map(move |c| c.hessian[s].clone())).collect();
     let both = jac.iter().chain(&hess).copied().collect();
-    let square = |m: &[[ExprId; 2]; 2]| m.iter().flatten().copied().collect::<Vec<_>>();
+    let square = |m: &[Vec<ExprId>]| m.iter().flatten().copied().collect::<Vec<_>>();
     vec![
         Method::new("inverse_kinematics", Shape::Vector, per_chain(&|c| vec![c.theta])),
+        Method::new("attachment_points", Shape::Points, per_chain(&|c| c.attachment.to_vec())),
         Method::new("passive_joints", Shape::Points, per_chain(&|c| c.passive.to_vec())),
         Method::new(
             "distal_directions",

@@ -22,7 +22,8 @@ pub enum KinematicsError {
         /// The chain (0-based).
         chain: usize,
     },
-    /// The chain cannot close at this pose: `|C − A_i|` is outside `[|a_i − b_i|, a_i + b_i]`.
+    /// The chain cannot close at this pose: `|P_i − A_i|` is outside `[|a_i − b_i|, a_i + b_i]`
+    /// (`P_i = C` for the point task).
     Unreachable {
         /// The chain (0-based).
         chain: usize,
@@ -71,11 +72,11 @@ pub(crate) fn check_pose<R, const N: usize, const M: usize>(
 where
     R: ParallelRobot<N, M> + ?Sized,
 {
-    const { assert!(M >= 2, "the end-effector point is x[0], x[1]") };
     if x.iter().any(|v| !v.is_finite()) {
         return Err(KinematicsError::NonFiniteInput);
     }
     let chains = robot.chains();
+    let ends = robot.attachment_points(x);
     for (i, c) in chains.iter().enumerate() {
         let ok = c.proximal.is_finite()
             && c.proximal > 0.0
@@ -85,7 +86,7 @@ where
         if !ok {
             return Err(KinematicsError::InvalidGeometry { chain: i });
         }
-        let d = ComplexField::hypot(x[0] - c.base[0], x[1] - c.base[1]);
+        let d = ComplexField::hypot(ends[i].x - c.base[0], ends[i].y - c.base[1]);
         let outer = c.proximal + c.distal;
         let inner = ComplexField::abs(c.proximal - c.distal);
         if d > outer {

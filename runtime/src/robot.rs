@@ -37,8 +37,14 @@ pub struct ChainGeometry {
     pub elbow: Elbow,
 }
 
-/// A planar parallel robot with `N` RRR chains and an `M`-dimensional task space (`M = 2` for the
-/// point task: `x = (x, y)` in mm).
+/// A planar parallel robot with `N` RRR chains and an `M`-dimensional task space: `M = 2` for the
+/// point task (`x = (x, y)` in mm), `M = 3` for the pose task (`X = (x, y, γ)`: the platform's
+/// reference point in mm and its orientation in rad).
+///
+/// For the pose task `J` is `N×3` with row `i` = `[s_x, s_y, cross(q_i, s_i)] / r_i`
+/// (`q_i = R(γ) c_i`), and the statics `W = (F_x, F_y, M_z) = Jᵀ τ` take the moment **about the
+/// moving point `C`** (N·mm). About `C` the stiffness `K` is symmetric; about the fixed origin it
+/// would not be.
 ///
 /// Implemented by `#[derive(Robot)]` with straight-line code generic over the scalar `T`: every
 /// method works on `f64`, `f32` or SIMD lanes, never branches on data and never panics. At an
@@ -51,6 +57,10 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
     /// `θ`: the actuated joint angles (rad, counter-clockwise from +x) that place the
     /// end-effector at `x`.
     fn inverse_kinematics<T: Real>(&self, x: &SVector<T, M>) -> SVector<T, N>;
+
+    /// `P_i`: where each distal link ends (mm): the end-effector `C` for the point task,
+    /// `C + R(γ) c_i` for the pose task.
+    fn attachment_points<T: Real>(&self, x: &SVector<T, M>) -> [SVector<T, 2>; N];
 
     /// `B_i`: the passive elbow joints (mm).
     fn passive_joints<T: Real>(&self, x: &SVector<T, M>) -> [SVector<T, 2>; N];

@@ -40,3 +40,78 @@ pub struct Param4 {
     /// Distal lengths `b_i`, mm.
     pub b: [f64; 4],
 }
+
+/// R1 of SPEC §9: the classic 3-RRR with a moving platform (non-redundant). Bases on a circle of
+/// radius 300 mm at 90°, 210°, 330°; links 200 mm; attachments on a circle of radius 60 mm at
+/// the same angles; all elbows left.
+#[derive(Robot, Debug, Clone, Copy, Default)]
+#[robot(task = "pose")]
+#[chain(base = [0.0, 300.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [0.0, 60.0])]
+#[chain(base = [-259.8076211353316, -150.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [-51.96152422706632, -30.0])]
+#[chain(base = [259.8076211353316, -150.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [51.96152422706632, -30.0])]
+pub struct R1;
+
+/// R2 of SPEC §9: a redundantly actuated 4-RRR (1-D null space). Square base of side 600 mm,
+/// links 205 mm, square platform of side 100 mm, elbows left, right, left, right.
+#[derive(Robot, Debug, Clone, Copy, Default)]
+#[robot(task = "pose")]
+#[chain(base = [-300, -300], proximal = 205, distal = 205, elbow = "left", platform = [-50, -50])]
+#[chain(base = [300, -300], proximal = 205, distal = 205, elbow = "right", platform = [50, -50])]
+#[chain(base = [300, 300], proximal = 205, distal = 205, elbow = "left", platform = [50, 50])]
+#[chain(base = [-300, 300], proximal = 205, distal = 205, elbow = "right", platform = [-50, 50])]
+pub struct R2;
+
+/// A pose robot whose geometry, attachments included, is read at run time (elbows fixed: left,
+/// right, left).
+#[derive(Robot, Debug, Clone, Copy, PartialEq)]
+#[robot(task = "pose")]
+#[chain(base = self.base[0], proximal = self.a[0], distal = self.b[0], elbow = "left", platform = self.c[0])]
+#[chain(base = self.base[1], proximal = self.a[1], distal = self.b[1], elbow = "right", platform = self.c[1])]
+#[chain(base = self.base[2], proximal = self.a[2], distal = self.b[2], elbow = "left", platform = self.c[2])]
+pub struct PoseParam3 {
+    /// Base joints `A_i`, mm.
+    pub base: [[f64; 2]; 3],
+    /// Proximal lengths `a_i`, mm.
+    pub a: [f64; 3],
+    /// Distal lengths `b_i`, mm.
+    pub b: [f64; 3],
+    /// Attachment points `c_i` in the platform frame, mm.
+    pub c: [[f64; 2]; 3],
+}
+
+/// Four chains, elbows left, right, left, right; see [`PoseParam3`].
+#[derive(Robot, Debug, Clone, Copy, PartialEq)]
+#[robot(task = "pose")]
+#[chain(base = self.base[0], proximal = self.a[0], distal = self.b[0], elbow = "left", platform = self.c[0])]
+#[chain(base = self.base[1], proximal = self.a[1], distal = self.b[1], elbow = "right", platform = self.c[1])]
+#[chain(base = self.base[2], proximal = self.a[2], distal = self.b[2], elbow = "left", platform = self.c[2])]
+#[chain(base = self.base[3], proximal = self.a[3], distal = self.b[3], elbow = "right", platform = self.c[3])]
+pub struct PoseParam4 {
+    /// Base joints `A_i`, mm.
+    pub base: [[f64; 2]; 4],
+    /// Proximal lengths `a_i`, mm.
+    pub a: [f64; 4],
+    /// Distal lengths `b_i`, mm.
+    pub b: [f64; 4],
+    /// Attachment points `c_i` in the platform frame, mm.
+    pub c: [[f64; 2]; 4],
+}
+
+/// Five chains, elbows left, right, left, right, left; see [`PoseParam3`].
+#[derive(Robot, Debug, Clone, Copy, PartialEq)]
+#[robot(task = "pose")]
+#[chain(base = self.base[0], proximal = self.a[0], distal = self.b[0], elbow = "left", platform = self.c[0])]
+#[chain(base = self.base[1], proximal = self.a[1], distal = self.b[1], elbow = "right", platform = self.c[1])]
+#[chain(base = self.base[2], proximal = self.a[2], distal = self.b[2], elbow = "left", platform = self.c[2])]
+#[chain(base = self.base[3], proximal = self.a[3], distal = self.b[3], elbow = "right", platform = self.c[3])]
+#[chain(base = self.base[4], proximal = self.a[4], distal = self.b[4], elbow = "left", platform = self.c[4])]
+pub struct PoseParam5 {
+    /// Base joints `A_i`, mm.
+    pub base: [[f64; 2]; 5],
+    /// Proximal lengths `a_i`, mm.
+    pub a: [f64; 5],
+    /// Distal lengths `b_i`, mm.
+    pub b: [f64; 5],
+    /// Attachment points `c_i` in the platform frame, mm.
+    pub c: [[f64; 2]; 5],
+}

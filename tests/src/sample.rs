@@ -38,3 +38,25 @@ pub fn param4(c: Vector2<f64>, seeds: [ChainSeed; 4]) -> Param4 {
     }
     r
 }
+
+/// A pose-robot chain seed: the [`ChainSeed`] of [`place`] plus the attachment point `c_i`
+/// (each coordinate in `[0, 1]`, mapped to `[−80, 80]` mm).
+pub type PoseChainSeed = (ChainSeed, [f64; 2]);
+
+/// Places pose-robot chains around the platform pose `x = (x, y, γ)`: each chain's base is put
+/// by [`place`] around its own attachment point `P_i = C + R(γ) c_i`, so every chain reaches
+/// with an interior angle in `[30°, 150°]`. Returns `(bases, a, b, c)`.
+#[allow(clippy::type_complexity)]
+pub fn place_pose<const N: usize>(
+    x: kinegen::nalgebra::Vector3<f64>,
+    seeds: [PoseChainSeed; N],
+) -> ([[f64; 2]; N], [f64; N], [f64; N], [[f64; 2]; N]) {
+    let (mut base, mut a, mut b, mut c) = ([[0.0; 2]; N], [0.0; N], [0.0; N], [[0.0; 2]; N]);
+    let (sg, cg) = x.z.sin_cos();
+    for (i, (seed, attach)) in seeds.into_iter().enumerate() {
+        c[i] = [160.0 * attach[0] - 80.0, 160.0 * attach[1] - 80.0];
+        let p = Vector2::new(x.x + cg * c[i][0] - sg * c[i][1], x.y + sg * c[i][0] + cg * c[i][1]);
+        (base[i], a[i], b[i]) = place(p, seed);
+    }
+    (base, a, b, c)
+}

@@ -42,8 +42,9 @@ fn bad_descriptions_point_at_the_mistake() {
         ("malformed.toml", 5, 1, "missing comma between array elements"),
         ("base_not_pair.toml", 4, 8, "`base` expects a pair [x, y]"),
         ("too_far_apart.toml", 4, 8, "chains 0 and 1 can never meet"),
-        ("bad_task.toml", 2, 8, "unknown task `spatial`"),
+        ("bad_task.toml", 2, 8, "unknown task `spatial`, expected \"point\" or \"pose\""),
         ("bad_expression.toml", 5, 12, "is not a Rust expression"),
+        ("platform_on_point.toml", 8, 12, "`platform` is only for `task = \"pose\"`"),
     ];
     let mut failures = Vec::new();
     for &(file, line, column, message) in cases {
@@ -90,6 +91,24 @@ fn toml_and_derive_generate_the_same_impl() {
     let a = kinegen_codegen::generate::generate_impl(&from_toml).expect("generates").to_string();
     let b = kinegen_codegen::generate::generate_impl(&from_derive).expect("generates").to_string();
     assert_eq!(a, b);
+}
+
+#[test]
+fn a_pose_robot_from_toml_matches_its_derive() {
+    let from_toml =
+        Builder::new().emit_rerun_if_changed(false).load(fixture("r1.toml")).expect("valid");
+    let file = syn::parse_file(include_str!("../src/robots.rs")).expect("robots.rs parses");
+    let item = file
+        .items
+        .iter()
+        .find_map(|i| match i {
+            syn::Item::Struct(s) if s.ident == "R1" => Some(s.clone()),
+            _ => None,
+        })
+        .expect("R1 is declared");
+    let input: syn::DeriveInput = syn::parse_quote!(#item);
+    let from_derive = kinegen_codegen::attr::parse_robot(&input).expect("valid");
+    assert_eq!(from_toml, from_derive);
 }
 
 #[test]

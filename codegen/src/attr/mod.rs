@@ -22,6 +22,14 @@ struct ChainSpans {
     base: Span,
     proximal: Span,
     distal: Span,
+    platform: Span,
+}
+
+impl ChainSpans {
+    /// Every piece at `span` until its key is seen.
+    fn at(span: Span) -> Self {
+        ChainSpans { attr: span, base: span, proximal: span, distal: span, platform: span }
+    }
 }
 
 /// Parses and validates the robot declared on `input`.
@@ -51,6 +59,7 @@ pub fn parse_robot(input: &syn::DeriveInput) -> Result<Robot, syn::Error> {
     let mut seen_robot: Option<Span> = None;
     let mut chains = Vec::new();
     let mut spans = Vec::new();
+    let mut placeholders = Vec::new();
     for attr in &input.attrs {
         if attr.path().is_ident(sym::ROBOT) {
             if let Some(first) = seen_robot {
@@ -61,15 +70,16 @@ pub fn parse_robot(input: &syn::DeriveInput) -> Result<Robot, syn::Error> {
             seen_robot = Some(attr_span(attr));
             for (key, value) in pairs(attr, sym::ROBOT_KEYS, &mut errors) {
                 match key.to_string().as_str() {
-                    // task = "point"
-                    sym::TASK => match string(&value).as_deref() {
-                        Some("point") => task = Task::Point,
-                        Some(other) => errors.error(
+                    // task = "point" | "pose"
+                    sym::TASK => match string(&value).as_deref().map(|t| (t, Task::from_name(t))) {
+                        Some((_, Some(t))) => task = t,
+                        Some((other, None)) => errors.error(
                             value.span(),
-                            format!("unknown task `{other}`, expected `\"point\"`"),
+                            format!("unknown task `{other}`, expected `\"point\"` or `\"pose\"`"),
                         ),
-                        None => errors
-                            .error(value.span(), "`task` expects a string such as `\"point\"`"),
+                        None => {
+                            errors.error(value.span(), "`task` expects `\"point\"` or `\"pose\"`")
+                        }
                     },
                     // crate = path::to::kinegen
                     sym::CRATE => match &value {
@@ -88,20 +98,21 @@ pub fn parse_robot(input: &syn::DeriveInput) -> Result<Robot, syn::Error> {
             if let Some((chain, s)) = parse_chain(attr, index, &mut errors) {
                 chains.push(chain);
                 spans.push(s);
+                placeholders.push(false);
             } else {
+                placeholders.push(true);
                 // Keep indices aligned with the declaration order for later messages.
                 chains.push(placeholder_chain());
-                spans.push(ChainSpans {
-                    attr: attr_span(attr),
-                    base: attr_span(attr),
-                    proximal: attr_span(attr),
-                    distal: attr_span(attr),
-                });
+                spans.push(ChainSpans::at(attr_span(attr)));
             }
         }
     }
     let robot = Robot { name: input.ident.to_string(), task, chains, runtime_path };
     for problem in model::validate(&robot) {
+        // A chain whose attribute already failed is only a stand-in; do not report it twice.
+        if problem.chains.iter().any(|&c| placeholders[c]) {
+            continue;
+        }
         if problem.chains.is_empty() {
             errors.error(input.ident.span(), problem.message);
             continue;
@@ -113,6 +124,7 @@ pub fn parse_robot(input: &syn::DeriveInput) -> Result<Robot, syn::Error> {
                 Some(Field::Base) => s.base,
                 Some(Field::Proximal) => s.proximal,
                 Some(Field::Distal) => s.distal,
+                Some(Field::Platform) => s.platform,
                 None => s.attr,
             };
             if k == 0 {
@@ -133,6 +145,7 @@ fn placeholder_chain() -> Chain {
         proximal: Value::Runtime("self".into()),
         distal: Value::Runtime("self".into()),
         elbow: Elbow::Left,
+        platform: None,
     }
 }
 
@@ -142,37 +155,22 @@ fn parse_chain(attr: &Attribute, index: usize, errors: &mut Errors) -> Option<(C
     let mut proximal = None;
     let mut distal = None;
     let mut elbow = None;
-    let mut spans = ChainSpans {
-        attr: attr_span(attr),
-        base: attr_span(attr),
-        proximal: attr_span(attr),
-        distal: attr_span(attr),
-    };
+    let mut spans = ChainSpans::at(attr_span(attr));
+    let mut platform = None;
     let mut ok = true;
     for (key, value) in pairs(attr, sym::CHAIN_KEYS, errors) {
         match key.to_string().as_str() {
             // base = [x, y]  or  base = self.bases[i]
             sym::BASE => {
                 spans.base = value.span();
-                base = match &value {
-                    Expr::Array(arr) if arr.elems.len() == 2 => {
-                        let x = number(&arr.elems[0], sym::BASE, errors);
-                        let y = number(&arr.elems[1], sym::BASE, errors);
-                        x.zip(y).map(|(x, y)| [x, y])
-                    }
-                    e if is_self_expr(e) => {
-                        let src = e.to_token_stream().to_string();
-                        Some([
-                            Value::Runtime(format!("({src})[0]")),
-                            Value::Runtime(format!("({src})[1]")),
-                        ])
-                    }
-                    _ => {
-                        errors.error(value.span(), "`base` expects a pair `[x, y]` of numbers (mm) or a `self.` expression of type `[f64; 2]`");
-                        None
-                    }
-                };
+                base = pair(&value, sym::BASE, errors);
                 ok &= base.is_some();
+            }
+            // platform = [cx, cy]  or  platform = self.attach[i]  (pose task)
+            sym::PLATFORM => {
+                spans.platform = value.span();
+                platform = pair(&value, sym::PLATFORM, errors);
+                ok &= platform.is_some();
             }
             // proximal = 200.0  or  proximal = self.a[0]
             sym::PROXIMAL => {
@@ -215,7 +213,10 @@ fn parse_chain(attr: &Attribute, index: usize, errors: &mut Errors) -> Option<(C
     if !ok {
         return None;
     }
-    Some((Chain { base: base?, proximal: proximal?, distal: distal?, elbow: elbow? }, spans))
+    Some((
+        Chain { base: base?, proximal: proximal?, distal: distal?, elbow: elbow?, platform },
+        spans,
+    ))
 }
 
 /// Whether `key` appears as a key in the attribute (so a bad value is not also reported missing).
@@ -279,6 +280,32 @@ fn pairs(attr: &Attribute, known: &[&str], errors: &mut Errors) -> Vec<(Ident, E
         }
     }
     accepted
+}
+
+/// A pair `[x, y]` of numbers or `self.` expressions, or one `self.` expression of type
+/// `[f64; 2]`; reports anything else.
+fn pair(value: &Expr, key: &str, errors: &mut Errors) -> Option<[Value; 2]> {
+    match value {
+        Expr::Array(arr) if arr.elems.len() == 2 => {
+            let x = number(&arr.elems[0], key, errors);
+            let y = number(&arr.elems[1], key, errors);
+            x.zip(y).map(|(x, y)| [x, y])
+        }
+        e if is_self_expr(e) => {
+            let src = e.to_token_stream().to_string();
+            Some([Value::Runtime(format!("({src})[0]")), Value::Runtime(format!("({src})[1]"))])
+        }
+        _ => {
+            errors.error(
+                value.span(),
+                format!(
+                    "`{key}` expects a pair `[x, y]` of numbers (mm) or a `self.` expression of \
+                     type `[f64; 2]`"
+                ),
+            );
+            None
+        }
+    }
 }
 
 /// A number (`200`, `200.0`, `-3.5`) or a `self.` expression; reports anything else.

@@ -5,7 +5,7 @@ pub const ROBOT: &str = "robot";
 /// `#[chain(..)]`.
 pub const CHAIN: &str = "chain";
 
-/// `task = "point"` in `#[robot]`.
+/// `task = "point" | "pose"` in `#[robot]`.
 pub const TASK: &str = "task";
 /// `crate = path` in `#[robot]`.
 pub const CRATE: &str = "crate";
@@ -20,5 +20,7 @@ pub const PROXIMAL: &str = "proximal";
 pub const DISTAL: &str = "distal";
 /// `elbow = "left" | "right"` in `#[chain]`.
 pub const ELBOW: &str = "elbow";
-/// The keys `#[chain]` accepts, all required.
-pub const CHAIN_KEYS: &[&str] = &[BASE, PROXIMAL, DISTAL, ELBOW];
+/// `platform = [cx, cy]` in `#[chain]`, pose task only.
+pub const PLATFORM: &str = "platform";
+/// The keys `#[chain]` accepts; all but `platform` are required (that one for the pose task).
+pub const CHAIN_KEYS: &[&str] = &[BASE, PROXIMAL, DISTAL, ELBOW, PLATFORM];

@@ -2,13 +2,14 @@
 //!
 //! ```toml
 //! name = "HapticShift"      # the Rust type the code is generated for
-//! task = "point"            # optional; "point" is the only task so far
+//! task = "point"            # optional; "point" (default) or "pose" (a moving platform)
 //!
 //! [[chain]]                 # one table per chain, in actuator order
 //! base = [0.0, 0.0]         # A_i in mm
 //! proximal = 200.0          # a_i in mm
 //! distal = 200.0            # b_i in mm
 //! elbow = "left"            # or "right"
+//! # platform = [cx, cy]     # pose task only: the attachment point in the platform frame, mm
 //! ```
 //!
 //! Any number may instead be a string holding an `f64` expression on `self`, a runtime
@@ -41,6 +42,7 @@ struct RawChain {
     proximal: Spanned<toml::Value>,
     distal: Spanned<toml::Value>,
     elbow: Spanned<String>,
+    platform: Option<Spanned<toml::Value>>,
 }
 
 /// Parses and validates a description; `path` is only used in messages.
@@ -67,13 +69,9 @@ pub fn parse_description(source: &str, path: &Path, runtime_path: &str) -> Resul
     }
     let task = match &raw.task {
         None => Task::Point,
-        Some(t) if t.get_ref() == "point" => Task::Point,
-        Some(t) => {
-            return Err(at(
-                t.span(),
-                format!("unknown task `{}`, expected `\"point\"`", t.get_ref()),
-            ))
-        }
+        Some(t) => Task::from_name(t.get_ref()).ok_or_else(|| {
+            at(t.span(), format!("unknown task `{}`, expected \"point\" or \"pose\"", t.get_ref()))
+        })?,
     };
     let Some(raw_chains) = raw.chain else {
         return Err(at(0..0, "missing `[[chain]]` tables: a robot needs at least two".into()));
@@ -92,26 +90,17 @@ pub fn parse_description(source: &str, path: &Path, runtime_path: &str) -> Resul
                 ))
             }
         };
-        let base = match c.base.get_ref() {
-            toml::Value::Array(xy) if xy.len() == 2 => [
-                value(&xy[0], "base").map_err(|m| at(c.base.span(), m))?,
-                value(&xy[1], "base").map_err(|m| at(c.base.span(), m))?,
-            ],
-            toml::Value::String(s) if s.trim_start().starts_with("self") => {
-                [Value::Runtime(format!("({s})[0]")), Value::Runtime(format!("({s})[1]"))]
-            }
-            _ => {
-                return Err(at(
-                    c.base.span(),
-                    "`base` expects a pair [x, y] of numbers (mm) or a \"self.\" expression".into(),
-                ))
-            }
+        let base = pair(c.base.get_ref(), "base").map_err(|m| at(c.base.span(), m))?;
+        let platform = match &c.platform {
+            Some(p) => Some(pair(p.get_ref(), "platform").map_err(|m| at(p.span(), m))?),
+            None => None,
         };
         let proximal =
             value(c.proximal.get_ref(), "proximal").map_err(|m| at(c.proximal.span(), m))?;
         let distal = value(c.distal.get_ref(), "distal").map_err(|m| at(c.distal.span(), m))?;
-        chains.push(Chain { base, proximal, distal, elbow });
-        spans.push((c.base.span(), c.proximal.span(), c.distal.span()));
+        let platform_span = c.platform.as_ref().map_or(c.base.span(), |p| p.span());
+        chains.push(Chain { base, proximal, distal, elbow, platform });
+        spans.push((c.base.span(), c.proximal.span(), c.distal.span(), platform_span));
     }
     let robot = Robot { name: name.clone(), task, chains, runtime_path: runtime_path.to_string() };
     if let Some(problem) = model::validate(&robot).into_iter().next() {
@@ -120,10 +109,24 @@ pub fn parse_description(source: &str, path: &Path, runtime_path: &str) -> Resul
             (Some(&i), Some(Field::Base) | None) => spans[i].0.clone(),
             (Some(&i), Some(Field::Proximal)) => spans[i].1.clone(),
             (Some(&i), Some(Field::Distal)) => spans[i].2.clone(),
+            (Some(&i), Some(Field::Platform)) => spans[i].3.clone(),
         };
         return Err(at(span, problem.message));
     }
     Ok(robot)
+}
+
+/// A pair `[x, y]` of values, or a string holding a `self.` expression of type `[f64; 2]`.
+fn pair(v: &toml::Value, key: &str) -> Result<[Value; 2], String> {
+    match v {
+        toml::Value::Array(xy) if xy.len() == 2 => Ok([value(&xy[0], key)?, value(&xy[1], key)?]),
+        toml::Value::String(s) if s.trim_start().starts_with("self") => {
+            Ok([Value::Runtime(format!("({s})[0]")), Value::Runtime(format!("({s})[1]"))])
+        }
+        _ => {
+            Err(format!("`{key}` expects a pair [x, y] of numbers (mm) or a \"self.\" expression"))
+        }
+    }
 }
 
 /// A number, or a string holding a `self.` expression that parses as Rust.

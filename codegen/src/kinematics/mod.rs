@@ -1,5 +1,8 @@
-//! The robot's symbolic quantities (SPEC §3) built in one expression graph: `B`, `u`, `s`, `θ`,
-//! `r`, `φ`, `ψ`, `J`, and `H` by symbolic differentiation of `J`.
+//! The robot's symbolic quantities (SPEC §3, §9) built in one expression graph: `P`, `B`, `s`,
+//! `θ`, `r`, `φ`, `ψ`, `J`, `H` by symbolic differentiation of `J`, `K` and `Ks`.
+//!
+//! Each chain's point-task quantities are built at its end point `P_i`: `C` for the point task,
+//! `C + R(γ)c_i` for the pose task (SPEC §9), where `γ` enters through one shared `sin γ`/`cos γ`.
 //!
 //! Everything is trig-free except the three angles, and division-light: one reciprocal per chain
 //! serves `J`. Exact rewrites of SPEC §3, checked by the property tests against central
@@ -15,11 +18,13 @@
 use std::collections::HashMap;
 
 use crate::expr::{ExprId, ExprPool};
-use crate::model::{Robot, Value};
+use crate::model::{Robot, Task, Value};
 
 /// The symbolic quantities of one chain.
 #[derive(Clone, Debug)]
 pub struct ChainExprs {
+    /// `P_i`, where the distal link ends, in mm (`C` for the point task).
+    pub attachment: [ExprId; 2],
     /// `B_i`, the passive elbow joint, in mm.
     pub passive: [ExprId; 2],
     /// `s_i`, the unit distal direction.
@@ -32,24 +37,24 @@ pub struct ChainExprs {
     pub deviation: ExprId,
     /// `ψ_i = π − |φ_i|`, the interior angle at `B_i` (rad).
     pub link_angle: ExprId,
-    /// Row `i` of `J`, `s_iᵀ / r_i` (1/mm).
-    pub jacobian_row: [ExprId; 2],
-    /// `∂J_i/∂x_k`, indexed `[k][p]`: `hessian[k][p] = ∂J_ip/∂x_k`.
-    pub hessian: [[ExprId; 2]; 2],
+    /// Row `i` of `J` (`M` entries): `s_iᵀ / r_i`, and `cross(q_i, s_i)/r_i` for `γ`.
+    pub jacobian_row: Vec<ExprId>,
+    /// `∂J_i/∂X_k`, indexed `[k][p]`: `hessian[k][p] = ∂J_ip/∂X_k`.
+    pub hessian: Vec<Vec<ExprId>>,
     /// `f_i = τ_i / r_i`, the force along the distal line (N).
     pub line_force: ExprId,
-    /// Planar Plücker coordinates of the distal line: `[s_x, s_y, cross(C, s)]` (moment about the
-    /// origin in mm).
+    /// Planar Plücker coordinates of the distal line: `[s_x, s_y, cross(P_i, s_i)]` (moment about
+    /// the origin in mm).
     pub line: [ExprId; 3],
 }
 
-/// All symbolic quantities of a point robot, sharing one [`ExprPool`].
+/// All symbolic quantities of a robot, sharing one [`ExprPool`].
 #[derive(Clone, Debug)]
-pub struct PointKinematics {
+pub struct Kinematics {
     /// The graph.
     pub pool: ExprPool,
-    /// The end-effector coordinates `x`, `y` (symbols named `__x`, `__y`).
-    pub input: [ExprId; 2],
+    /// The task coordinates `X`: symbols `__x`, `__y` (mm), and `__gamma` (rad) for the pose task.
+    pub input: Vec<ExprId>,
     /// Runtime parameters: symbol and the `self` expression it reads, in first-use order.
     pub params: Vec<(ExprId, String)>,
     /// Per chain.
@@ -58,17 +63,29 @@ pub struct PointKinematics {
     pub torques: Vec<ExprId>,
     /// The actuator stiffnesses `k_i` (N·mm/rad), symbols `__k{i}`.
     pub stiffnesses: Vec<ExprId>,
-    /// `K = Jᵀ diag(k) J + Σ τ_i ∂(J_iᵀ)/∂x`, row-major 2×2 (N/mm).
-    pub stiffness: [[ExprId; 2]; 2],
-    /// `Ks = Jᵀ diag(k) J + Σ (τ_i/(r_i b_i)) s_i⊥ s_i⊥ᵀ`, row-major 2×2 (N/mm).
-    pub screw_stiffness: [[ExprId; 2]; 2],
+    /// `K = Jᵀ diag(k) J + Σ τ_i ∂(J_iᵀ)/∂X`, row-major `M×M`.
+    pub stiffness: Vec<Vec<ExprId>>,
+    /// `Ks`, the screw stiffness of SPEC §3 (point) or §9 (pose), row-major `M×M`.
+    pub screw_stiffness: Vec<Vec<ExprId>>,
 }
 
-impl PointKinematics {
+/// The point-task name of [`Kinematics`], kept for readability where only that task is meant.
+pub type PointKinematics = Kinematics;
+
+impl Kinematics {
     /// Builds every quantity of `robot`.
     pub fn build(robot: &Robot) -> Self {
         let mut pool = ExprPool::new();
-        let input = [pool.symbol("__x"), pool.symbol("__y")];
+        let mut input = vec![pool.symbol("__x"), pool.symbol("__y")];
+        // sin γ and cos γ once, shared by every chain and every derivative.
+        let rotation = match robot.task {
+            Task::Point => None,
+            Task::Pose => {
+                let gamma = pool.symbol("__gamma");
+                input.push(gamma);
+                Some((pool.cos(gamma), pool.sin(gamma)))
+            }
+        };
         let mut params: Vec<(ExprId, String)> = Vec::new();
         let mut by_source: HashMap<String, ExprId> = HashMap::new();
         let mut value = |pool: &mut ExprPool, v: &Value| match v {
@@ -83,77 +100,109 @@ impl PointKinematics {
         let torques: Vec<ExprId> = (0..n).map(|i| pool.symbol(format!("__tau{i}"))).collect();
         let stiffnesses: Vec<ExprId> = (0..n).map(|i| pool.symbol(format!("__k{i}"))).collect();
         let mut chains = Vec::with_capacity(n);
-        let mut inv_b = Vec::with_capacity(n);
+        let mut extra = Vec::with_capacity(n);
         for (i, chain) in robot.chains.iter().enumerate() {
             let ax = value(&mut pool, &chain.base[0]);
             let ay = value(&mut pool, &chain.base[1]);
             let a = value(&mut pool, &chain.proximal);
             let b = value(&mut pool, &chain.distal);
+            // q_i = R(γ) c_i, P_i = C + q_i.
+            let q = match (rotation, &chain.platform) {
+                (Some((cg, sg)), Some([cx, cy])) => {
+                    let cx = value(&mut pool, cx);
+                    let cy = value(&mut pool, cy);
+                    Some([lin_sub(&mut pool, cg, cx, sg, cy), lin(&mut pool, sg, cx, cg, cy)])
+                }
+                _ => None,
+            };
+            let end = match q {
+                Some(q) => [pool.add(input[0], q[0]), pool.add(input[1], q[1])],
+                None => [input[0], input[1]],
+            };
             let sigma = chain.elbow.sigma();
-            chains.push(build_chain(&mut pool, input, [ax, ay], a, b, sigma, torques[i]));
-            inv_b.push(pool.recip(b));
+            let mut c = build_chain(&mut pool, end, [ax, ay], a, b, sigma, torques[i]);
+            if let Some(q) = q {
+                // ∂θ_i/∂γ = ∇_P θ_i · ∂P_i/∂γ = J_i · perp(q_i) = cross(q_i, s_i)/r_i.
+                let jg = lin_sub(&mut pool, q[0], c.jacobian_row[1], q[1], c.jacobian_row[0]);
+                c.jacobian_row.push(jg);
+            }
+            c.hessian = input
+                .iter()
+                .map(|&xk| c.jacobian_row.iter().map(|&jp| pool.diff(jp, xk)).collect())
+                .collect();
+            let inv_b = pool.recip(b);
+            extra.push((inv_b, q));
+            chains.push(c);
         }
         let (stiffness, screw_stiffness) =
-            build_stiffness(&mut pool, &chains, &torques, &stiffnesses, &inv_b);
-        PointKinematics {
-            pool,
-            input,
-            params,
-            chains,
-            torques,
-            stiffnesses,
-            stiffness,
-            screw_stiffness,
-        }
+            build_stiffness(&mut pool, &chains, &torques, &stiffnesses, &extra);
+        Kinematics { pool, input, params, chains, torques, stiffnesses, stiffness, screw_stiffness }
     }
 }
 
-/// `K` and `Ks` (SPEC §3), sharing the passive part `Jᵀ diag(k) J`.
+/// `K` and `Ks` (SPEC §3, §9), sharing the passive part `Jᵀ diag(k) J`.
+///
+/// `Ks = Jᵀ diag(k) J + Σ_i (τ_i/r_i) [g_i g_iᵀ / b_i − (q_i·s_i) e_γ e_γᵀ]`, `g_i = [perp(s_i);
+/// q_i·s_i]`; for the point task `g_i = perp(s_i)` and the last term is absent.
 fn build_stiffness(
     p: &mut ExprPool,
     chains: &[ChainExprs],
     tau: &[ExprId],
     k: &[ExprId],
-    inv_b: &[ExprId],
-) -> ([[ExprId; 2]; 2], [[ExprId; 2]; 2]) {
+    extra: &[(ExprId, Option<[ExprId; 2]>)],
+) -> (Vec<Vec<ExprId>>, Vec<Vec<ExprId>>) {
+    let m = chains.first().map_or(2, |c| c.jacobian_row.len());
     let zero = p.constant(0.0);
-    let mut passive = [[zero; 2]; 2];
-    let mut active = [[zero; 2]; 2];
-    let mut screw = [[zero; 2]; 2];
+    let mut passive = vec![vec![zero; m]; m];
+    let mut active = vec![vec![zero; m]; m];
+    let mut screw = vec![vec![zero; m]; m];
     for (i, c) in chains.iter().enumerate() {
-        let j = c.jacobian_row;
-        // s⊥ = perp(s) = (−s_y, s_x); weight τ_i/(r_i b_i) = f_i / b_i.
+        let j = &c.jacobian_row;
         let s = c.distal_direction;
-        let sp = [p.neg(s[1]), s[0]];
-        let w = p.mul(c.line_force, inv_b[i]);
-        for a in 0..2 {
-            for b in a..2 {
+        let (inv_b, q) = extra[i];
+        let mut g = vec![p.neg(s[1]), s[0]];
+        let mut qs = None;
+        if let Some(q) = q {
+            let d = lin(p, q[0], s[0], q[1], s[1]);
+            g.push(d);
+            qs = Some(d);
+        }
+        // f_i / b_i = τ_i / (r_i b_i).
+        let w = p.mul(c.line_force, inv_b);
+        for a in 0..m {
+            for b in a..m {
                 let kj = p.mul(k[i], j[a]);
                 let kjj = p.mul(kj, j[b]);
                 passive[a][b] = p.add(passive[a][b], kjj);
-                // ∂(J_iᵀ)/∂x has entry (a, b) = ∂J_ia/∂x_b.
+                // ∂(J_iᵀ)/∂X has entry (a, b) = ∂J_ia/∂X_b.
                 let th = p.mul(tau[i], c.hessian[b][a]);
                 active[a][b] = p.add(active[a][b], th);
-                let ws = p.mul(w, sp[a]);
-                let wss = p.mul(ws, sp[b]);
-                screw[a][b] = p.add(screw[a][b], wss);
+                let wg = p.mul(w, g[a]);
+                let wgg = p.mul(wg, g[b]);
+                screw[a][b] = p.add(screw[a][b], wgg);
             }
         }
-    }
-    let mut stiffness = [[zero; 2]; 2];
-    let mut screw_stiffness = [[zero; 2]; 2];
-    for a in 0..2 {
-        for b in a..2 {
-            stiffness[a][b] = p.add(passive[a][b], active[a][b]);
-            screw_stiffness[a][b] = p.add(passive[a][b], screw[a][b]);
+        if let Some(qs) = qs {
+            let t = p.mul(c.line_force, qs);
+            screw[2][2] = p.sub(screw[2][2], t);
         }
     }
-    // Both are symmetric by construction (H_i is a Hessian); emit the upper triangle once.
-    stiffness[1][0] = stiffness[0][1];
-    screw_stiffness[1][0] = screw_stiffness[0][1];
+    let mut stiffness = vec![vec![zero; m]; m];
+    let mut screw_stiffness = vec![vec![zero; m]; m];
+    for a in 0..m {
+        for b in a..m {
+            stiffness[a][b] = p.add(passive[a][b], active[a][b]);
+            screw_stiffness[a][b] = p.add(passive[a][b], screw[a][b]);
+            // Both are symmetric (H_i is a Hessian); the lower triangle reuses the upper.
+            stiffness[b][a] = stiffness[a][b];
+            screw_stiffness[b][a] = screw_stiffness[a][b];
+        }
+    }
     (stiffness, screw_stiffness)
 }
 
+/// The point-task quantities of one chain ending at `c` (SPEC §3); the caller adds the `γ`
+/// column and the Hessian.
 fn build_chain(
     p: &mut ExprPool,
     c: [ExprId; 2],
@@ -215,14 +264,12 @@ fn build_chain(
     // J_i = s_iᵀ / r_i = (H·perp(d) − σ(D² − g)·d) / (D²·H): one reciprocal per chain.
     let inv_d2h = p.recip(abs_cross);
     let nsig = p.constant(-sigma);
-    let jacobian_row = [0, 1].map(|k| {
-        let num = p.mul(nsig, cb_d2[k]);
-        p.mul(num, inv_d2h)
-    });
-    let hessian = [
-        [p.diff(jacobian_row[0], c[0]), p.diff(jacobian_row[1], c[0])],
-        [p.diff(jacobian_row[0], c[1]), p.diff(jacobian_row[1], c[1])],
-    ];
+    let jacobian_row = [0, 1]
+        .map(|k| {
+            let num = p.mul(nsig, cb_d2[k]);
+            p.mul(num, inv_d2h)
+        })
+        .to_vec();
     // f_i = τ_i / r_i = −σ·b·τ_i / H.
     let inv_r = p.recip(r);
     let line_force = p.mul(tau, inv_r);
@@ -230,6 +277,8 @@ fn build_chain(
     let cs0 = p.mul(c[1], s[0]);
     let moment = p.sub(cs1, cs0);
     ChainExprs {
+        attachment: c,
+        hessian: Vec::new(),
         line_force,
         line: [s[0], s[1], moment],
         passive,
@@ -239,7 +288,6 @@ fn build_chain(
         deviation,
         link_angle,
         jacobian_row,
-        hessian,
     }
 }
 
@@ -248,4 +296,11 @@ fn lin(p: &mut ExprPool, k1: ExprId, v1: ExprId, k2: ExprId, v2: ExprId) -> Expr
     let l = p.mul(k1, v1);
     let r = p.mul(k2, v2);
     p.add(l, r)
+}
+
+/// `k1·v1 − k2·v2`.
+fn lin_sub(p: &mut ExprPool, k1: ExprId, v1: ExprId, k2: ExprId, v2: ExprId) -> ExprId {
+    let l = p.mul(k1, v1);
+    let r = p.mul(k2, v2);
+    p.sub(l, r)
 }

@@ -7,11 +7,13 @@ mod validate;
 
 pub use validate::{validate, Field, Problem};
 
-/// What the end-effector is. Only the paper's point task exists so far.
+/// What the end-effector is.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub enum Task {
     /// Every chain's distal link ends at one point `C = (x, y)` (SPEC §2); mobility 2.
     Point,
+    /// Every distal link ends on one moving platform with pose `X = (x, y, γ)` (SPEC §9).
+    Pose,
 }
 
 impl Task {
@@ -19,7 +21,30 @@ impl Task {
     pub fn dimension(self) -> usize {
         match self {
             Task::Point => 2,
+            Task::Pose => 3,
         }
+    }
+
+    /// The spelling used in attributes and TOML files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Task::Point => "point",
+            Task::Pose => "pose",
+        }
+    }
+
+    /// The task spelled `name`, if there is one.
+    pub fn from_name(name: &str) -> Option<Task> {
+        match name {
+            "point" => Some(Task::Point),
+            "pose" => Some(Task::Pose),
+            _ => None,
+        }
+    }
+
+    /// The fewest chains the task needs: 2 for the point task (a five-bar), 3 for the pose task.
+    pub fn min_chains(self) -> usize {
+        self.dimension()
     }
 }
 
@@ -82,6 +107,8 @@ pub struct Chain {
     pub distal: Value,
     /// The elbow side `σ_i`.
     pub elbow: Elbow,
+    /// `c_i`, where the distal link attaches in the platform frame (mm); pose task only.
+    pub platform: Option<[Value; 2]>,
 }
 
 /// A declared robot.

@@ -1,7 +1,7 @@
 //! Checks of a [`Robot`] that hold whatever syntax it was written in: chain count, finite and
 //! positive literal lengths, and literal bases close enough for every pair of chains to meet.
 
-use super::{Robot, Value};
+use super::{Robot, Task, Value};
 
 /// Which value of a chain a [`Problem`] is about, so the front end can point at it.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -12,6 +12,8 @@ pub enum Field {
     Proximal,
     /// `distal`.
     Distal,
+    /// `platform`.
+    Platform,
 }
 
 /// One validation failure.
@@ -28,17 +30,45 @@ pub struct Problem {
 /// Returns every problem of `robot` (empty when it is valid).
 pub fn validate(robot: &Robot) -> Vec<Problem> {
     let mut problems = Vec::new();
-    if robot.chains.len() < 2 {
+    let min = robot.task.min_chains();
+    if robot.chains.len() < min {
         problems.push(Problem {
             chains: vec![],
             field: None,
             message: format!(
-                "a point robot needs at least two chains, found {}",
+                "a {} robot needs at least {} chains, found {}",
+                robot.task.as_str(),
+                if min == 2 { "two" } else { "three" },
                 robot.chains.len()
             ),
         });
     }
     for (i, chain) in robot.chains.iter().enumerate() {
+        match (robot.task, &chain.platform) {
+            (Task::Point, Some(_)) => problems.push(Problem {
+                chains: vec![i],
+                field: Some(Field::Platform),
+                message:
+                    "`platform` is only for `task = \"pose\"`: a point robot's chains all end at \
+                          the end-effector point"
+                        .into(),
+            }),
+            (Task::Pose, None) => problems.push(Problem {
+                chains: vec![i],
+                field: None,
+                message: format!("chain {i} is missing `platform`, required for `task = \"pose\"`"),
+            }),
+            (Task::Pose, Some(c)) => {
+                if c.iter().any(|v| v.literal().is_some_and(|v| !v.is_finite())) {
+                    problems.push(Problem {
+                        chains: vec![i],
+                        field: Some(Field::Platform),
+                        message: "`platform` coordinates must be finite".into(),
+                    });
+                }
+            }
+            (Task::Point, None) => {}
+        }
         for (field, key, value) in [
             (Field::Proximal, "proximal", &chain.proximal),
             (Field::Distal, "distal", &chain.distal),
@@ -66,19 +96,27 @@ pub fn validate(robot: &Robot) -> Vec<Problem> {
         }
     }
     // Two chains can share an end-effector point only if their bases are within the sum of their
-    // reaches; checked where everything involved is a literal.
+    // reaches (plus, on a platform, the distance between their attachment points); checked where
+    // everything involved is a literal.
     let reach = |i: usize| {
         let c = &robot.chains[i];
+        let attach = match &c.platform {
+            Some([x, y]) => (x.literal()?, y.literal()?),
+            None => (0.0, 0.0),
+        };
         Some((
             c.base[0].literal()?,
             c.base[1].literal()?,
             c.proximal.literal()? + c.distal.literal()?,
+            attach,
         ))
     };
     for i in 0..robot.chains.len() {
         for j in i + 1..robot.chains.len() {
-            if let (Some((xi, yi, ri)), Some((xj, yj, rj))) = (reach(i), reach(j)) {
+            if let (Some((xi, yi, ri, ci)), Some((xj, yj, rj, cj))) = (reach(i), reach(j)) {
                 let d = ((xi - xj).powi(2) + (yi - yj).powi(2)).sqrt();
+                let span = ((ci.0 - cj.0).powi(2) + (ci.1 - cj.1).powi(2)).sqrt();
+                let (ri, rj) = (ri + span / 2.0, rj + span / 2.0);
                 if d.is_finite() && ri.is_finite() && rj.is_finite() && d > ri + rj {
                     problems.push(Problem {
                         chains: vec![i, j],

@@ -1,0 +1,52 @@
+//! `kinegen`: the command-line front end of kinegen.
+//!
+//! - `kinegen paper` reproduces the paper's Table I and Figs. 5–6 on the reference robot R0
+//!   (SPEC §6) with the four torque-distribution methods, and writes a CSV and SVG figures.
+//! - `kinegen map` maps R0's workspace: reachability, cond(J), min |r_i| and the worst-case
+//!   min-max torque over load directions, as SVG heatmaps and a CSV.
+//!
+//! Every command computes everything first and writes its files last, each through a temporary
+//! file; any failure is printed with the path involved and exits with status 1.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod heatmap;
+mod map;
+mod output;
+mod paper;
+mod plot;
+mod robots;
+
+/// Closed-form kinematics and torque distribution for planar RRR parallel robots.
+#[derive(Parser, Debug)]
+#[command(name = "kinegen", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// One variant and one match arm per subcommand.
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Reproduce the paper's Table I and Figs. 5-6 on the reference robot R0.
+    Paper(paper::Args),
+    /// Map R0's workspace: reachability, cond(J), min |r_i|, worst-case min-max torque.
+    Map(map::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Paper(args) => paper::run(args),
+        Command::Map(args) => map::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,324 @@
+//! SVG figures drawn with plotters into strings: stacked line charts and the robot drawn at a
+//! few poses over a path. Only plotters' pure-Rust SVG backend is used (no system fonts: text is
+//! emitted as SVG `<text>` and laid out by the viewer).
+
+use anyhow::{anyhow, Result};
+use kinegen::nalgebra::Vector2;
+use kinegen::{ChainGeometry, ParallelRobot};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// Plot colours (the Tableau 10 palette), one per method or per series.
+pub const PALETTE: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+];
+
+const FONT: &str = "sans-serif";
+
+/// One curve of a line chart.
+pub struct Series {
+    /// The legend entry.
+    pub label: String,
+    /// The colour.
+    pub color: RGBColor,
+    /// Drawn dashed (for a second model beside a solid first one).
+    pub dashed: bool,
+    /// The points, in data units.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// One chart of a figure: its curves, axis titles and optional vertical marker lines.
+pub struct Panel {
+    /// The chart's caption.
+    pub title: String,
+    /// The x axis description.
+    pub x_desc: String,
+    /// The y axis description.
+    pub y_desc: String,
+    /// The curves.
+    pub series: Vec<Series>,
+    /// x positions of thin grey vertical lines (e.g. where a path's pass changes).
+    pub markers: Vec<f64>,
+}
+
+/// Renders `panels` stacked vertically under a figure title and one legend strip shared by all
+/// panels (entries deduplicated by label, in first-seen order) into an SVG document.
+///
+/// # Errors
+/// A plotters drawing error (none is expected when drawing into a string).
+pub fn line_chart(title: &str, panels: &[Panel], width: u32, panel_height: u32) -> Result<String> {
+    let mut legend: Vec<&Series> = Vec::new();
+    for s in panels.iter().flat_map(|p| &p.series) {
+        if !legend.iter().any(|l| l.label == s.label) {
+            legend.push(s);
+        }
+    }
+    let rows = legend_rows(&legend, width);
+    let legend_height = 8 + 22 * rows.len() as u32;
+    let height = 40 + legend_height + panel_height * panels.len() as u32;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_error)?;
+        let body = root.titled(title, (FONT, 22)).map_err(draw_error)?;
+        let (strip, charts) = body.split_vertically(legend_height);
+        draw_legend(&strip, &rows)?;
+        for (area, panel) in charts.split_evenly((panels.len(), 1)).iter().zip(panels) {
+            draw_panel(area, panel)?;
+        }
+        root.present().map_err(draw_error)?;
+    }
+    Ok(svg)
+}
+
+/// Approximate width of a legend entry in pixels (sample line, gap, text at 13 px).
+fn entry_width(s: &Series) -> u32 {
+    44 + 6 * s.label.chars().count() as u32
+}
+
+/// Legend entries packed into centred rows no wider than `width`.
+fn legend_rows<'s>(entries: &[&'s Series], width: u32) -> Vec<Vec<&'s Series>> {
+    let mut rows: Vec<Vec<&Series>> = Vec::new();
+    let mut used = u32::MAX;
+    for &e in entries {
+        if used.saturating_add(entry_width(e)) > width - 40 {
+            rows.push(Vec::new());
+            used = 0;
+        }
+        used += entry_width(e);
+        if let Some(row) = rows.last_mut() {
+            row.push(e);
+        }
+    }
+    rows
+}
+
+fn draw_legend(area: &DrawingArea<SVGBackend<'_>, Shift>, rows: &[Vec<&Series>]) -> Result<()> {
+    let (width, _) = area.dim_in_pixel();
+    for (r, row) in rows.iter().enumerate() {
+        let total: u32 = row.iter().map(|s| entry_width(s)).sum();
+        let mut x = (width.saturating_sub(total) / 2) as i32;
+        let y = 12 + 22 * r as i32;
+        for s in row {
+            let style = s.color.stroke_width(2);
+            if s.dashed {
+                for k in 0..3 {
+                    let x0 = x + 9 * k;
+                    area.draw(&PathElement::new([(x0, y), (x0 + 6, y)], style))
+                        .map_err(draw_error)?;
+                }
+            } else {
+                area.draw(&PathElement::new([(x, y), (x + 24, y)], style)).map_err(draw_error)?;
+            }
+            let text = Text::new(s.label.clone(), (x + 30, y - 7), (FONT, 13).into_font());
+            area.draw(&text).map_err(draw_error)?;
+            x += entry_width(s) as i32;
+        }
+    }
+    Ok(())
+}
+
+fn draw_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, panel: &Panel) -> Result<()> {
+    let (x_range, y_range) = bounds(panel.series.iter().flat_map(|s| s.points.iter().copied()));
+    let y_range = pad(y_range, 0.05);
+    let mut chart = ChartBuilder::on(area)
+        .caption(&panel.title, (FONT, 16))
+        .margin(8)
+        .margin_right(20)
+        .x_label_area_size(36)
+        .y_label_area_size(64)
+        .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
+        .map_err(draw_error)?;
+    chart
+        .configure_mesh()
+        .x_desc(panel.x_desc.as_str())
+        .y_desc(panel.y_desc.as_str())
+        .light_line_style(RGBColor(235, 235, 235))
+        .max_light_lines(4)
+        .label_style((FONT, 12))
+        .axis_desc_style((FONT, 13))
+        .draw()
+        .map_err(draw_error)?;
+    for &m in &panel.markers {
+        chart
+            .draw_series(LineSeries::new(
+                [(m, y_range.0), (m, y_range.1)],
+                RGBColor(170, 170, 170).stroke_width(1),
+            ))
+            .map_err(draw_error)?;
+    }
+    for s in &panel.series {
+        let style = s.color.stroke_width(2);
+        if s.dashed {
+            chart
+                .draw_series(DashedLineSeries::new(s.points.iter().copied(), 6, 4, style))
+                .map_err(draw_error)?;
+        } else {
+            chart
+                .draw_series(LineSeries::new(s.points.iter().copied(), style))
+                .map_err(draw_error)?;
+        }
+    }
+    Ok(())
+}
+
+/// Renders the robot over a path: the base triangle and joints, the path, and the chains drawn
+/// at each of `poses` (end-effector positions, mm), in true proportions.
+///
+/// # Errors
+/// A plotters drawing error.
+pub fn robot_over_path<R: ParallelRobot<3, 2>>(
+    title: &str,
+    robot: &R,
+    path: &[Vector2<f64>],
+    poses: &[(Vector2<f64>, String)],
+) -> Result<String> {
+    let chains = robot.chains();
+    let elbows: Vec<[Vector2<f64>; 3]> =
+        poses.iter().map(|(x, _)| robot.passive_joints(x)).collect();
+    let all = chains
+        .iter()
+        .map(|c| (c.base[0], c.base[1]))
+        .chain(path.iter().chain(poses.iter().map(|(x, _)| x)).map(|p| (p.x, p.y)))
+        .chain(elbows.iter().flatten().map(|p| (p.x, p.y)));
+    let (x_range, y_range) = bounds(all);
+    let (x_range, y_range) = (pad(x_range, 0.06), pad(y_range, 0.06));
+    let (left, bottom, top, right) = (56u32, 40u32, 60u32, 20u32);
+    let plot_w = 560u32;
+    let plot_h = (plot_w as f64 * (y_range.1 - y_range.0) / (x_range.1 - x_range.0)).round() as u32;
+    let size = (plot_w + left + right, plot_h + bottom + top);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_error)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, (FONT, 20))
+            .margin_top(10)
+            .margin_right(right)
+            .x_label_area_size(bottom)
+            .y_label_area_size(left)
+            .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
+            .map_err(draw_error)?;
+        chart
+            .configure_mesh()
+            .x_desc("x (mm)")
+            .y_desc("y (mm)")
+            .light_line_style(RGBColor(240, 240, 240))
+            .max_light_lines(4)
+            .label_style((FONT, 12))
+            .axis_desc_style((FONT, 13))
+            .draw()
+            .map_err(draw_error)?;
+        draw_base(&mut chart, &chains)?;
+        for (k, ((x, label), b)) in poses.iter().zip(&elbows).enumerate() {
+            let color = PALETTE[k % PALETTE.len()];
+            draw_pose(&mut chart, &chains, x, b, color)?;
+            chart
+                .draw_series([Circle::new((x.x, x.y), 5, color.filled())])
+                .map_err(draw_error)?
+                .label(label.as_str())
+                .legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 18, y)], color.stroke_width(3))
+                });
+        }
+        chart
+            .draw_series(LineSeries::new(path.iter().map(|p| (p.x, p.y)), BLACK.stroke_width(3)))
+            .map_err(draw_error)?
+            .label("path")
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 18, y)], BLACK.stroke_width(3)));
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerLeft)
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(160, 160, 160))
+            .label_font((FONT, 12))
+            .draw()
+            .map_err(draw_error)?;
+        root.present().map_err(draw_error)?;
+    }
+    Ok(svg)
+}
+
+type RobotChart<'a, 'b> = ChartContext<
+    'a,
+    SVGBackend<'b>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+fn draw_base(chart: &mut RobotChart<'_, '_>, chains: &[ChainGeometry]) -> Result<()> {
+    let grey = RGBColor(150, 150, 150);
+    let mut outline: Vec<(f64, f64)> = chains.iter().map(|c| (c.base[0], c.base[1])).collect();
+    outline.push(outline[0]);
+    chart.draw_series(LineSeries::new(outline, grey.stroke_width(1))).map_err(draw_error)?;
+    for (i, c) in chains.iter().enumerate() {
+        let p = (c.base[0], c.base[1]);
+        chart
+            .draw_series([EmptyElement::at(p)
+                + Rectangle::new([(-6, -6), (6, 6)], BLACK.filled())
+                + Text::new(format!("A{}", i + 1), (-26, -22), (FONT, 14).into_font())])
+            .map_err(draw_error)?;
+    }
+    Ok(())
+}
+
+fn draw_pose(
+    chart: &mut RobotChart<'_, '_>,
+    chains: &[ChainGeometry],
+    x: &Vector2<f64>,
+    b: &[Vector2<f64>; 3],
+    color: RGBColor,
+) -> Result<()> {
+    let c = (x.x, x.y);
+    for (chain, b) in chains.iter().zip(b) {
+        let a = (chain.base[0], chain.base[1]);
+        let b = (b.x, b.y);
+        chart.draw_series(LineSeries::new([a, b], color.stroke_width(3))).map_err(draw_error)?;
+        chart
+            .draw_series(DashedLineSeries::new([b, c], 5, 3, color.stroke_width(2)))
+            .map_err(draw_error)?;
+        chart
+            .draw_series([
+                Circle::new(b, 4, color.filled()),
+                Circle::new(b, 4, BLACK.stroke_width(1)),
+            ])
+            .map_err(draw_error)?;
+    }
+    Ok(())
+}
+
+/// The bounding box `((x_min, x_max), (y_min, y_max))` of finite points (a unit box if none).
+pub fn bounds(points: impl Iterator<Item = (f64, f64)>) -> ((f64, f64), (f64, f64)) {
+    let mut b = ((f64::INFINITY, f64::NEG_INFINITY), (f64::INFINITY, f64::NEG_INFINITY));
+    for (x, y) in points.filter(|(x, y)| x.is_finite() && y.is_finite()) {
+        b = ((b.0 .0.min(x), b.0 .1.max(x)), (b.1 .0.min(y), b.1 .1.max(y)));
+    }
+    (widen(b.0), widen(b.1))
+}
+
+/// A range that is finite and non-empty (its inputs are never NaN): `[0, 1]` for none, `v ± 1` (or `± |v|/100`) for one value.
+fn widen((lo, hi): (f64, f64)) -> (f64, f64) {
+    if lo > hi {
+        (0.0, 1.0)
+    } else if hi - lo <= 1e-12 * hi.abs().max(1.0) {
+        let d = (hi.abs() / 100.0).max(1e-9);
+        (lo - d, hi + d)
+    } else {
+        (lo, hi)
+    }
+}
+
+/// `range` grown by `fraction` of its width on each side.
+pub fn pad((lo, hi): (f64, f64), fraction: f64) -> (f64, f64) {
+    let d = (hi - lo) * fraction;
+    (lo - d, hi + d)
+}
+
+/// plotters' drawing errors are generic over the backend; this keeps the message only.
+pub fn draw_error<E: std::fmt::Display>(e: E) -> anyhow::Error {
+    anyhow!("drawing a figure failed: {e}")
+}

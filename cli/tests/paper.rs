@@ -1,0 +1,194 @@
+//! `kinegen paper` end to end: the printed table against an independent recomputation through
+//! `kinegen::distribution`, the CSV's shape and contents, and every SVG parsing as XML.
+
+use std::process::Command;
+
+use kinegen::distribution::{distribute, max_abs, Method};
+use kinegen::nalgebra::{Vector2, Vector3};
+use kinegen::Robot;
+
+/// R0 of SPEC §6, declared again so the test does not share the CLI's code.
+#[derive(Robot)]
+#[robot(task = "point")]
+#[chain(base = [0.0, 0.0], proximal = 200.0, distal = 200.0, elbow = "left")]
+#[chain(base = [400.0, 0.0], proximal = 200.0, distal = 200.0, elbow = "left")]
+#[chain(base = [200.0, 346.41016151377545], proximal = 200.0, distal = 200.0, elbow = "left")]
+struct R0;
+
+const METHODS: [Method; 4] =
+    [Method::MinNorm, Method::WeightedPseudoInverse, Method::Geometric, Method::MinMax];
+
+/// A sampled path: its name and (pose, load) per sample.
+type Path = (&'static str, Vec<(Vector2<f64>, Vector2<f64>)>);
+
+/// (pose, load) of every sample, by SPEC §6 and the convention the CLI documents.
+fn paths() -> [Path; 2] {
+    let c = Vector2::new(200.0, 115.47005383792515);
+    let mut circle = Vec::new();
+    for k in 0..360 {
+        let angle = (k as f64).to_radians();
+        circle.push((
+            c + Vector2::new(50.0 * angle.cos(), 50.0 * angle.sin()),
+            Vector2::new(1.0, 1.0),
+        ));
+    }
+    let mut line = Vec::new();
+    let loads = [(1.0, 0.0), (0.0, -1.0), (-1.0, 0.0), (0.0, -1.0)];
+    for (pass, &(fx, fy)) in loads.iter().enumerate() {
+        for k in 0..100 {
+            let x = if pass % 2 == 0 {
+                150.0 + k as f64 * 100.0 / 99.0
+            } else {
+                250.0 - k as f64 * 100.0 / 99.0
+            };
+            line.push((Vector2::new(x, c.y), Vector2::new(fx, fy)));
+        }
+    }
+    [("circle", circle), ("line", line)]
+}
+
+/// Per path: the torques of every method at every sample.
+fn torques() -> Vec<(&'static str, Vec<[Vector3<f64>; 4]>)> {
+    paths()
+        .into_iter()
+        .map(|(name, samples)| {
+            let tau = samples
+                .iter()
+                .map(|(x, f)| {
+                    METHODS.map(|m| distribute(&R0, x, f, m).expect("R0's paths are regular"))
+                })
+                .collect();
+            (name, tau)
+        })
+        .collect()
+}
+
+fn run_paper(out: &std::path::Path) -> String {
+    let output = Command::new(env!("CARGO_BIN_EXE_kinegen"))
+        .args(["paper", "--out"])
+        .arg(out)
+        .output()
+        .expect("the binary runs");
+    let stdout = String::from_utf8(output.stdout).expect("utf-8 stdout");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "kinegen paper failed:\n{stdout}\n{stderr}");
+    stdout
+}
+
+/// `(path, method) -> (peak, mean)` as printed.
+fn printed_rows(stdout: &str) -> Vec<(String, String, f64, f64)> {
+    stdout
+        .lines()
+        .filter_map(|l| {
+            let t: Vec<&str> = l.split_whitespace().collect();
+            if t.len() < 4 || !(t[0] == "circle" || t[0] == "line") {
+                return None;
+            }
+            Some((t[0].to_string(), t[1].to_string(), t[2].parse().ok()?, t[3].parse().ok()?))
+        })
+        .collect()
+}
+
+#[test]
+fn paper_prints_the_library_numbers_and_writes_csv_and_svgs() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("paper");
+    let stdout = run_paper(&out);
+
+    // The table equals an independent recomputation (printed to 2 decimals).
+    let rows = printed_rows(&stdout);
+    assert_eq!(rows.len(), 8, "eight table rows expected:\n{stdout}");
+    let expected_peaks =
+        [("circle", [234.86, 196.29, 244.69, 184.19]), ("line", [154.41, 131.69, 165.34, 128.34])];
+    let computed = torques();
+    for ((name, tau), (name2, acceptance)) in computed.iter().zip(expected_peaks) {
+        assert_eq!(*name, name2);
+        for (m, method) in METHODS.iter().enumerate() {
+            let values: Vec<f64> = tau.iter().map(|t| max_abs(&t[m])).collect();
+            let peak = values.iter().copied().fold(0.0, f64::max);
+            let mean = values.iter().sum::<f64>() / values.len() as f64;
+            let row = rows
+                .iter()
+                .find(|r| r.0 == *name && r.1 == method.name())
+                .unwrap_or_else(|| panic!("no row for {name} {method}:\n{stdout}"));
+            assert!(
+                (row.2 - peak).abs() <= 0.0051,
+                "{name} {method}: printed peak {} vs {peak}",
+                row.2
+            );
+            assert!(
+                (row.3 - mean).abs() <= 0.0051,
+                "{name} {method}: printed mean {} vs {mean}",
+                row.3
+            );
+            assert!(
+                (peak - acceptance[m]).abs() <= 0.05,
+                "{name} {method}: peak {peak} vs {}",
+                acceptance[m]
+            );
+        }
+    }
+    assert!(stdout.contains("21.28 %"), "the corrected paper ratio is shown:\n{stdout}");
+
+    // The CSV: expected columns, 360 + 400 rows, the torques of the library.
+    let csv = std::fs::read_to_string(out.join("paper.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let mut expected = vec!["path", "index", "x_mm", "y_mm", "fx_n", "fy_n"];
+    let methods = ["min_norm", "weighted", "geometric", "min_max"];
+    let names: Vec<String> = methods
+        .iter()
+        .flat_map(|m| ["tau1", "tau2", "tau3", "max"].map(|c| format!("{m}_{c}")))
+        .collect();
+    expected.extend(names.iter().map(String::as_str));
+    assert_eq!(header, expected);
+    let body: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(body.len(), 760);
+    assert_eq!(body.iter().filter(|r| r[0] == "circle").count(), 360);
+    assert_eq!(body.iter().filter(|r| r[0] == "line").count(), 400);
+    let flat: Vec<&[Vector3<f64>; 4]> = computed.iter().flat_map(|(_, t)| t.iter()).collect();
+    let all_paths = paths();
+    let poses: Vec<&(Vector2<f64>, Vector2<f64>)> =
+        all_paths.iter().flat_map(|(_, s)| s.iter()).collect();
+    for ((row, tau), (x, f)) in body.iter().zip(&flat).zip(&poses) {
+        assert_eq!(row.len(), expected.len());
+        let v: Vec<f64> = row[2..].iter().map(|s| s.parse().unwrap()).collect();
+        for (got, want) in v[..4].iter().zip([x.x, x.y, f.x, f.y]) {
+            assert!((got - want).abs() < 1e-9, "pose or load {got} vs {want}");
+        }
+        for m in 0..4 {
+            for i in 0..3 {
+                assert!((v[4 + 4 * m + i] - tau[m][i]).abs() < 1e-9, "{row:?}");
+            }
+            assert!((v[4 + 4 * m + 3] - max_abs(&tau[m])).abs() < 1e-9);
+        }
+    }
+
+    // Every SVG is well-formed XML with an <svg> root; the expected figures are there.
+    let mut svgs = 0;
+    for entry in std::fs::read_dir(&out).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        assert!(!name.ends_with(".tmp"), "temporary file left behind: {name}");
+        if name.ends_with(".svg") {
+            let text = std::fs::read_to_string(&path).unwrap();
+            let doc = roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert_eq!(doc.root_element().tag_name().name(), "svg", "{name}");
+            svgs += 1;
+        }
+    }
+    assert_eq!(svgs, 7);
+    for name in [
+        "fig5a_circle_path.svg",
+        "fig5b_circle_torques.svg",
+        "fig5c_circle_max_torque.svg",
+        "fig6a_line_path.svg",
+        "fig6b_line_torques.svg",
+        "fig6c_line_max_torque.svg",
+        "stiffness_circle.svg",
+        "table.txt",
+    ] {
+        assert!(out.join(name).is_file(), "{name} missing");
+        assert!(stdout.contains(name), "{name} not reported");
+    }
+}
