@@ -4,6 +4,8 @@
 //!   (SPEC §6) with the four torque-distribution methods, and writes a CSV and SVG figures.
 //! - `kinegen map` maps R0's workspace: reachability, cond(J), min |r_i| and the worst-case
 //!   min-max torque over load directions, as SVG heatmaps and a CSV.
+//! - `kinegen generate ROBOT.toml` prints the code `build.rs` would generate (`--check FILE`
+//!   fails on a stale copy, `--stats` prints operation counts).
 //!
 //! Every command computes everything first and writes its files last, each through a temporary
 //! file; any failure is printed with the path involved and exits with status 1.
@@ -12,6 +14,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod generate;
 mod heatmap;
 mod map;
 mod output;
@@ -34,6 +37,8 @@ enum Command {
     Paper(paper::Args),
     /// Map R0's workspace: reachability, cond(J), min |r_i|, worst-case min-max torque.
     Map(map::Args),
+    /// Print the code generated from a TOML robot description (or check or count it).
+    Generate(generate::Args),
 }
 
 fn main() -> ExitCode {
@@ -41,6 +46,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Paper(args) => paper::run(args),
         Command::Map(args) => map::run(args),
+        Command::Generate(args) => generate::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
