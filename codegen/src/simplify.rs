@@ -6,7 +6,8 @@
 //! - constant folding for every operation;
 //! - neutral and absorbing elements: `0 + a = a`, `1 · a = a`, `0 · a = 0`, `−1 · a = −a`, `a^1 = a`;
 //! - canonical order of commutative operands (ascending id);
-//! - signs move outwards: `(−a) · b = −(a · b)`, `−(−a) = a`, `1/(−a) = −(1/a)`;
+//! - signs move outwards: `(−a) · b = −(a · b)`, `−(−a) = a`, `1/(−a) = −(1/a)`, and are
+//!   absorbed where that is free: `−(a − b) = b − a`, `−((a − b) · c) = (b − a) · c`;
 //! - like terms: `c₁·t + c₂·t = (c₁ + c₂)·t` (so `a − a = 0`), `c₁ · (c₂ · t) = (c₁c₂) · t`
 //!   (a constant inside a product of non-constants stays where it is, so `(½D²)·x` reuses `½D²`);
 //! - powers: `a · a = a²`, `aᵐ · aⁿ = aᵐ⁺ⁿ`, `(aᵐ)ⁿ = aᵐⁿ`, `(√a)²ᵏ = aᵏ`, `a · (1/a) = 1`,
@@ -78,14 +79,51 @@ impl ExprPool {
         match self.node(a) {
             Node::Const(c) => self.constant(-c.get()),
             Node::Neg(x) => x,
-            Node::Mul(..) => match self.split_coefficient(a) {
-                (c, Some(t)) if c != 1.0 => {
-                    let k = self.constant(-c);
-                    self.mul(k, t)
-                }
-                _ => self.intern(Node::Neg(a)),
+            // −(x − b) = b − x: a difference absorbs the sign when that costs nothing.
+            Node::Add(..) => match self.flip(a) {
+                Some(f) => f,
+                None => self.intern(Node::Neg(a)),
             },
+            Node::Mul(x, y) => {
+                if let (c, Some(t)) = self.split_coefficient(a) {
+                    if c != 1.0 {
+                        let k = self.constant(-c);
+                        return self.mul(k, t);
+                    }
+                }
+                // −(d · y) = (b − x) · y for a factor d = x − b that flips for free.
+                if let Some(fx) = self.flip(x) {
+                    return self.mul(fx, y);
+                }
+                if let Some(fy) = self.flip(y) {
+                    return self.mul(x, fy);
+                }
+                self.intern(Node::Neg(a))
+            }
             _ => self.intern(Node::Neg(a)),
+        }
+    }
+
+    /// `b − x` for `a = x − b` when flipping adds no operation: `x` is a plain term (its
+    /// negation is a `Neg` node, which lowering fuses into the subtraction), or `a = −x − b`
+    /// (giving `x + b`). `None` otherwise, e.g. for `c·t − b`, whose flip needs a new `(−c)·t`.
+    fn flip(&mut self, a: ExprId) -> Option<ExprId> {
+        let Node::Add(x, y) = self.node(a) else { return None };
+        let plain = |p: &Self, t: ExprId| {
+            !matches!(p.node(t), Node::Neg(_) | Node::Const(_) | Node::Add(..))
+                && p.split_coefficient(t).0 == 1.0
+        };
+        match (self.node(x), self.node(y)) {
+            (Node::Neg(p), Node::Neg(q)) => Some(self.add(p, q)),
+            (_, Node::Neg(b)) if plain(self, x) => {
+                let nx = self.intern(Node::Neg(x));
+                Some(self.add(b, nx))
+            }
+            (Node::Neg(b), _) if plain(self, y) => {
+                let ny = self.intern(Node::Neg(y));
+                Some(self.add(b, ny))
+            }
+            _ => None,
         }
     }
 
@@ -309,6 +347,19 @@ mod tests {
         assert_eq!(p.recip(ra), a);
         let s = p.sqrt(a);
         assert_eq!(p.powi(s, 2), a);
+    }
+
+    #[test]
+    fn differences_absorb_negation() {
+        let (mut p, a, b) = pool();
+        let d = p.sub(a, b);
+        let nd = p.neg(d);
+        assert_eq!(nd, p.sub(b, a));
+        let c = p.symbol("c");
+        let dc = p.mul(d, c);
+        let ndc = p.neg(dc);
+        let ba = p.sub(b, a);
+        assert_eq!(ndc, p.mul(ba, c));
     }
 
     #[test]

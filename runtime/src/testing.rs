@@ -38,12 +38,15 @@ impl DerivativeReport {
 /// differences of `J` at each pose, and returns the worst relative errors (each relative to the
 /// largest entry of the exact matrix at that pose).
 ///
-/// The differences are fourth-order (the five-point stencil) with the step `h = 1e-3 · L`, `L`
-/// the mean link length. Their truncation error is about `(h/D)⁴` relative, `D` the shortest
-/// base-to-end-effector distance (below 1e-9 for `D ≥ L/5`), the rounding error about `ε·L/h`
-/// (2e-13), so an error above 1e-6 is a real disagreement. Poses should be reachable and away
-/// from singularities (where derivatives blow up and any finite difference is meaningless); a
-/// non-finite result there is reported as an infinite error.
+/// The differences are fourth-order (the five-point stencil) with a step chosen per pose,
+/// `h = 1e-3 · δ`, where `δ` is the smallest of the mean link length, every chain's distance
+/// `D_i = |P_i − A_i|` and every chain's distance to the edge of its annulus
+/// `|a_i − b_i| ≤ D_i ≤ a_i + b_i` (near an edge `θ_i` varies like a square root, so the length
+/// scale is the distance to it). Their truncation error is about `(h/δ)⁴ = 1e-12` relative, the
+/// rounding error about `ε·L/h` (below 1e-10 for `δ ≥ 1e-3·L`), so an error above 1e-6 is a
+/// real disagreement. Angle coordinates (`γ` of the pose task) step by `h / L` rad. Poses should
+/// be reachable and away from singularities (where derivatives blow up and any finite difference
+/// is meaningless); a non-finite result there is reported as an infinite error.
 pub fn check_derivatives<R, const N: usize, const M: usize>(
     robot: &R,
     poses: &[SVector<f64, M>],
@@ -53,15 +56,24 @@ where
 {
     let chains = robot.chains();
     let scale = chains.iter().map(|c| c.proximal + c.distal).sum::<f64>() / (2 * N) as f64;
-    let h = 1e-3 * scale;
     let mut report = DerivativeReport { jacobian: 0.0, hessian: 0.0, poses: poses.len() };
     for x in poses {
+        let ends = robot.attachment_points(x);
+        let delta = chains.iter().zip(&ends).fold(scale, |delta, (c, p)| {
+            let d = ComplexField::hypot(p.x - c.base[0], p.y - c.base[1]);
+            let edge =
+                (d - ComplexField::abs(c.proximal - c.distal)).min(c.proximal + c.distal - d);
+            delta.min(d).min(edge)
+        });
+        let h = 1e-3 * delta;
         let (j, hess) = robot.jacobian_and_hessian(x);
         let j_scale = j.amax();
         let mut j_err: f64 = 0.0;
         let mut h_err: f64 = 0.0;
         let h_scale = hess.iter().map(|m| m.amax()).fold(0.0, f64::max);
         for k in 0..M {
+            // x and y in mm; the orientation γ (k = 2) in rad.
+            let h = if k < 2 { h } else { h / scale };
             let mut step = SVector::<f64, M>::zeros();
             step[k] = h;
             // Angles wrap at ±π: differences of θ are taken modulo 2π.

@@ -7,3 +7,17 @@
 
 pub mod robots;
 pub mod sample;
+
+/// The proptest configuration of the property tests: 256 cases unless `PROPTEST_CASES` asks for
+/// more, failures saved to `tests/proptest-regressions/<name>.txt` (commit those files).
+pub fn proptest_config(name: &str) -> proptest::test_runner::Config {
+    let path: &'static str = Box::leak(format!("proptest-regressions/{name}.txt").into_boxed_str());
+    proptest::test_runner::Config {
+        failure_persistence: Some(Box::new(proptest::test_runner::FileFailurePersistence::Direct(
+            path,
+        ))),
+        ..proptest::test_runner::Config::with_cases(
+            proptest::test_runner::Config::default().cases.max(256),
+        )
+    }
+}

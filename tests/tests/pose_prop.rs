@@ -33,6 +33,12 @@ fn diff<const R: usize>(
     m
 }
 
+/// `a` reduced to `(−π, π]`.
+fn wrap(a: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    a - tau * (a / tau).round()
+}
+
 fn perp(v: Vector2<f64>) -> Vector2<f64> {
     Vector2::new(-v.y, v.x)
 }
@@ -59,8 +65,11 @@ fn check<R: ParallelRobot<N, 3>, const N: usize>(
 ) -> Result<(), TestCaseError> {
     let (j, h) = robot.jacobian_and_hessian(&x0);
     prop_assert_eq!(j, robot.jacobian(&x0));
-    // J against θ(X): each row is ∇θ_i (θ varies smoothly near x0: no wrap within the stencil).
-    let j_cd = diff(|x| robot.inverse_kinematics(&x), x0);
+    // J against θ(X): each row is ∇θ_i. θ is taken relative to θ(x0) modulo 2π, so a joint
+    // angle near ±π does not jump inside the stencil.
+    let theta0 = robot.inverse_kinematics(&x0);
+    let dtheta = |x: Vector3<f64>| (robot.inverse_kinematics(&x) - theta0).map(wrap);
+    let j_cd = diff(dtheta, x0);
     close("J", &j, &j_cd, j.amax())?;
     // H against J, slice by slice, and per-chain symmetry.
     let hs = h.iter().map(|m| m.amax()).fold(0.0, f64::max);
@@ -76,15 +85,8 @@ fn check<R: ParallelRobot<N, 3>, const N: usize>(
         }
     }
     // K: d/dX of W(X) = J(X)ᵀ (τ0 + diag(k)(θ(X) − θ(X0))).
-    let theta0 = robot.inverse_kinematics(&x0);
     let kk = robot.stiffness(&x0, &tau, &k);
-    let k_cd = diff(
-        |x| {
-            robot.jacobian(&x).transpose()
-                * (tau + k.component_mul(&(robot.inverse_kinematics(&x) - theta0)))
-        },
-        x0,
-    );
+    let k_cd = diff(|x| robot.jacobian(&x).transpose() * (tau + k.component_mul(&dtheta(x))), x0);
     close("K", &kk, &k_cd, kk.amax())?;
     prop_assert!((kk - kk.transpose()).amax() <= 1e-12 * kk.amax());
     // Ks: d/dX of the frozen-B line-spring wrench of SPEC §9.
@@ -146,7 +148,7 @@ fn stiffnesses<const N: usize>() -> impl Strategy<Value = SVector<f64, N>> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    #![proptest_config(kinegen_tests::proptest_config("pose_prop"))]
 
     #[test]
     fn three_chains(x in pose(), seeds in [chain_seed(), chain_seed(), chain_seed()],

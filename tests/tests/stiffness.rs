@@ -21,7 +21,8 @@ fn jacobian_cd(f: impl Fn(Vector2<f64>) -> Vector2<f64>, x0: Vector2<f64>, h: f6
     for k in 0..2 {
         let mut e = Vector2::zeros();
         e[k] = h;
-        let d = (f(x0 - 2.0 * e) - 8.0 * f(x0 - e) + 8.0 * f(x0 + e) - f(x0 + 2.0 * e)) / (12.0 * h);
+        let d =
+            (f(x0 - 2.0 * e) - 8.0 * f(x0 - e) + 8.0 * f(x0 + e) - f(x0 + 2.0 * e)) / (12.0 * h);
         m.set_column(k, &d);
     }
     m
@@ -36,7 +37,10 @@ fn restoring_load<R: ParallelRobot<N, 2>, const N: usize>(
 ) -> impl Fn(Vector2<f64>) -> Vector2<f64> + '_ {
     let theta0 = robot.inverse_kinematics(&x0);
     move |x| {
-        let dtheta = robot.inverse_kinematics(&x) - theta0;
+        // θ(x) − θ(x0) modulo 2π: a joint angle near ±π must not jump by 2π.
+        let tau_2pi = std::f64::consts::TAU;
+        let dtheta =
+            (robot.inverse_kinematics(&x) - theta0).map(|a| a - tau_2pi * (a / tau_2pi).round());
         robot.jacobian(&x).transpose() * (tau + k.component_mul(&dtheta))
     }
 }
@@ -79,7 +83,8 @@ fn closed_form_gap<R: ParallelRobot<N, 2>, const N: usize>(
         let cot = 1.0 / phi[i].tan();
         let (si, sp) = (s[i], perp(s[i]));
         d += tau[i] * cot / (r[i] * b)
-            * ((cot + b / r[i]) * si * si.transpose() - (si * sp.transpose() + sp * si.transpose()));
+            * ((cot + b / r[i]) * si * si.transpose()
+                - (si * sp.transpose() + sp * si.transpose()));
     }
     d
 }
@@ -127,11 +132,12 @@ fn torques<const N: usize>() -> impl Strategy<Value = SVector<f64, N>> {
 
 /// Actuator stiffnesses log-uniform in [1e2, 1e6] N·mm/rad.
 fn stiffnesses<const N: usize>() -> impl Strategy<Value = SVector<f64, N>> {
-    proptest::array::uniform::<_, N>(2.0..6.0f64).prop_map(|e| SVector::from(e.map(|e| 10f64.powf(e))))
+    proptest::array::uniform::<_, N>(2.0..6.0f64)
+        .prop_map(|e| SVector::from(e.map(|e| 10f64.powf(e))))
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    #![proptest_config(kinegen_tests::proptest_config("stiffness"))]
 
     #[test]
     fn stiffness_three_chains(

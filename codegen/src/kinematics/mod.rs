@@ -126,10 +126,17 @@ impl Kinematics {
                 let jg = lin_sub(&mut pool, q[0], c.jacobian_row[1], q[1], c.jacobian_row[0]);
                 c.jacobian_row.push(jg);
             }
-            c.hessian = input
-                .iter()
-                .map(|&xk| c.jacobian_row.iter().map(|&jp| pool.diff(jp, xk)).collect())
-                .collect();
+            // H_k[i][p] = ∂²θ_i/∂X_k∂X_p is symmetric in (k, p): differentiate the upper
+            // triangle and mirror it, so CSE does not have to prove the two paths equal.
+            let m = input.len();
+            let mut h = vec![vec![pool.constant(0.0); m]; m];
+            for (k, &xk) in input.iter().enumerate() {
+                for (p, &jp) in c.jacobian_row.iter().enumerate().skip(k) {
+                    h[k][p] = pool.diff(jp, xk);
+                    h[p][k] = h[k][p];
+                }
+            }
+            c.hessian = h;
             let inv_b = pool.recip(b);
             extra.push((inv_b, q));
             chains.push(c);

@@ -1,0 +1,36 @@
+//! Criterion benches of every case of `kinegen_bench::cases` (the same sweeps as the
+//! `kinegen-bench` table): one group per function, one bench per method, each iteration a sweep
+//! over R0's 360 circle poses (throughput in poses).
+//!
+//! `cargo bench -p kinegen-bench` runs them all (about a minute); for a quick look
+//! `cargo bench -p kinegen-bench -- --quick jh`, or narrow with a filter such as `j/gen`.
+
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use kinegen_bench::cases::{cases, Inputs};
+use kinegen_bench::Function;
+
+fn sweeps(c: &mut Criterion) {
+    let inputs = Inputs::new();
+    let all = cases();
+    for function in Function::ALL {
+        let mut group = c.benchmark_group(function.name());
+        group.throughput(Throughput::Elements(inputs.evaluations() as u64));
+        for case in all.iter().filter(|c| c.function == function) {
+            group.bench_function(case.method.name(), |b| b.iter(|| (case.sweep)(&inputs)));
+        }
+        group.finish();
+    }
+}
+
+criterion_group! {
+    name = benches;
+    // Modest: the machine is shared, and the `kinegen-bench` table is the comparison of record.
+    config = Criterion::default()
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(2))
+        .sample_size(30);
+    targets = sweeps
+}
+criterion_main!(benches);

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Instructions per evaluation under callgrind, loop overhead subtracted, and the divisions,
+# square roots and calls in each sweep's machine code. See README.md.
+#
+#   bench/callgrind.sh [REPS] [FUNCTION[:METHOD] ...]      (default: 100 j jh k)
+#
+# BIN overrides the binary (default target/release/callgrind_loop, built if missing).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+reps=${1:-100}
+shift || true
+functions=("$@")
+[ ${#functions[@]} -gt 0 ] || functions=(j jh k)
+bin=${BIN:-target/release/callgrind_loop}
+[ -x "$bin" ] || cargo build --release -p kinegen-bench --bin callgrind_loop
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+
+# Total Ir of one run: the `summary:` line of the callgrind output file.
+ir() {
+    valgrind --tool=callgrind --callgrind-out-file="$out/cg.out" "$bin" "$1" "$reps" 2>/dev/null
+    awk '/^summary:/ { print $2 }' "$out/cg.out"
+}
+
+objdump -d -C --no-show-raw-insn "$bin" > "$out/asm"
+# The disassembly of one sweep function, e.g. kinegen_bench::cases::jh_generated.
+body() {
+    awk -v name="kinegen_bench::cases::$1>:" '$0 ~ name { p = 1; next } p && /^$/ { exit } p' "$out/asm"
+}
+
+declare -A base
+printf '%-12s %10s   %s\n' "function" "Ir/eval" "instructions in the sweep's own code (a packed op serves several chains or poses)"
+for f in "${functions[@]}"; do
+    name=${f%%:*}
+    method=gen
+    [[ $f == *:* ]] && method=${f#*:}
+    overhead=none
+    [ "$method" = x4 ] && overhead=none:x4
+    [ -n "${base[$overhead]:-}" ] || base[$overhead]=$(ir "$overhead")
+    total=$(ir "$f")
+    per=$(awk -v t="$total" -v b="${base[$overhead]}" -v n="$reps" \
+        'BEGIN { printf "%.1f", (t - b) / (360 * n) }')
+    suffix=$method
+    [ "$method" = gen ] && suffix=generated
+    code=$(body "${name}_${suffix}")
+    count() { grep -cE "$1" <<<"$code" || true; }
+    printf '%-12s %10s   divsd %s divpd %s sqrtsd %s sqrtpd %s call %s\n' "$f" "$per" \
+        "$(count '\sv?divsd')" "$(count '\sv?divpd')" "$(count '\sv?sqrtsd')" "$(count '\sv?sqrtpd')" \
+        "$(count '\scall')"
+done

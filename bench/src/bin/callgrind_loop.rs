@@ -1,0 +1,43 @@
+//! `callgrind_loop FUNCTION[:METHOD] REPS`: runs the 360-pose sweep of one function REPS times,
+//! for instruction counts under `valgrind --tool=callgrind`.
+//!
+//! FUNCTION is `ik`, `j`, `jh`, `k`, `minmax`, or `none` (the loop with no call, to subtract);
+//! METHOD is `gen` (the default), `x4`, `dual`, `cd`, `hand` or `fused`. Instructions per
+//! evaluation = (Ir(FUNCTION) − Ir(none)) / (360 · REPS); for `x4` subtract `none:x4`. See the
+//! crate's README for the commands.
+
+use std::process::ExitCode;
+
+use kinegen_bench::cases::{self, Function, Inputs, Method};
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let usage = || {
+        eprintln!(
+            "usage: callgrind_loop FUNCTION[:METHOD] REPS\n  FUNCTION: ik j jh k minmax none\n  \
+             METHOD: gen x4 dual cd hand fused"
+        );
+        ExitCode::FAILURE
+    };
+    let [which, reps] = args.as_slice() else { return usage() };
+    let Ok(reps) = reps.parse::<u64>() else { return usage() };
+    let (function, method) = which.split_once(':').unwrap_or((which, "gen"));
+    let Some(method) = Method::from_name(method) else { return usage() };
+    let sweep = if function == "none" {
+        cases::overhead(method)
+    } else {
+        let Some(function) = Function::from_name(function) else { return usage() };
+        match cases::find(function, method) {
+            Some(case) => case.sweep,
+            None => {
+                eprintln!("no `{}` variant of `{}`", method.name(), function.name());
+                return ExitCode::FAILURE;
+            }
+        }
+    };
+    let inputs = Inputs::new();
+    for _ in 0..reps {
+        sweep(std::hint::black_box(&inputs));
+    }
+    ExitCode::SUCCESS
+}

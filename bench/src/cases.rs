@@ -1,0 +1,322 @@
+//! What is timed: one [`Case`] per function and method, each a sweep over the 360 circle poses
+//! with inputs and outputs behind [`black_box`], so nothing is hoisted out of the loop or
+//! removed as dead code.
+//!
+//! Every sweep is its own `#[inline(never)]` function (`kinegen_bench::cases::j_generated`, …)
+//! so the timing harness, the criterion benches and the callgrind loop run the same machine code,
+//! and `objdump -d -C` finds each loop by name. Functions called inside a sweep are inlined into
+//! it as they would be in a user's loop.
+
+use std::hint::black_box;
+
+use kinegen::distribution::min_max;
+use kinegen::nalgebra::{Matrix3x2, Vector2, Vector3};
+use kinegen::simba::simd::{SimdValue, WideF64x4};
+use kinegen::ParallelRobot;
+use serde::Serialize;
+
+use crate::robot::{self, Reference};
+use crate::{diff, dual, hand};
+
+/// Four poses in SIMD lanes.
+pub type Lanes = WideF64x4;
+
+/// A benchmarked function.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Function {
+    /// `inverse_kinematics`: `θ`.
+    Ik,
+    /// `jacobian`: `J`.
+    J,
+    /// `jacobian_and_hessian`: `J` and `H` from one body.
+    Jh,
+    /// `stiffness`: `K` for fixed `τ`, `k`.
+    K,
+    /// `distribution::min_max` on a precomputed `J` and the circle's load.
+    MinMax,
+}
+
+impl Function {
+    /// Every function, in table order.
+    pub const ALL: [Function; 5] =
+        [Function::Ik, Function::J, Function::Jh, Function::K, Function::MinMax];
+
+    /// The short name (`ik`, `j`, `jh`, `k`, `minmax`), as the callgrind loop takes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Function::Ik => "ik",
+            Function::J => "j",
+            Function::Jh => "jh",
+            Function::K => "k",
+            Function::MinMax => "minmax",
+        }
+    }
+
+    /// What it computes, for the table.
+    pub fn label(self) -> &'static str {
+        match self {
+            Function::Ik => "IK (θ)",
+            Function::J => "J",
+            Function::Jh => "J+H",
+            Function::K => "K",
+            Function::MinMax => "min_max",
+        }
+    }
+
+    /// The function named `name` (see [`name`](Self::name)).
+    pub fn from_name(name: &str) -> Option<Function> {
+        Function::ALL.into_iter().find(|f| f.name() == name)
+    }
+}
+
+/// How a function is computed.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// kinegen's generated code (the runtime's code for `min_max`) over `f64`.
+    Generated,
+    /// The same over `WideF64x4`, four poses per call; timed per pose.
+    GeneratedX4,
+    /// num-dual forward-mode AD over the hand-written trig inverse kinematics.
+    NumDual,
+    /// Central differences over the hand-written trig inverse kinematics.
+    CentralDiff,
+    /// Hand-written closed form with nalgebra (the trig inverse kinematics for `ik`).
+    Hand,
+    /// Hand-written closed form with the algebra fused to one division per chain.
+    HandFused,
+}
+
+impl Method {
+    /// Every method, in column order.
+    pub const ALL: [Method; 6] = [
+        Method::Generated,
+        Method::GeneratedX4,
+        Method::NumDual,
+        Method::CentralDiff,
+        Method::Hand,
+        Method::HandFused,
+    ];
+
+    /// The short name (`gen`, `x4`, `dual`, `cd`, `hand`, `fused`), the callgrind loop's suffix.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Generated => "gen",
+            Method::GeneratedX4 => "x4",
+            Method::NumDual => "dual",
+            Method::CentralDiff => "cd",
+            Method::Hand => "hand",
+            Method::HandFused => "fused",
+        }
+    }
+
+    /// The column header.
+    pub fn label(self) -> &'static str {
+        match self {
+            Method::Generated => "kinegen f64",
+            Method::GeneratedX4 => "kinegen f64x4",
+            Method::NumDual => "num-dual",
+            Method::CentralDiff => "central diff",
+            Method::Hand => "hand nalgebra",
+            Method::HandFused => "hand fused",
+        }
+    }
+
+    /// The method named `name` (see [`name`](Self::name)).
+    pub fn from_name(name: &str) -> Option<Method> {
+        Method::ALL.into_iter().find(|m| m.name() == name)
+    }
+}
+
+/// The inputs every sweep reads: the circle poses (and in lanes), the generated `J` at each pose
+/// for `min_max`, and the fixed load, torques and stiffnesses.
+#[derive(Clone, Debug)]
+pub struct Inputs {
+    /// The 360 circle poses.
+    pub poses: Vec<Vector2<f64>>,
+    /// The same, four per element (90 elements).
+    pub lanes: Vec<Vector2<Lanes>>,
+    /// The generated `J` at each pose.
+    pub jacobians: Vec<Matrix3x2<f64>>,
+    /// The same, four per element.
+    pub jacobian_lanes: Vec<Matrix3x2<Lanes>>,
+    /// The load `F` of `min_max` (N).
+    pub load: Vector2<f64>,
+    /// `F` in every lane.
+    pub load_lanes: Vector2<Lanes>,
+    /// `τ` of `K` (N·mm).
+    pub tau: Vector3<f64>,
+    /// `τ` in every lane.
+    pub tau_lanes: Vector3<Lanes>,
+    /// `k` of `K` (N·mm/rad).
+    pub k: Vector3<f64>,
+    /// `k` in every lane.
+    pub k_lanes: Vector3<Lanes>,
+}
+
+impl Default for Inputs {
+    fn default() -> Self {
+        Inputs::new()
+    }
+}
+
+impl Inputs {
+    /// The circle of SPEC §6 with [`robot::LOAD`], [`robot::TORQUES`] and
+    /// [`robot::STIFFNESSES`].
+    pub fn new() -> Inputs {
+        let poses = robot::circle_poses();
+        let jacobians: Vec<_> = poses.iter().map(|x| Reference.jacobian(x)).collect();
+        let lanes =
+            poses.chunks_exact(4).map(|p| Vector2::from_fn(|r, _| pack(p, |x| x[r]))).collect();
+        let jacobian_lanes = jacobians
+            .chunks_exact(4)
+            .map(|j| Matrix3x2::from_fn(|r, c| pack(j, |m| m[(r, c)])))
+            .collect();
+        let (load, tau, k) = (Vector2::from(robot::LOAD), robot::torques(), robot::stiffnesses());
+        Inputs {
+            poses,
+            lanes,
+            jacobians,
+            jacobian_lanes,
+            load,
+            load_lanes: load.map(Lanes::splat),
+            tau,
+            tau_lanes: tau.map(Lanes::splat),
+            k,
+            k_lanes: k.map(Lanes::splat),
+        }
+    }
+
+    /// The number of evaluations (poses) one sweep makes.
+    pub fn evaluations(&self) -> usize {
+        self.poses.len()
+    }
+}
+
+/// Four values, one per lane, read from four consecutive items.
+pub fn pack<I>(items: &[I], f: impl Fn(&I) -> f64) -> Lanes {
+    Lanes::from([f(&items[0]), f(&items[1]), f(&items[2]), f(&items[3])])
+}
+
+/// Lane `lane` of a vector or matrix of lanes.
+pub fn lane<const R: usize, const C: usize>(
+    m: &kinegen::nalgebra::SMatrix<Lanes, R, C>,
+    lane: usize,
+) -> kinegen::nalgebra::SMatrix<f64, R, C> {
+    m.map(|v| v.extract(lane))
+}
+
+/// One benchmarked pair of function and method: a sweep over all poses.
+#[derive(Copy, Clone, Debug)]
+pub struct Case {
+    /// What is computed.
+    pub function: Function,
+    /// How.
+    pub method: Method,
+    /// One sweep over the 360 poses.
+    pub sweep: fn(&Inputs),
+}
+
+/// Sweeps over `poses` calling `$f(x)` (or over lanes), black-boxing input and output.
+macro_rules! sweeps {
+    ($($(#[$doc:meta])* $name:ident: $field:ident => |$x:ident, $inp:ident| $call:expr;)*) => {
+        $(
+            $(#[$doc])*
+            #[inline(never)]
+            pub fn $name($inp: &Inputs) {
+                for $x in &$inp.$field {
+                    let $x = black_box($x);
+                    black_box($call);
+                }
+            }
+        )*
+    };
+}
+
+sweeps! {
+    /// The loop alone, for subtracting its cost from callgrind counts.
+    none: poses => |x, inp| x;
+    /// The loop alone over lanes.
+    none_x4: lanes => |x, inp| x;
+    /// Generated `θ`.
+    ik_generated: poses => |x, inp| Reference.inverse_kinematics(x);
+    /// Generated `θ`, four poses per call.
+    ik_x4: lanes => |x, inp| Reference.inverse_kinematics(x);
+    /// The hand-written trig `θ`.
+    ik_hand: poses => |x, inp| hand::inverse_kinematics_f64(x);
+    /// Generated `J`.
+    j_generated: poses => |x, inp| Reference.jacobian(x);
+    /// Generated `J`, four poses per call.
+    j_x4: lanes => |x, inp| Reference.jacobian(x);
+    /// num-dual `J`.
+    j_dual: poses => |x, inp| dual::jacobian(x);
+    /// Central-difference `J`.
+    j_cd: poses => |x, inp| diff::jacobian(x);
+    /// Hand-written nalgebra `J`.
+    j_hand: poses => |x, inp| hand::jacobian(x);
+    /// Hand-written fused `J`.
+    j_fused: poses => |x, inp| hand::jacobian_fused(x);
+    /// Generated `J` and `H`.
+    jh_generated: poses => |x, inp| Reference.jacobian_and_hessian(x);
+    /// Generated `J` and `H`, four poses per call.
+    jh_x4: lanes => |x, inp| Reference.jacobian_and_hessian(x);
+    /// num-dual `J` and `H`.
+    jh_dual: poses => |x, inp| dual::jacobian_and_hessian(x);
+    /// Central-difference `J` and `H`.
+    jh_cd: poses => |x, inp| diff::jacobian_and_hessian(x);
+    /// Generated `K`.
+    k_generated: poses => |x, inp| Reference.stiffness(x, black_box(&inp.tau), black_box(&inp.k));
+    /// Generated `K`, four poses per call.
+    k_x4: lanes => |x, inp| Reference.stiffness(x, black_box(&inp.tau_lanes), black_box(&inp.k_lanes));
+    /// num-dual `K`.
+    k_dual: poses => |x, inp| dual::stiffness(x, black_box(&inp.tau), black_box(&inp.k));
+    /// Central-difference `K`.
+    k_cd: poses => |x, inp| diff::stiffness(x, black_box(&inp.tau), black_box(&inp.k));
+    /// `min_max` on `f64`.
+    minmax_generated: jacobians => |j, inp| min_max(j, black_box(&inp.load));
+    /// `min_max` on lanes.
+    minmax_x4: jacobian_lanes => |j, inp| min_max(j, black_box(&inp.load_lanes));
+}
+
+/// Every case, in table order.
+pub fn cases() -> Vec<Case> {
+    use Function as F;
+    use Method as M;
+    let case = |function, method, sweep| Case { function, method, sweep };
+    vec![
+        case(F::Ik, M::Generated, ik_generated as fn(&Inputs)),
+        case(F::Ik, M::GeneratedX4, ik_x4),
+        case(F::Ik, M::Hand, ik_hand),
+        case(F::J, M::Generated, j_generated),
+        case(F::J, M::GeneratedX4, j_x4),
+        case(F::J, M::NumDual, j_dual),
+        case(F::J, M::CentralDiff, j_cd),
+        case(F::J, M::Hand, j_hand),
+        case(F::J, M::HandFused, j_fused),
+        case(F::Jh, M::Generated, jh_generated),
+        case(F::Jh, M::GeneratedX4, jh_x4),
+        case(F::Jh, M::NumDual, jh_dual),
+        case(F::Jh, M::CentralDiff, jh_cd),
+        case(F::K, M::Generated, k_generated),
+        case(F::K, M::GeneratedX4, k_x4),
+        case(F::K, M::NumDual, k_dual),
+        case(F::K, M::CentralDiff, k_cd),
+        case(F::MinMax, M::Generated, minmax_generated),
+        case(F::MinMax, M::GeneratedX4, minmax_x4),
+    ]
+}
+
+/// The case of `function` by `method`, if there is one.
+pub fn find(function: Function, method: Method) -> Option<Case> {
+    cases().into_iter().find(|c| c.function == function && c.method == method)
+}
+
+/// The loop-only sweep matching `method`'s layout ([`none_x4`] for lanes, else [`none`]).
+pub fn overhead(method: Method) -> fn(&Inputs) {
+    if method == Method::GeneratedX4 {
+        none_x4
+    } else {
+        none
+    }
+}

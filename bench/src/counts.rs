@@ -1,0 +1,65 @@
+//! The generator's operation counts for R0, per generated method, from
+//! `kinegen_codegen::generate::functions` on the same declaration the benchmarks run.
+
+use serde::Serialize;
+
+use crate::robot::R0_SOURCE;
+
+/// The operations of one generated method's straight-line body.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct OpCount {
+    /// The method, e.g. `jacobian`.
+    pub function: String,
+    /// Additions and subtractions.
+    pub add: usize,
+    /// Multiplications.
+    pub mul: usize,
+    /// Divisions and reciprocals.
+    pub div: usize,
+    /// Negations.
+    pub neg: usize,
+    /// Square roots.
+    pub sqrt: usize,
+    /// `atan2`, `sin`, `cos` calls.
+    pub transcendental: usize,
+    /// All of them.
+    pub total: usize,
+}
+
+/// The model of R0 as the derive sees it.
+///
+/// # Panics
+/// If [`R0_SOURCE`] does not parse, which the derive on the same tokens rules out.
+pub fn r0_model() -> kinegen_codegen::model::Robot {
+    let input: syn::DeriveInput = syn::parse_str(R0_SOURCE).expect("R0 declaration parses");
+    kinegen_codegen::attr::parse_robot(&input).expect("R0 declaration is valid")
+}
+
+/// The operation counts of every generated method of R0, in the generator's order.
+pub fn op_counts() -> Vec<OpCount> {
+    kinegen_codegen::generate::functions(&r0_model())
+        .iter()
+        .map(|f| {
+            let c = f.counts();
+            OpCount {
+                function: f.name.to_string(),
+                add: c.add,
+                mul: c.mul,
+                div: c.div,
+                neg: c.neg,
+                sqrt: c.sqrt,
+                transcendental: c.transcendental,
+                total: c.total(),
+            }
+        })
+        .collect()
+}
+
+/// The formatted source of R0's generated `impl` (for reading what the benchmarks run).
+///
+/// # Panics
+/// If generation fails for R0, which the derive compiling rules out.
+pub fn generated_source() -> String {
+    let tokens = kinegen_codegen::generate::generate_impl(&r0_model()).expect("R0 generates");
+    kinegen_codegen::emit::format_file(&tokens)
+}

@@ -1,0 +1,207 @@
+//! The report: the timing table with ratios, the issue's targets, the generator's operation
+//! counts; shown as a text table ([`Display`](fmt::Display)) or JSON ([`Report::to_json`]).
+
+use std::fmt;
+
+use serde::Serialize;
+
+use crate::cases::{Function, Method};
+use crate::counts::OpCount;
+
+/// One timed cell: a function computed by a method.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Cell {
+    /// How it was computed.
+    pub method: Method,
+    /// Median ns per evaluation (per pose for lanes).
+    pub ns: f64,
+    /// Fastest sample, ns per evaluation.
+    pub min_ns: f64,
+    /// `ns` over the generated `f64` cell's `ns`: above 1 the alternative is slower.
+    pub ratio: f64,
+}
+
+/// One function's row.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Row {
+    /// The function.
+    pub function: Function,
+    /// Its cells, in [`Method::ALL`] order, only the methods measured.
+    pub cells: Vec<Cell>,
+}
+
+impl Row {
+    /// The cell of `method`, if measured.
+    pub fn cell(&self, method: Method) -> Option<&Cell> {
+        self.cells.iter().find(|c| c.method == method)
+    }
+}
+
+/// One of issue 7's speed targets, checked on this run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Target {
+    /// What is required, in words.
+    pub name: String,
+    /// The measured speed-up of the generated code (a ratio of medians).
+    pub value: f64,
+    /// The least speed-up that meets the target.
+    pub threshold: f64,
+    /// `value >= threshold`.
+    pub met: bool,
+}
+
+/// How the measured code was compiled.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct Build {
+    /// `release` or `debug` (then the numbers mean little).
+    pub profile: String,
+    /// The x86 SIMD features compiled in, of `sse2`, `avx`, `avx2`, `fma`, `avx512f`.
+    pub target_features: Vec<String>,
+}
+
+impl Build {
+    /// This crate's build.
+    pub fn current() -> Build {
+        let profile = if cfg!(debug_assertions) { "debug" } else { "release" };
+        let features = [
+            ("sse2", cfg!(target_feature = "sse2")),
+            ("avx", cfg!(target_feature = "avx")),
+            ("avx2", cfg!(target_feature = "avx2")),
+            ("fma", cfg!(target_feature = "fma")),
+            ("avx512f", cfg!(target_feature = "avx512f")),
+        ];
+        Build {
+            profile: profile.to_string(),
+            target_features: features
+                .into_iter()
+                .filter(|(_, on)| *on)
+                .map(|(name, _)| name.to_string())
+                .collect(),
+        }
+    }
+}
+
+/// Everything one run measured.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Report {
+    /// The robot (`R0`).
+    pub robot: String,
+    /// Evaluations per sweep (the 360 circle poses).
+    pub poses: usize,
+    /// Samples per case (the median is reported).
+    pub samples: usize,
+    /// Target duration of one sample, ms.
+    pub sample_ms: f64,
+    /// How this crate was compiled: `release` or `debug`, and the SIMD target features enabled
+    /// (`sse2` is the x86-64 default; `-C target-cpu=native` adds `avx2`, `fma`, …).
+    pub build: Build,
+    /// The timing table.
+    pub rows: Vec<Row>,
+    /// Issue 7's speed targets.
+    pub targets: Vec<Target>,
+    /// The generator's operation counts per generated method.
+    pub op_counts: Vec<OpCount>,
+}
+
+impl Report {
+    /// The row of `function`, if measured.
+    pub fn row(&self, function: Function) -> Option<&Row> {
+        self.rows.iter().find(|r| r.function == function)
+    }
+
+    /// The report as pretty-printed JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a report always serialises")
+    }
+
+    /// Issue 7's targets from the rows (a target whose cells were not measured is left out).
+    pub fn check_targets(rows: &[Row]) -> Vec<Target> {
+        let ns = |f: Function, m: Method| {
+            rows.iter().find(|r| r.function == f).and_then(|r| r.cell(m)).map(|c| c.ns)
+        };
+        let mut targets = Vec::new();
+        let mut push = |name: &str, value: Option<f64>, threshold: f64| {
+            if let Some(value) = value {
+                let met = value >= threshold;
+                targets.push(Target { name: name.to_string(), value, threshold, met });
+            }
+        };
+        let gen = |f| ns(f, Method::Generated);
+        let over = |f, m| Some(ns(f, m)? / gen(f)?);
+        push("J: hand-written nalgebra / generated", over(Function::J, Method::Hand), 1.0);
+        push("J+H: num-dual / generated", over(Function::Jh, Method::NumDual), 10.0);
+        push("J+H: central differences / generated", over(Function::Jh, Method::CentralDiff), 20.0);
+        push(
+            "J+H: f64x4 throughput / f64 throughput",
+            ns(Function::Jh, Method::Generated)
+                .zip(ns(Function::Jh, Method::GeneratedX4))
+                .map(|(a, b)| a / b),
+            2.5,
+        );
+        targets
+    }
+}
+
+const FIRST: usize = 9;
+const WIDTH: usize = 17;
+
+impl fmt::Display for Report {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "{}, {} circle poses: median of {} samples of ~{} ms, ns per evaluation \
+             (per pose for f64x4); (×r) = time / kinegen f64",
+            self.robot, self.poses, self.samples, self.sample_ms
+        )?;
+        let features = self.build.target_features.join(", ");
+        writeln!(f, "build: {}, target features: {}", self.build.profile, features)?;
+        let methods: Vec<Method> = Method::ALL
+            .into_iter()
+            .filter(|m| self.rows.iter().any(|r| r.cell(*m).is_some()))
+            .collect();
+        write!(f, "{:<FIRST$}", "function")?;
+        for m in &methods {
+            write!(f, "{:>WIDTH$}", m.label())?;
+        }
+        writeln!(f)?;
+        for row in &self.rows {
+            write!(f, "{:<FIRST$}", row.function.label())?;
+            for m in &methods {
+                let text = match row.cell(*m) {
+                    None => "—".to_string(),
+                    Some(c) if c.method == Method::Generated => format!("{:.1}", c.ns),
+                    Some(c) => format!("{:.1} (×{:.2})", c.ns, c.ratio),
+                };
+                write!(f, "{text:>WIDTH$}")?;
+            }
+            writeln!(f)?;
+        }
+        if !self.targets.is_empty() {
+            writeln!(f, "\ntargets (issue 7): speed-up of the generated code")?;
+            for t in &self.targets {
+                let verdict = if t.met { "met" } else { "MISSED" };
+                writeln!(
+                    f,
+                    "  {:<40} {:>7.2}×  (need ≥ {}×)  {verdict}",
+                    t.name, t.value, t.threshold
+                )?;
+            }
+        }
+        if !self.op_counts.is_empty() {
+            writeln!(f, "\ngenerator operation counts ({})", self.robot)?;
+            writeln!(
+                f,
+                "  {:<22}{:>6}{:>6}{:>6}{:>6}{:>6}{:>8}{:>7}",
+                "function", "add", "mul", "div", "neg", "sqrt", "transc", "total"
+            )?;
+            for c in &self.op_counts {
+                writeln!(
+                    f,
+                    "  {:<22}{:>6}{:>6}{:>6}{:>6}{:>6}{:>8}{:>7}",
+                    c.function, c.add, c.mul, c.div, c.neg, c.sqrt, c.transcendental, c.total
+                )?;
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,90 @@
+//! The timing harness: every case calibrated to a sample time, then sampled round-robin (so a
+//! noisy neighbour on the machine slows all cases alike instead of one), median per case.
+
+use std::time::{Duration, Instant};
+
+use crate::cases::{Case, Inputs};
+
+/// How long and how often to sample.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Options {
+    /// The target duration of one sample (a whole number of sweeps over the 360 poses).
+    pub sample_time: Duration,
+    /// Samples per case; the report gives their median.
+    pub samples: usize,
+}
+
+impl Default for Options {
+    /// 2 ms samples, 51 of them: about two seconds for the whole table. Short samples, many of
+    /// them, round-robin: a time slice lost to another process spoils a few samples, which the
+    /// median ignores, instead of one case's whole measurement.
+    fn default() -> Self {
+        Options { sample_time: Duration::from_millis(2), samples: 51 }
+    }
+}
+
+impl Options {
+    /// Tiny samples for tests and smoke runs (the numbers are noisy).
+    pub fn quick() -> Self {
+        Options { sample_time: Duration::from_micros(200), samples: 3 }
+    }
+}
+
+/// The measured time of one case.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Measurement {
+    /// The median over the samples, ns per evaluation (per pose).
+    pub median_ns: f64,
+    /// The fastest sample, ns per evaluation.
+    pub min_ns: f64,
+    /// Sweeps per sample.
+    pub sweeps: u64,
+}
+
+fn time(case: &Case, inputs: &Inputs, sweeps: u64) -> Duration {
+    let start = Instant::now();
+    for _ in 0..sweeps {
+        (case.sweep)(inputs);
+    }
+    start.elapsed()
+}
+
+/// Times every case, in the order given.
+pub fn measure(cases: &[Case], inputs: &Inputs, options: &Options) -> Vec<Measurement> {
+    let sweeps: Vec<u64> = cases
+        .iter()
+        .map(|case| {
+            // Warm up (caches, branch predictors, frequency), then size the sample.
+            let mut n = 1u64;
+            loop {
+                let t = time(case, inputs, n);
+                if t >= options.sample_time / 4 || n >= 1 << 30 {
+                    let per = t.as_secs_f64() / n as f64;
+                    break ((options.sample_time.as_secs_f64() / per).ceil() as u64).max(1);
+                }
+                n *= 2;
+            }
+        })
+        .collect();
+    let samples = options.samples.max(1);
+    let mut ns: Vec<Vec<f64>> = vec![Vec::with_capacity(samples); cases.len()];
+    let evaluations = inputs.evaluations() as f64;
+    for _ in 0..samples {
+        for (i, case) in cases.iter().enumerate() {
+            let t = time(case, inputs, sweeps[i]);
+            ns[i].push(t.as_nanos() as f64 / (sweeps[i] as f64 * evaluations));
+        }
+    }
+    ns.into_iter()
+        .zip(sweeps)
+        .map(|(mut v, sweeps)| {
+            v.sort_by(f64::total_cmp);
+            let median = if v.len() % 2 == 1 {
+                v[v.len() / 2]
+            } else {
+                0.5 * (v[v.len() / 2 - 1] + v[v.len() / 2])
+            };
+            Measurement { median_ns: median, min_ns: v[0], sweeps }
+        })
+        .collect()
+}

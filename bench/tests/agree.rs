@@ -1,0 +1,143 @@
+//! Every alternative computes what the generated code computes, so the timing comparison is like
+//! for like: at a few circle poses and a few off the circle, to tolerances set by each method's
+//! error (rounding for closed forms and AD, truncation and cancellation for differences).
+
+use kinegen::distribution::min_max;
+use kinegen::nalgebra::{Matrix3x2, SMatrix, Vector2};
+use kinegen::{Elbow, ParallelRobot};
+use kinegen_bench::cases::{self, lane, Inputs};
+use kinegen_bench::robot::{circle_poses, stiffnesses, torques, Reference};
+use kinegen_bench::{diff, dual, hand, Function, Method};
+
+/// Every 45th circle pose plus a few elsewhere in the workspace.
+fn poses() -> Vec<Vector2<f64>> {
+    let mut p: Vec<_> = circle_poses().into_iter().step_by(45).collect();
+    p.extend([
+        Vector2::new(200.0, 115.47005383792515),
+        Vector2::new(170.0, 90.0),
+        Vector2::new(240.0, 150.0),
+    ]);
+    p
+}
+
+/// `‖a − b‖∞ ≤ tol · ‖b‖∞`.
+fn close<const R: usize, const C: usize>(
+    a: &SMatrix<f64, R, C>,
+    b: &SMatrix<f64, R, C>,
+    tol: f64,
+    what: &str,
+) {
+    let err = (a - b).amax();
+    assert!(err <= tol * b.amax(), "{what}: error {err:e} vs scale {:e}\n{a}\n{b}", b.amax());
+}
+
+#[test]
+fn hand_chains_are_r0() {
+    for (h, c) in hand::CHAINS.iter().zip(Reference.chains()) {
+        assert_eq!(h.base, c.base);
+        assert_eq!((h.proximal, h.distal), (c.proximal, c.distal));
+        assert_eq!(h.sigma, if c.elbow == Elbow::Left { 1.0 } else { -1.0 });
+    }
+}
+
+#[test]
+fn hand_inverse_kinematics_matches_modulo_two_pi() {
+    for x in poses() {
+        let gen = Reference.inverse_kinematics(&x);
+        for (i, t) in hand::inverse_kinematics_f64(&x).into_iter().enumerate() {
+            let d = (t - gen[i]).rem_euclid(core::f64::consts::TAU);
+            let d = d.min(core::f64::consts::TAU - d);
+            assert!(d < 1e-12, "θ_{i} at {x:?}: {t} vs {}", gen[i]);
+        }
+    }
+}
+
+#[test]
+fn jacobians_match() {
+    for x in poses() {
+        let gen = Reference.jacobian(&x);
+        close(&hand::jacobian(&x), &gen, 1e-12, "hand J");
+        close(&hand::jacobian_fused(&x), &gen, 1e-12, "fused J");
+        close(&dual::jacobian(&x), &gen, 1e-12, "num-dual J");
+        close(&diff::jacobian(&x), &gen, 1e-8, "central-difference J");
+    }
+}
+
+#[test]
+fn jacobians_and_hessians_match() {
+    for x in poses() {
+        let (j, h) = Reference.jacobian_and_hessian(&x);
+        let (jd, hd) = dual::jacobian_and_hessian(&x);
+        let (jc, hc) = diff::jacobian_and_hessian(&x);
+        close(&jd, &j, 1e-12, "num-dual J");
+        close(&jc, &j, 1e-7, "central-difference J");
+        for k in 0..2 {
+            close(&hd[k], &h[k], 1e-10, "num-dual H");
+            close(&hc[k], &h[k], 1e-5, "central-difference H");
+        }
+        // The generated pair agrees with the separate generated methods.
+        close(&j, &Reference.jacobian(&x), 1e-14, "J of J+H");
+        let hs = Reference.hessian(&x);
+        close(&h[0], &hs[0], 1e-14, "H of J+H");
+        close(&h[1], &hs[1], 1e-14, "H of J+H");
+    }
+}
+
+#[test]
+fn stiffnesses_match() {
+    let (tau, k) = (torques(), stiffnesses());
+    for x in poses() {
+        let gen = Reference.stiffness(&x, &tau, &k);
+        close(&dual::stiffness(&x, &tau, &k), &gen, 1e-10, "num-dual K");
+        close(&diff::stiffness(&x, &tau, &k), &gen, 1e-6, "central-difference K");
+    }
+}
+
+#[test]
+fn lanes_match_scalars() {
+    let inputs = Inputs::new();
+    for (n, xs) in inputs.lanes.iter().enumerate().step_by(15) {
+        let th = Reference.inverse_kinematics(xs);
+        let j = Reference.jacobian(xs);
+        let (jj, hh) = Reference.jacobian_and_hessian(xs);
+        let kk = Reference.stiffness(xs, &inputs.tau_lanes, &inputs.k_lanes);
+        let mm = min_max(&inputs.jacobian_lanes[n], &inputs.load_lanes);
+        for l in 0..4 {
+            let x = inputs.poses[4 * n + l];
+            assert_eq!(lane(xs, l), x);
+            close(&lane(&th, l), &Reference.inverse_kinematics(&x), 1e-15, "lane θ");
+            close(&lane(&j, l), &Reference.jacobian(&x), 1e-15, "lane J");
+            let (j1, h1) = Reference.jacobian_and_hessian(&x);
+            close(&lane(&jj, l), &j1, 1e-15, "lane J of J+H");
+            close(&lane(&hh[0], l), &h1[0], 1e-15, "lane H");
+            close(&lane(&hh[1], l), &h1[1], 1e-15, "lane H");
+            let k1 = Reference.stiffness(&x, &inputs.tau, &inputs.k);
+            close(&lane(&kk, l), &k1, 1e-15, "lane K");
+            let m1 = min_max(&inputs.jacobians[4 * n + l], &inputs.load);
+            close(&lane(&mm, l), &m1, 1e-12, "lane min_max");
+        }
+    }
+}
+
+#[test]
+fn inputs_are_the_circle() {
+    let inputs = Inputs::new();
+    assert_eq!(inputs.evaluations(), 360);
+    assert_eq!(inputs.lanes.len(), 90);
+    let j: Matrix3x2<f64> = inputs.jacobians[7];
+    assert_eq!(j, Reference.jacobian(&inputs.poses[7]));
+}
+
+#[test]
+fn every_case_sweeps_and_has_a_name() {
+    let inputs = Inputs::new();
+    for case in cases::cases() {
+        (case.sweep)(&inputs);
+        assert_eq!(Function::from_name(case.function.name()), Some(case.function));
+        assert_eq!(Method::from_name(case.method.name()), Some(case.method));
+        let found = cases::find(case.function, case.method).expect("findable");
+        assert_eq!(found.sweep as usize, case.sweep as usize);
+    }
+    cases::none(&inputs);
+    cases::none_x4(&inputs);
+}

@@ -1,0 +1,46 @@
+//! The report's structure (not its numbers: no timing assertions), the JSON rendering, and the
+//! operation counts' source.
+
+use kinegen_bench::{op_counts, run, Function, Method, Options};
+
+#[test]
+fn quick_report_has_every_row_cell_and_target() {
+    let report = run(&Options::quick());
+    assert_eq!(report.poses, 360);
+    assert_eq!(report.rows.len(), Function::ALL.len());
+    let cells = |f| report.row(f).expect("row").cells.len();
+    assert_eq!(cells(Function::Ik), 3);
+    assert_eq!(cells(Function::J), 6);
+    assert_eq!(cells(Function::Jh), 4);
+    assert_eq!(cells(Function::K), 4);
+    assert_eq!(cells(Function::MinMax), 2);
+    for row in &report.rows {
+        let gen = row.cell(Method::Generated).expect("generated cell");
+        assert_eq!(gen.ratio, 1.0);
+        for c in &row.cells {
+            assert!(c.ns > 0.0 && c.ns.is_finite() && c.min_ns <= c.ns);
+        }
+    }
+    assert_eq!(report.targets.len(), 4);
+
+    let text = report.to_string();
+    for needle in ["kinegen f64x4", "num-dual", "central diff", "J+H", "targets", "jacobian"] {
+        assert!(text.contains(needle), "table lacks {needle}:\n{text}");
+    }
+    let json: serde_json::Value = serde_json::from_str(&report.to_json()).expect("valid JSON");
+    assert_eq!(json["rows"][2]["function"], "jh");
+    assert_eq!(json["rows"][2]["cells"][1]["method"], "generated-x4");
+}
+
+#[test]
+fn op_counts_cover_the_benchmarked_methods() {
+    let counts = op_counts();
+    for name in ["inverse_kinematics", "jacobian", "jacobian_and_hessian", "stiffness"] {
+        let c = counts.iter().find(|c| c.function == name).expect(name);
+        assert!(
+            c.total > 0 && c.total == c.add + c.mul + c.div + c.neg + c.sqrt + c.transcendental
+        );
+    }
+    let ik = counts.iter().find(|c| c.function == "inverse_kinematics").unwrap();
+    assert_eq!(ik.transcendental, 3, "one atan2 per chain");
+}

@@ -1,0 +1,470 @@
+//! Property tests of the symbolic engine over random expressions of bounded depth in 2–3 symbols:
+//! hash-consing (building twice, or with commuted operands, gives the same id), construction-time
+//! simplification keeps values (against a direct `f64` evaluation of the same tree that never
+//! touches the pool), `diff` agrees with central differences, and `lower` + `Program::run` agrees
+//! with `ExprPool::eval`.
+//!
+//! Every operation has a safe domain, so each random tree is finite and smooth everywhere:
+//! denominators are `b² + 1/2`, square roots take `a² + 1`, `atan2` stays off its branch cut
+//! (`atan2(y, x² + 1/2)` or `atan2(y² + 1/2, x)`), integer powers are small.
+//!
+//! ## Tolerances
+//! Random trees can cancel catastrophically (`(t + 1e3) − t`), so a fixed relative tolerance would
+//! be either too loose or flaky. Instead every value comes with a first-order running error bound
+//! `e` (Wilkinson-style: each operation adds `|result|` and propagates its operands' bounds by the
+//! operation's partial derivatives; `ε·e` bounds the absolute rounding error). Two evaluations of
+//! one value by different but equivalent formulas differ by at most about twice that bound, so
+//! comparisons use `8·ε·e` (a factor 4 of slack for the second-order terms and for bounds computed
+//! on one of the two formulas). The bounds are computed by the test, not by the engine.
+
+use std::collections::HashMap;
+
+use kinegen_codegen::expr::{ExprId, ExprPool, Node};
+use kinegen_codegen::lower::{lower, Instr, Operand, Program};
+use proptest::prelude::*;
+use proptest::test_runner::FileFailurePersistence;
+
+const EPS: f64 = f64::EPSILON;
+
+/// 256 cases unless `PROPTEST_CASES` asks for more; failures are saved to
+/// `tests/proptest-regressions/expr_prop.txt` (commit that file).
+fn config() -> ProptestConfig {
+    ProptestConfig {
+        failure_persistence: Some(Box::new(FileFailurePersistence::Direct(
+            "proptest-regressions/expr_prop.txt",
+        ))),
+        ..ProptestConfig::with_cases(ProptestConfig::default().cases.max(256))
+    }
+}
+
+/// A random expression; each variant maps to the pool constructors named in its comment.
+#[derive(Clone, Debug)]
+enum Tree {
+    Sym(usize),
+    Const(f64),
+    /// `add`
+    Add(Box<Tree>, Box<Tree>),
+    /// `sub`
+    Sub(Box<Tree>, Box<Tree>),
+    /// `mul`
+    Mul(Box<Tree>, Box<Tree>),
+    /// `neg`
+    Neg(Box<Tree>),
+    /// `div(a, b² + 1/2)`
+    Div(Box<Tree>, Box<Tree>),
+    /// `recip(a² + 1/2)`
+    Recip(Box<Tree>),
+    /// `sqrt(a² + 1)`
+    Sqrt(Box<Tree>),
+    /// `powi(a, n)`, `n ∈ {2, 3}`
+    Powi(Box<Tree>, i32),
+    /// `powi(a² + 1/2, −n)`, `n ∈ {1, 2}`
+    NegPowi(Box<Tree>, i32),
+    /// `atan2(y, x² + 1/2)`: the right half-plane
+    AtanRight(Box<Tree>, Box<Tree>),
+    /// `atan2(y² + 1/2, x)`: the upper half-plane
+    AtanUp(Box<Tree>, Box<Tree>),
+    /// `sin`
+    Sin(Box<Tree>),
+    /// `cos`
+    Cos(Box<Tree>),
+}
+
+impl Tree {
+    /// Builds the tree in `pool`; `syms[i]` is the node of symbol `i`.
+    fn build(&self, p: &mut ExprPool, syms: &[ExprId]) -> ExprId {
+        let half = p.constant(0.5);
+        let one = p.constant(1.0);
+        match self {
+            Tree::Sym(i) => syms[*i],
+            Tree::Const(c) => p.constant(*c),
+            Tree::Add(a, b) => {
+                let (a, b) = (a.build(p, syms), b.build(p, syms));
+                p.add(a, b)
+            }
+            Tree::Sub(a, b) => {
+                let (a, b) = (a.build(p, syms), b.build(p, syms));
+                p.sub(a, b)
+            }
+            Tree::Mul(a, b) => {
+                let (a, b) = (a.build(p, syms), b.build(p, syms));
+                p.mul(a, b)
+            }
+            Tree::Neg(a) => {
+                let a = a.build(p, syms);
+                p.neg(a)
+            }
+            Tree::Div(a, b) => {
+                let a = a.build(p, syms);
+                let q = square_plus(p, b, syms, half);
+                p.div(a, q)
+            }
+            Tree::Recip(a) => {
+                let q = square_plus(p, a, syms, half);
+                p.recip(q)
+            }
+            Tree::Sqrt(a) => {
+                let q = square_plus(p, a, syms, one);
+                p.sqrt(q)
+            }
+            Tree::Powi(a, n) => {
+                let a = a.build(p, syms);
+                p.powi(a, *n)
+            }
+            Tree::NegPowi(a, n) => {
+                let q = square_plus(p, a, syms, half);
+                p.powi(q, -n)
+            }
+            Tree::AtanRight(y, x) => {
+                let y = y.build(p, syms);
+                let x = square_plus(p, x, syms, half);
+                p.atan2(y, x)
+            }
+            Tree::AtanUp(y, x) => {
+                let y = square_plus(p, y, syms, half);
+                let x = x.build(p, syms);
+                p.atan2(y, x)
+            }
+            Tree::Sin(a) => {
+                let a = a.build(p, syms);
+                p.sin(a)
+            }
+            Tree::Cos(a) => {
+                let a = a.build(p, syms);
+                p.cos(a)
+            }
+        }
+    }
+
+    /// The same expression with the operands of every `+` and `·` swapped.
+    fn commuted(&self) -> Tree {
+        let b = |t: &Tree| Box::new(t.commuted());
+        match self {
+            Tree::Sym(_) | Tree::Const(_) => self.clone(),
+            Tree::Add(x, y) => Tree::Add(b(y), b(x)),
+            Tree::Mul(x, y) => Tree::Mul(b(y), b(x)),
+            Tree::Sub(x, y) => Tree::Sub(b(x), b(y)),
+            Tree::Div(x, y) => Tree::Div(b(x), b(y)),
+            Tree::AtanRight(x, y) => Tree::AtanRight(b(x), b(y)),
+            Tree::AtanUp(x, y) => Tree::AtanUp(b(x), b(y)),
+            Tree::Neg(x) => Tree::Neg(b(x)),
+            Tree::Recip(x) => Tree::Recip(b(x)),
+            Tree::Sqrt(x) => Tree::Sqrt(b(x)),
+            Tree::Powi(x, n) => Tree::Powi(b(x), *n),
+            Tree::NegPowi(x, n) => Tree::NegPowi(b(x), *n),
+            Tree::Sin(x) => Tree::Sin(b(x)),
+            Tree::Cos(x) => Tree::Cos(b(x)),
+        }
+    }
+
+    /// Whether symbol `k` appears.
+    fn mentions(&self, k: usize) -> bool {
+        match self {
+            Tree::Sym(i) => *i == k,
+            Tree::Const(_) => false,
+            Tree::Add(a, b)
+            | Tree::Sub(a, b)
+            | Tree::Mul(a, b)
+            | Tree::Div(a, b)
+            | Tree::AtanRight(a, b)
+            | Tree::AtanUp(a, b) => a.mentions(k) || b.mentions(k),
+            Tree::Neg(a)
+            | Tree::Recip(a)
+            | Tree::Sqrt(a)
+            | Tree::Powi(a, _)
+            | Tree::NegPowi(a, _)
+            | Tree::Sin(a)
+            | Tree::Cos(a) => a.mentions(k),
+        }
+    }
+
+    /// Direct `f64` evaluation, with no pool involved: the value and its running error bound (in
+    /// units of ε).
+    fn eval(&self, x: &[f64]) -> Bounded {
+        match self {
+            Tree::Sym(i) => Bounded::exact(x[*i]),
+            Tree::Const(c) => Bounded::exact(*c),
+            Tree::Add(a, b) => a.eval(x).add(b.eval(x)),
+            Tree::Sub(a, b) => a.eval(x).add(b.eval(x).neg()),
+            Tree::Mul(a, b) => a.eval(x).mul(b.eval(x)),
+            Tree::Neg(a) => a.eval(x).neg(),
+            Tree::Div(a, b) => a.eval(x).mul(b.eval(x).square_plus(0.5).recip()),
+            Tree::Recip(a) => a.eval(x).square_plus(0.5).recip(),
+            Tree::Sqrt(a) => a.eval(x).square_plus(1.0).sqrt(),
+            Tree::Powi(a, n) => a.eval(x).powi(*n),
+            Tree::NegPowi(a, n) => a.eval(x).square_plus(0.5).recip().powi(*n),
+            Tree::AtanRight(y, x2) => Bounded::atan2(y.eval(x), x2.eval(x).square_plus(0.5)),
+            Tree::AtanUp(y, x2) => Bounded::atan2(y.eval(x).square_plus(0.5), x2.eval(x)),
+            Tree::Sin(a) => a.eval(x).sin(),
+            Tree::Cos(a) => a.eval(x).cos(),
+        }
+    }
+}
+
+/// `t² + c` in the pool.
+fn square_plus(p: &mut ExprPool, t: &Tree, syms: &[ExprId], c: ExprId) -> ExprId {
+    let t = t.build(p, syms);
+    let t2 = p.powi(t, 2);
+    p.add(t2, c)
+}
+
+/// A value and a first-order bound `e` on its absolute rounding error, in units of ε.
+#[derive(Copy, Clone, Debug)]
+struct Bounded {
+    v: f64,
+    e: f64,
+}
+
+impl Bounded {
+    fn exact(v: f64) -> Self {
+        Bounded { v, e: 0.0 }
+    }
+    /// Rounds the result of one operation: its own rounding adds `|v|`.
+    fn rounded(v: f64, propagated: f64) -> Self {
+        Bounded { v, e: propagated + v.abs() }
+    }
+    fn add(self, o: Self) -> Self {
+        Self::rounded(self.v + o.v, self.e + o.e)
+    }
+    fn neg(self) -> Self {
+        Bounded { v: -self.v, e: self.e }
+    }
+    fn mul(self, o: Self) -> Self {
+        Self::rounded(self.v * o.v, o.v.abs() * self.e + self.v.abs() * o.e)
+    }
+    fn recip(self) -> Self {
+        let r = 1.0 / self.v;
+        Self::rounded(r, self.e * r * r)
+    }
+    fn sqrt(self) -> Self {
+        let s = self.v.sqrt();
+        Self::rounded(s, self.e / (2.0 * s))
+    }
+    /// `a^n`, `n ≥ 1`, as the engine lowers it (repeated squaring): at most `n − 1` roundings.
+    fn powi(self, n: i32) -> Self {
+        let v = self.v.powi(n);
+        let d = f64::from(n) * self.v.abs().powi(n - 1);
+        Bounded { v, e: d * self.e + f64::from(n) * v.abs() }
+    }
+    fn square_plus(self, c: f64) -> Self {
+        self.powi(2).add(Bounded::exact(c))
+    }
+    fn atan2(y: Self, x: Self) -> Self {
+        let r2 = x.v * x.v + y.v * y.v;
+        Self::rounded(y.v.atan2(x.v), (x.v.abs() * y.e + y.v.abs() * x.e) / r2)
+    }
+    fn sin(self) -> Self {
+        Self::rounded(self.v.sin(), self.e)
+    }
+    fn cos(self) -> Self {
+        Self::rounded(self.v.cos(), self.e)
+    }
+}
+
+/// The same running error bound for any node of a pool (derivatives included), computed by the
+/// test from the node structure.
+fn pool_bound(p: &ExprPool, id: ExprId, x: &[f64], memo: &mut HashMap<ExprId, Bounded>) -> Bounded {
+    if let Some(b) = memo.get(&id) {
+        return *b;
+    }
+    let get = |c: ExprId, memo: &mut HashMap<ExprId, Bounded>| pool_bound(p, c, x, memo);
+    let b = match p.node(id) {
+        Node::Const(c) => Bounded::exact(c.get()),
+        Node::Sym(s) => Bounded::exact(x[s.index()]),
+        Node::Add(a, b) => get(a, memo).add(get(b, memo)),
+        Node::Mul(a, b) => get(a, memo).mul(get(b, memo)),
+        Node::Neg(a) => get(a, memo).neg(),
+        Node::Recip(a) => get(a, memo).recip(),
+        Node::Powi(a, n) => get(a, memo).powi(n),
+        Node::Sqrt(a) => get(a, memo).sqrt(),
+        Node::Atan2(y, xx) => Bounded::atan2(get(y, memo), get(xx, memo)),
+        Node::Sin(a) => get(a, memo).sin(),
+        Node::Cos(a) => get(a, memo).cos(),
+    };
+    memo.insert(id, b);
+    b
+}
+
+fn leaf(nsym: usize) -> impl Strategy<Value = Tree> {
+    prop_oneof![
+        3 => (0..nsym).prop_map(Tree::Sym),
+        // Special constants trigger the neutral/absorbing-element rules.
+        1 => prop_oneof![Just(0.0), Just(1.0), Just(-1.0), Just(2.0), Just(0.5)].prop_map(Tree::Const),
+        1 => (-2.0..2.0f64).prop_map(Tree::Const),
+    ]
+}
+
+/// Trees of depth ≤ 4 with at most about 24 nodes. A quarter of the binary nodes use one operand
+/// twice (`t + t`, `t − t`, `t · t`, ...), which exercises like terms and powers.
+fn tree(nsym: usize) -> impl Strategy<Value = Tree> {
+    leaf(nsym).prop_recursive(4, 24, 2, |inner| {
+        let pair = prop_oneof![
+            3 => (inner.clone(), inner.clone()),
+            1 => inner.clone().prop_map(|a| (a.clone(), a)),
+        ];
+        let b = Box::new;
+        prop_oneof![
+            pair.clone().prop_map(move |(x, y)| Tree::Add(b(x), b(y))),
+            pair.clone().prop_map(move |(x, y)| Tree::Sub(b(x), b(y))),
+            pair.clone().prop_map(move |(x, y)| Tree::Mul(b(x), b(y))),
+            pair.clone().prop_map(move |(x, y)| Tree::Div(b(x), b(y))),
+            pair.clone().prop_map(move |(x, y)| Tree::AtanRight(b(x), b(y))),
+            pair.prop_map(move |(x, y)| Tree::AtanUp(b(x), b(y))),
+            inner.clone().prop_map(move |x| Tree::Neg(b(x))),
+            inner.clone().prop_map(move |x| Tree::Recip(b(x))),
+            inner.clone().prop_map(move |x| Tree::Sqrt(b(x))),
+            (inner.clone(), 2..=3i32).prop_map(move |(x, n)| Tree::Powi(b(x), n)),
+            (inner.clone(), 1..=2i32).prop_map(move |(x, n)| Tree::NegPowi(b(x), n)),
+            inner.clone().prop_map(move |x| Tree::Sin(b(x))),
+            inner.prop_map(move |x| Tree::Cos(b(x))),
+        ]
+    })
+}
+
+/// A tree over 2 or 3 symbols and a point in `[−1.5, 1.5]ⁿ`.
+fn case() -> impl Strategy<Value = (Tree, Vec<f64>)> {
+    (2usize..=3).prop_flat_map(|n| (tree(n), prop::collection::vec(-1.5..1.5f64, n)))
+}
+
+/// The instructions of `program` whose result nothing reads.
+fn dead_instructions(program: &Program) -> Vec<usize> {
+    let mut used = vec![false; program.instrs.len()];
+    let mut mark = |o: &Operand| {
+        if let Operand::Temp(t) = o {
+            used[*t] = true;
+        }
+    };
+    for i in &program.instrs {
+        match i {
+            Instr::Add(a, b)
+            | Instr::Sub(a, b)
+            | Instr::Mul(a, b)
+            | Instr::Div(a, b)
+            | Instr::Atan2(a, b) => {
+                mark(a);
+                mark(b);
+            }
+            Instr::Neg(a) | Instr::Recip(a) | Instr::Sqrt(a) | Instr::Sin(a) | Instr::Cos(a) => {
+                mark(a)
+            }
+        }
+    }
+    for (_, o) in &program.outputs {
+        mark(o);
+    }
+    (0..used.len()).filter(|&i| !used[i]).collect()
+}
+
+/// A fresh pool with `n` symbols.
+fn pool(n: usize) -> (ExprPool, Vec<ExprId>) {
+    let mut p = ExprPool::new();
+    let syms = (0..n).map(|i| p.symbol(format!("s{i}"))).collect();
+    (p, syms)
+}
+
+/// `|a − b| ≤ 8·ε·e` (see the module docs), with `e` the larger of the two bounds.
+fn close(a: f64, b: f64, e: f64) -> bool {
+    (a - b).abs() <= 8.0 * EPS * e
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    /// Hash-consing: a second build adds no node and returns the same id; so does a build with
+    /// every commutative operation's operands swapped.
+    #[test]
+    fn interning_twice_gives_the_same_id((t, x) in case()) {
+        let (mut p, syms) = pool(x.len());
+        let first = t.build(&mut p, &syms);
+        let len = p.len();
+        prop_assert_eq!(t.build(&mut p, &syms), first);
+        prop_assert_eq!(p.len(), len, "the second build interned new nodes");
+        prop_assert_eq!(t.commuted().build(&mut p, &syms), first, "a + b and b + a differ");
+    }
+
+    /// Simplification keeps values: the pool's interpreter against the direct evaluation.
+    #[test]
+    fn simplification_preserves_values((t, x) in case()) {
+        let (mut p, syms) = pool(x.len());
+        let id = t.build(&mut p, &syms);
+        let direct = t.eval(&x);
+        let engine = p.eval(id, &x);
+        let bound = pool_bound(&p, id, &x, &mut HashMap::new());
+        prop_assert!(direct.v.is_finite(), "unsafe tree: {}", direct.v);
+        prop_assert!(
+            close(engine, direct.v, direct.e.max(bound.e)),
+            "pool {engine} vs direct {} (bound {:e} ε)", direct.v, direct.e.max(bound.e)
+        );
+    }
+
+    /// `diff` against central differences of the direct evaluation, per symbol.
+    ///
+    /// Step `h = ε^(1/3)·max(1, |x_k|)` balances the truncation error `h²|f'''|/6` against the
+    /// rounding error `ε·e/h` (both about 4e-11 for a unit-scale function). Neither is known a
+    /// priori for a random tree, so both are measured: the rounding part from the running bounds
+    /// `e(x ± h)`, the truncation part from a second difference `D(2h)` (`D(2h) − D(h) ≈ 3·h²f'''/6`,
+    /// so `|D(2h) − D(h)|` is three times the truncation error of `D(h)`, plus rounding noise).
+    /// The tolerance is that estimate, doubled, plus the rounding bound of the symbolic derivative
+    /// itself. On smooth cases it is about 1e-9 relative; it only widens where the function itself
+    /// makes a finite difference unreliable.
+    #[test]
+    fn diff_matches_central_differences((t, x) in case()) {
+        let (mut p, syms) = pool(x.len());
+        let f = t.build(&mut p, &syms);
+        for k in 0..x.len() {
+            let d = p.diff(f, syms[k]);
+            prop_assert_eq!(p.diff(f, syms[k]), d, "diff is not memoized");
+            if !t.mentions(k) {
+                prop_assert_eq!(p.as_const(d), Some(0.0), "∂f/∂s{} of a tree without s{}", k, k);
+                continue;
+            }
+            let exact = p.eval(d, &x);
+            let exact_err = pool_bound(&p, d, &x, &mut HashMap::new()).e;
+            let h = EPS.cbrt() * x[k].abs().max(1.0);
+            let at = |xk: f64| {
+                let mut y = x.clone();
+                y[k] = xk;
+                t.eval(&y)
+            };
+            // Divide by the step actually taken: `x ± h` round, `(x + h) − (x − h)` is exact.
+            let central = |h: f64| {
+                let (xp, xm) = (x[k] + h, x[k] - h);
+                let (fp, fm) = (at(xp), at(xm));
+                let d = (fp.v - fm.v) / (xp - xm);
+                (d, EPS * ((fp.e + fm.e) / (xp - xm) + 2.0 * d.abs()))
+            };
+            let (d1, r1) = central(h);
+            let (d2, r2) = central(2.0 * h);
+            let tol = 2.0 * ((d2 - d1).abs() + r1 + r2) + 8.0 * EPS * exact_err;
+            prop_assert!(
+                (exact - d1).abs() <= tol,
+                "∂f/∂s{}: diff {} vs central {} (tolerance {:e}, relative {:e})",
+                k, exact, d1, tol, tol / exact.abs()
+            );
+        }
+    }
+
+    /// Lowering keeps values: `Program::run` of `f` and its partial derivatives against
+    /// `ExprPool::eval` of the same nodes.
+    #[test]
+    fn lowering_preserves_values((t, x) in case()) {
+        let (mut p, syms) = pool(x.len());
+        let f = t.build(&mut p, &syms);
+        let mut outputs = vec![("f".to_string(), f)];
+        for (k, s) in syms.iter().enumerate() {
+            outputs.push((format!("d{k}"), p.diff(f, *s)));
+        }
+        let program = lower(&p, &outputs);
+        let run = program.run(&x);
+        prop_assert_eq!(run.len(), outputs.len());
+        let mut memo = HashMap::new();
+        for ((name, id), got) in outputs.iter().zip(&run) {
+            let want = p.eval(*id, &x);
+            let e = pool_bound(&p, *id, &x, &mut memo).e;
+            prop_assert!(close(*got, want, e), "{}: program {} vs pool {} (bound {:e} ε)", name, got, want, e);
+        }
+        // The program reads only the pool's symbols and has no dead instruction.
+        prop_assert!(program.symbols.iter().all(|s| s.index() < x.len()));
+        prop_assert_eq!(dead_instructions(&program), Vec::<usize>::new());
+    }
+}
