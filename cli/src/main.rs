@@ -6,6 +6,7 @@
 //!   min-max torque over load directions, as SVG heatmaps and a CSV.
 //! - `kinegen generate ROBOT.toml` prints the code `build.rs` would generate (`--check FILE`
 //!   fails on a stale copy, `--stats` prints operation counts).
+//! - `kinegen bench [--json]` times the generated code against the alternatives on R0.
 //!
 //! Every command computes everything first and writes its files last, each through a temporary
 //! file; any failure is printed with the path involved and exits with status 1.
@@ -14,6 +15,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod bench;
 mod generate;
 mod heatmap;
 mod map;
@@ -39,6 +41,8 @@ enum Command {
     Map(map::Args),
     /// Print the code generated from a TOML robot description (or check or count it).
     Generate(generate::Args),
+    /// Time the generated code against num-dual, central differences and hand-written code.
+    Bench(bench::Args),
 }
 
 fn main() -> ExitCode {
@@ -47,6 +51,7 @@ fn main() -> ExitCode {
         Command::Paper(args) => paper::run(args),
         Command::Map(args) => map::run(args),
         Command::Generate(args) => generate::run(args),
+        Command::Bench(args) => bench::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
