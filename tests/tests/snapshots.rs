@@ -15,6 +15,10 @@ const REFERENCE: &str = include_str!("../fixtures/reference.rs");
 const PARAM3: &str = include_str!("../fixtures/param3.rs");
 /// Literals and runtime values mixed in one chain, integer and negative literals, `crate = ..`.
 const MIXED: &str = include_str!("../fixtures/mixed.rs");
+/// R1 of SPEC §9: the classic 3-RRR with a moving platform.
+const R1: &str = include_str!("../fixtures/r1.rs");
+/// R2 of SPEC §9: a redundant 4-RRR with a moving platform.
+const R2: &str = include_str!("../fixtures/r2.rs");
 
 fn parse(src: &str) -> syn::DeriveInput {
     syn::parse_str(src).expect("fixtures are valid derive inputs")
@@ -63,12 +67,32 @@ fn op_counts_param3() {
     insta::assert_snapshot!(op_counts(PARAM3));
 }
 
+#[test]
+fn expansion_r1() {
+    insta::assert_snapshot!(expand(R1));
+}
+
+#[test]
+fn expansion_r2() {
+    insta::assert_snapshot!(expand(R2));
+}
+
+#[test]
+fn op_counts_r1() {
+    insta::assert_snapshot!(op_counts(R1));
+}
+
+#[test]
+fn op_counts_r2() {
+    insta::assert_snapshot!(op_counts(R2));
+}
+
 /// The fixtures are the robots the other tests compile (`src/robots.rs`), token for token, so the
 /// snapshots describe the code under test.
 #[test]
 fn fixtures_match_the_compiled_robots() {
     let robots = syn::parse_file(include_str!("../src/robots.rs")).expect("robots.rs parses");
-    for fixture in [REFERENCE, PARAM3] {
+    for fixture in [REFERENCE, PARAM3, R1, R2] {
         let fixture = parse(fixture);
         let compiled = robots
             .items
