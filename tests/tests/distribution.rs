@@ -306,6 +306,8 @@ fn check_basis<const N: usize, const K: usize>(c: &Case<N>) -> Result<(), TestCa
 }
 
 proptest! {
+    #![proptest_config(kinegen_tests::proptest_config("distribution"))]
+
     #[test]
     fn param3_properties((robot, x, f) in param3()) {
         let psi = robot.link_angles(&x);

@@ -1,46 +1,30 @@
 //! The linear methods: minimum norm, weighted pseudo-inverse, the null-space projector and bases.
 //!
-//! Every function here is straight-line arithmetic over `T: Real`: the 2×2 inverse is written in
-//! closed form with its determinant, loops run over the compile-time chain count only, and
+//! Every function here is straight-line arithmetic over `T: Real` and any supported task
+//! dimension `M` ([`TaskDim`]): the `M×M` inverse is written in closed form with its determinant
+//! (the adjugate), loops run over the compile-time chain count and task dimension only, and
 //! nothing allocates. At a singular pose (`det(JᵀJ) = 0`) the results are non-finite.
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{Const, SMatrix, SVector};
 
+use super::task::{dot_row, gram, inverse_sym, solve_sym, TaskDim};
 use crate::__private::c;
 use crate::Real;
-
-/// `JᵀJ` as its three distinct entries `(Σ J_i0², Σ J_i0 J_i1, Σ J_i1²)`, each row of `J`
-/// weighted by `v_i` (`v = 1` gives the plain Gram matrix).
-#[inline(always)]
-fn gram<T: Real, const N: usize>(j: &SMatrix<T, N, 2>, v: impl Fn(usize) -> T) -> (T, T, T) {
-    let mut a = T::zero();
-    let mut b = T::zero();
-    let mut d = T::zero();
-    for i in 0..N {
-        let (x, y) = (j[(i, 0)], j[(i, 1)]);
-        let w = v(i);
-        a += w * x * x;
-        b += w * x * y;
-        d += w * y * y;
-    }
-    (a, b, d)
-}
-
-/// `[[a, b], [b, d]]⁻¹ f` in closed form: `(d f_0 − b f_1, a f_1 − b f_0) / (a d − b²)`.
-#[inline(always)]
-fn solve_sym2<T: Real>((a, b, d): (T, T, T), f: &SVector<T, 2>) -> SVector<T, 2> {
-    let inv_det = T::one() / (a * d - b * b);
-    SVector::<T, 2>::new((d * f[0] - b * f[1]) * inv_det, (a * f[1] - b * f[0]) * inv_det)
-}
 
 /// The minimum-norm torques `τ_m = J (JᵀJ)⁻¹ F = (Jᵀ)⁺ F`: the first term of the paper's Eq. (10).
 ///
 /// Of all `τ` with `Jᵀτ = F` this is the one with the smallest Euclidean norm `‖τ‖₂` (it lies in
-/// the range of `J`, orthogonal to the null space of `Jᵀ`). Units: `J` in 1/mm, `F` in N, `τ` in
-/// N·mm. For `N = 2` it is the unique solution `J⁻ᵀF`.
+/// the range of `J`, orthogonal to the null space of `Jᵀ`). `(JᵀJ)⁻¹` is the closed-form
+/// adjugate of the `M×M` Gram matrix. Units: point task (`M = 2`) `J` in 1/mm, `F` in N; pose
+/// task (`M = 3`) `J` in [1/mm, 1/mm, 1], `F = W = (F_x, F_y, M_z)` in N, N, N·mm (moment about
+/// `C`); `τ` in N·mm. For `N = M` it is the unique solution `J⁻ᵀF`.
 ///
 /// Branch-free and allocation-free, so it runs on SIMD lanes (`simba::simd::WideF64x4`, …).
-/// The relative residual of `Jᵀτ = F` is about `ε · cond(J)²` (the Gram matrix is formed).
+/// The relative residual of `Jᵀτ = F` is about `ε · cond(J)²` (the Gram matrix is formed). For
+/// `M = 3`, whose mixed column units alone put `cond(J)` near the attachment radius in mm, one
+/// step of iterative refinement (`τ += J (JᵀJ)⁻¹ (F − Jᵀτ)`) follows, which brings the residual
+/// back near rounding level (below `1e-9` relative up to `cond(J) = 10⁴` in the tests, where
+/// the plain Gram solve reaches `3e-8`).
 ///
 /// # Panics
 /// Never. At a singular pose (all rows of `J` parallel) the result is non-finite; use
@@ -55,10 +39,34 @@ fn solve_sym2<T: Real>((a, b, d): (T, T, T), f: &SVector<T, 2>) -> SVector<T, 2>
 /// let f = Vector2::new(1.0, 2.0);
 /// let tau = min_norm(&j, &f);
 /// assert!((j.transpose() * tau - f).norm() < 1e-12);
+///
+/// // The pose task: four chains, a wrench (F_x, F_y, M_z) in N, N, N·mm.
+/// use kinegen::nalgebra::{Matrix4x3, Vector3};
+/// let j = Matrix4x3::<f64>::new(1.0, 0.0, 2.0, 0.0, 1.0, -1.0, 1.0, 1.0, 0.5, -1.0, 2.0, 3.0);
+/// let w = Vector3::new(1.0, 2.0, 10.0);
+/// assert!((j.transpose() * min_norm(&j, &w) - w).norm() < 1e-12);
 /// ```
-pub fn min_norm<T: Real, const N: usize>(j: &SMatrix<T, N, 2>, f: &SVector<T, 2>) -> SVector<T, N> {
-    let g = solve_sym2(gram(j, |_| T::one()), f);
-    SVector::<T, N>::from_fn(|i, _| j[(i, 0)] * g[0] + j[(i, 1)] * g[1])
+pub fn min_norm<T: Real, const N: usize, const M: usize>(
+    j: &SMatrix<T, N, M>,
+    f: &SVector<T, M>,
+) -> SVector<T, N>
+where
+    Const<M>: TaskDim,
+{
+    let gram = gram(j, |_| T::one());
+    let g = solve_sym(&gram, f);
+    let tau = SVector::<T, N>::from_fn(|i, _| dot_row(j, i, &g));
+    if M == 2 {
+        tau
+    } else {
+        // The pose task's columns have different units (1/mm and 1), which alone makes
+        // cond(JᵀJ) about L² ≈ 10⁴ (L the attachment radius in mm): one step of iterative
+        // refinement, g += (JᵀJ)⁻¹ (F − Jᵀτ), brings the residual back to rounding level.
+        let r =
+            SVector::<T, M>::from_fn(|p, _| (0..N).fold(f[p], |acc, i| acc - j[(i, p)] * tau[i]));
+        let dg = solve_sym(&gram, &r);
+        SVector::<T, N>::from_fn(|i, _| tau[i] + dot_row(j, i, &dg))
+    }
 }
 
 /// The weighted pseudo-inverse torques `τ = W⁻¹ J (Jᵀ W⁻¹ J)⁻¹ F` with `W = diag(w)`: the
@@ -67,15 +75,17 @@ pub fn min_norm<T: Real, const N: usize>(j: &SMatrix<T, N, 2>, f: &SVector<T, 2>
 /// Of all `τ` with `Jᵀτ = F` this minimises the weighted norm `τᵀ W τ = Σ w_i τ_i²`: a large
 /// weight makes an actuator carry less. Equal weights give [`min_norm`]; scaling every weight by
 /// the same factor changes nothing. The weights must be positive (finite and `> 0`); they are
-/// dimensionless here (any common unit cancels). Units: `J` in 1/mm, `F` in N, `τ` in N·mm.
+/// dimensionless here (any common unit cancels). Units as in [`min_norm`] (point or pose
+/// task); `τ` in N·mm.
 ///
 /// Evaluated in the equivalent null-space form `τ = τ_m + B c` with `B` the orthonormal basis of
 /// `ker Jᵀ` ([`null_space_basis`]) and `(Bᵀ W B) c = −Bᵀ W τ_m` (a Cholesky solve of size
-/// `N − 2`). That needs no `W⁻¹` and leaves `Jᵀτ = F` as accurate as for [`min_norm`] however
+/// `N − M`). That needs no `W⁻¹` and leaves `Jᵀτ = F` as accurate as for [`min_norm`] however
 /// uneven the weights are; the range form above squares the weight ratio into the condition
 /// number of `Jᵀ W⁻¹ J` and fails outright for ratios near `1e12`, which
 /// [`paper_weighted`] produces whenever a minimum-norm torque is nearly zero.
 ///
+/// Any task dimension of [`TaskDim`]; for `N = M` it returns `J⁻ᵀF` whatever the weights.
 /// Branch-free and allocation-free.
 ///
 /// # Panics
@@ -95,38 +105,41 @@ pub fn min_norm<T: Real, const N: usize>(j: &SMatrix<T, N, 2>, f: &SVector<T, 2>
 /// let tau = weighted_pseudo_inverse(&j, &f, &Vector3::new(1e6, 1.0, 1.0));
 /// assert!((j.transpose() * tau - f).norm() < 1e-12 && tau[0].abs() < 1e-5);
 /// ```
-pub fn weighted_pseudo_inverse<T: Real, const N: usize>(
-    j: &SMatrix<T, N, 2>,
-    f: &SVector<T, 2>,
+pub fn weighted_pseudo_inverse<T: Real, const N: usize, const M: usize>(
+    j: &SMatrix<T, N, M>,
+    f: &SVector<T, M>,
     w: &SVector<T, N>,
-) -> SVector<T, N> {
+) -> SVector<T, N>
+where
+    Const<M>: TaskDim,
+{
     let tau_m = min_norm(j, f);
     let qr = Householder::new(j);
     let q: [SVector<T, N>; N] = core::array::from_fn(|k| qr.column(k));
-    // Columns 2.. of Q span ker Jᵀ. Lower triangle of G = BᵀWB and the right side −BᵀWτ_m.
+    // Columns M.. of Q span ker Jᵀ. Lower triangle of G = BᵀWB and the right side −BᵀWτ_m.
     let mut g = SMatrix::<T, N, N>::zeros();
     let mut c = SVector::<T, N>::zeros();
-    for k in 2..N {
-        for l in 2..=k {
+    for k in M..N {
+        for l in M..=k {
             g[(k, l)] = (0..N).fold(T::zero(), |acc, i| acc + w[i] * q[k][i] * q[l][i]);
         }
         c[k] = -(0..N).fold(T::zero(), |acc, i| acc + w[i] * q[k][i] * tau_m[i]);
     }
     // Cholesky G = L Lᵀ in place, then L y = rhs and Lᵀ c = y.
-    for k in 2..N {
-        let d = (2..k).fold(g[(k, k)], |acc, m| acc - g[(k, m)] * g[(k, m)]).simd_sqrt();
+    for k in M..N {
+        let d = (M..k).fold(g[(k, k)], |acc, m| acc - g[(k, m)] * g[(k, m)]).simd_sqrt();
         g[(k, k)] = d;
         for i in k + 1..N {
-            g[(i, k)] = (2..k).fold(g[(i, k)], |acc, m| acc - g[(i, m)] * g[(k, m)]) / d;
+            g[(i, k)] = (M..k).fold(g[(i, k)], |acc, m| acc - g[(i, m)] * g[(k, m)]) / d;
         }
     }
-    for k in 2..N {
-        c[k] = (2..k).fold(c[k], |acc, m| acc - g[(k, m)] * c[m]) / g[(k, k)];
+    for k in M..N {
+        c[k] = (M..k).fold(c[k], |acc, m| acc - g[(k, m)] * c[m]) / g[(k, k)];
     }
-    for k in (2..N).rev() {
+    for k in (M..N).rev() {
         c[k] = (k + 1..N).fold(c[k], |acc, m| acc - g[(m, k)] * c[m]) / g[(k, k)];
     }
-    (2..N).fold(tau_m, |tau, k| tau + q[k] * c[k])
+    (M..N).fold(tau_m, |tau, k| tau + q[k] * c[k])
 }
 
 /// The paper's weighted pseudo-inverse: Eq. (11) with `W = diag(|τ_m,i|)`, the magnitudes of the
@@ -137,7 +150,7 @@ pub fn weighted_pseudo_inverse<T: Real, const N: usize>(
 /// for that). Each weight is clamped below at `1e-12 · max|τ_m|` so that a zero component of
 /// `τ_m` cannot divide by zero; the weights are used divided by `max|τ_m|` (which changes
 /// nothing, see [`weighted_pseudo_inverse`]) and are all 1 when `F = 0`, so the result is `0`
-/// there, not NaN. Units: `J` in 1/mm, `F` in N, `τ` in N·mm.
+/// there, not NaN. Units as in [`min_norm`] (point or pose task); `τ` in N·mm.
 ///
 /// Branch-free and allocation-free.
 ///
@@ -145,10 +158,13 @@ pub fn weighted_pseudo_inverse<T: Real, const N: usize>(
 ///
 /// # Panics
 /// Never; non-finite at a singular pose.
-pub fn paper_weighted<T: Real, const N: usize>(
-    j: &SMatrix<T, N, 2>,
-    f: &SVector<T, 2>,
-) -> SVector<T, N> {
+pub fn paper_weighted<T: Real, const N: usize, const M: usize>(
+    j: &SMatrix<T, N, M>,
+    f: &SVector<T, M>,
+) -> SVector<T, N>
+where
+    Const<M>: TaskDim,
+{
     let tau_m = min_norm(j, f);
     let peak = max_abs(&tau_m);
     let positive = peak.simd_gt(T::zero());
@@ -173,24 +189,46 @@ pub fn max_abs<T: Real, const N: usize>(tau: &SVector<T, N>) -> T {
 
 /// The null-space projector `N = I − J (JᵀJ)⁻¹ Jᵀ` (the paper's `I − (Jᵀ)⁺Jᵀ` in Eq. (10)).
 ///
-/// `N` is symmetric and idempotent, `Jᵀ N = 0`, and its rank is `N − 2`: for any `Z`, `N Z`
+/// `N` is symmetric and idempotent, `Jᵀ N = 0`, and its rank is `N − M`: for any `Z`, `N Z`
 /// changes the torques without changing the load they balance (`Jᵀ(τ + N Z) = Jᵀτ`).
-/// Dimensionless. Branch-free and allocation-free.
+/// Dimensionless. Branch-free and allocation-free; any task dimension of [`TaskDim`]. For
+/// `M = 2` it is evaluated in this Gram form; for `M = 3` as the equal `I − Q₁Q₁ᵀ` (`Q₁` the
+/// first three columns of the Householder `Q` of `J`, see [`null_space_basis`]), because the
+/// pose task's mixed column units make the Gram form lose `ε · cond(J)²`.
 ///
 /// # Panics
 /// Never; non-finite at a singular pose.
-pub fn null_space_projector<T: Real, const N: usize>(j: &SMatrix<T, N, 2>) -> SMatrix<T, N, N> {
-    let (a, b, d) = gram(j, |_| T::one());
-    let inv_det = T::one() / (a * d - b * b);
-    let (p, q, s) = (d * inv_det, -b * inv_det, a * inv_det);
-    SMatrix::<T, N, N>::from_fn(|r, k| {
-        // Entry (r, k) and (k, r) from the same expression, so N is exactly symmetric.
-        let (r, k) = (r.min(k), r.max(k));
-        let (xr, yr, xk, yk) = (j[(r, 0)], j[(r, 1)], j[(k, 0)], j[(k, 1)]);
-        let jgj = xr * (p * xk + q * yk) + yr * (q * xk + s * yk);
-        let delta = if r == k { T::one() } else { T::zero() };
-        delta - jgj
-    })
+pub fn null_space_projector<T: Real, const N: usize, const M: usize>(
+    j: &SMatrix<T, N, M>,
+) -> SMatrix<T, N, N>
+where
+    Const<M>: TaskDim,
+{
+    // Entry (r, k) and (k, r) from the same expression in both forms, so N is exactly
+    // symmetric. `r == k` is a compile-time index comparison, not a branch on data.
+    if M == 2 {
+        let inv = inverse_sym(&gram(j, |_| T::one()));
+        SMatrix::<T, N, N>::from_fn(|r, k| {
+            let (r, k) = (r.min(k), r.max(k));
+            let jk = SVector::<T, M>::from_fn(|q, _| j[(k, q)]);
+            let mut jgj = j[(r, 0)] * dot_row(&inv, 0, &jk);
+            for p in 1..M {
+                jgj += j[(r, p)] * dot_row(&inv, p, &jk);
+            }
+            let delta = if r == k { T::one() } else { T::zero() };
+            delta - jgj
+        })
+    } else {
+        // I − Q₁Q₁ᵀ with Q₁ the first M columns of J's Householder Q: accurate to ε whatever
+        // cond(J) (the Gram form loses ε · cond(J)², large for the pose task's mixed units).
+        let qr = Householder::new(j);
+        let q: [SVector<T, N>; M] = core::array::from_fn(|k| qr.column(k));
+        SMatrix::<T, N, N>::from_fn(|r, k| {
+            let (r, k) = (r.min(k), r.max(k));
+            let delta = if r == k { T::one() } else { T::zero() };
+            q.iter().fold(delta, |acc, qk| acc - qk[r] * qk[k])
+        })
+    }
 }
 
 /// For three chains, the null space of `Jᵀ` as one vector: the cross product of the two columns
@@ -208,10 +246,10 @@ pub fn null_vector<T: Real>(j: &SMatrix<T, 3, 2>) -> SVector<T, 3> {
     )
 }
 
-/// An orthonormal basis of the null space of `Jᵀ` (its `K = N − 2` columns), from a Householder
-/// QR factorisation `J = Q R`: the basis is the last `N − 2` columns of `Q`.
+/// An orthonormal basis of the null space of `Jᵀ` (its `K = N − M` columns), from a Householder
+/// QR factorisation `J = Q R`: the basis is the last `N − M` columns of `Q`.
 ///
-/// `K` must equal `N − 2`; it is usually inferred from the annotated result type, and any other
+/// `K` must equal `N − M`; it is usually inferred from the annotated result type, and any other
 /// value is a compile-time error. Dimensionless. Branch-free (the reflector signs are chosen with
 /// `copysign`), allocation-free; non-finite at a singular pose.
 ///
@@ -224,6 +262,11 @@ pub fn null_vector<T: Real>(j: &SMatrix<T, 3, 2>) -> SVector<T, 3> {
 /// let basis: SMatrix<f64, 4, 2> = null_space_basis(&j);
 /// assert!((j.transpose() * basis).norm() < 1e-12);
 /// assert!((basis.transpose() * basis - SMatrix::<f64, 2, 2>::identity()).norm() < 1e-12);
+///
+/// // The pose task (M = 3): five chains leave a two-dimensional null space.
+/// let j = SMatrix::<f64, 5, 3>::from_fn(|i, k| ((3 * i + k) as f64).sin());
+/// let basis: SMatrix<f64, 5, 2> = null_space_basis(&j);
+/// assert!((j.transpose() * basis).norm() < 1e-12);
 /// ```
 ///
 /// A `K` other than `N − 2` does not compile:
@@ -234,55 +277,64 @@ pub fn null_vector<T: Real>(j: &SMatrix<T, 3, 2>) -> SVector<T, 3> {
 /// let j = SMatrix::<f64, 4, 2>::zeros();
 /// let basis: SMatrix<f64, 4, 1> = null_space_basis(&j);
 /// ```
-pub fn null_space_basis<T: Real, const N: usize, const K: usize>(
-    j: &SMatrix<T, N, 2>,
-) -> SMatrix<T, N, K> {
-    const { assert!(K + 2 == N, "the null space of Jᵀ has N − 2 dimensions: K must be N − 2") };
+pub fn null_space_basis<T: Real, const N: usize, const M: usize, const K: usize>(
+    j: &SMatrix<T, N, M>,
+) -> SMatrix<T, N, K>
+where
+    Const<M>: TaskDim,
+{
+    const { assert!(K + M == N, "the null space of Jᵀ has N − M dimensions: K must be N − M") };
     let qr = Householder::new(j);
     let mut basis = SMatrix::<T, N, K>::zeros();
     for k in 0..K {
-        basis.set_column(k, &qr.column(k + 2));
+        basis.set_column(k, &qr.column(k + M));
     }
     basis
 }
 
-/// The orthogonal factor `Q = H1 H2` of a Householder QR factorisation `J = Q R`, kept as its
-/// two reflectors `H = I − h v vᵀ` (`h = 2 / vᵀv`). Columns `2..N` of `Q` span `ker Jᵀ`.
-struct Householder<T, const N: usize> {
-    v1: SVector<T, N>,
-    h1: T,
-    v2: SVector<T, N>,
-    h2: T,
+/// The orthogonal factor `Q = H_0 H_1 ⋯ H_{M−1}` of a Householder QR factorisation `J = Q R`,
+/// kept as its `M` reflectors `H_k = I − h_k v_k v_kᵀ` (`h_k = 2 / v_kᵀv_k`). Columns `M..N` of
+/// `Q` span `ker Jᵀ`.
+struct Householder<T, const N: usize, const M: usize> {
+    v: [SVector<T, N>; M],
+    h: [T; M],
 }
 
-impl<T: Real, const N: usize> Householder<T, N> {
-    fn new(j: &SMatrix<T, N, 2>) -> Self {
+impl<T: Real, const N: usize, const M: usize> Householder<T, N, M> {
+    fn new(j: &SMatrix<T, N, M>) -> Self {
         let two = c::<T>(2.0);
-        // H1 maps column 0 onto a multiple of e0; the sign is chosen with copysign so that
-        // `v1[0]` never cancels.
-        let col0 = j.column(0);
-        let norm0 = col0.dot(&col0).simd_sqrt();
-        let mut v1 = col0.into_owned();
-        v1[0] = col0[0] + norm0.simd_copysign(col0[0]);
-        let h1 = two / v1.dot(&v1);
-        let col1 = j.column(1).into_owned();
-        let mut v2 = col1 - v1 * (h1 * v1.dot(&col1));
-        // H2 acts on entries 1.. of H1·column 1.
-        v2[0] = T::zero();
-        let norm1 = v2.dot(&v2).simd_sqrt();
-        // `N > 1` is a compile-time condition (a one-chain J has no second row to reflect).
-        if N > 1 {
-            let t = v2[1];
-            v2[1] = t + norm1.simd_copysign(t);
+        let mut v = [SVector::<T, N>::zeros(); M];
+        let mut h = [T::zero(); M];
+        for k in 0..M {
+            // H_k acts on entries k.. of H_{k−1} ⋯ H_0 · column k.
+            let mut x = j.column(k).into_owned();
+            for l in 0..k {
+                x -= v[l] * (h[l] * v[l].dot(&x));
+            }
+            for e in 0..k {
+                x[e] = T::zero();
+            }
+            let norm = x.dot(&x).simd_sqrt();
+            // `k < N` is a compile-time condition (fewer chains than task dimensions leave no
+            // row to reflect). The sign is chosen with copysign so that `x[k]` never cancels.
+            if k < N {
+                let t = x[k];
+                x[k] = t + norm.simd_copysign(t);
+            }
+            h[k] = two / x.dot(&x);
+            v[k] = x;
         }
-        let h2 = two / v2.dot(&v2);
-        Householder { v1, h1, v2, h2 }
+        Householder { v, h }
     }
 
-    /// Column `e` of `Q`: `H1 H2 e_e`.
+    /// Column `e` of `Q`: `H_0 ⋯ H_{M−1} e_e`.
     fn column(&self, e: usize) -> SVector<T, N> {
-        let mut q = self.v2 * (-self.h2 * self.v2[e]);
+        let last = M - 1;
+        let mut q = self.v[last] * (-self.h[last] * self.v[last][e]);
         q[e] += T::one();
-        q - self.v1 * (self.h1 * self.v1.dot(&q))
+        for l in (0..last).rev() {
+            q -= self.v[l] * (self.h[l] * self.v[l].dot(&q));
+        }
+        q
     }
 }

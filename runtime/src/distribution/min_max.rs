@@ -1,7 +1,11 @@
-//! The exact L∞-optimal distribution (SPEC §5): the torques with the smallest `max_i |τ_i|`.
+//! The exact L∞-optimal distribution (SPEC §5, §9): the torques with the smallest
+//! `max_i |τ_i|`. This file holds the public entry points and the closed form of the 2-D task
+//! space; [`super::min_max3`] holds the 3-D one, which reduces its degenerate case to this one.
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{Const, SMatrix, SVector};
 
+use super::min_max3;
+use super::task::{retype, TaskDim};
 use crate::__private::c;
 use crate::Real;
 
@@ -11,17 +15,40 @@ use crate::Real;
 /// Below that the sign of `J_j · y*` is rounding noise; above it the sign is reliable and the
 /// plain saturation rule is exact. Freeing a row that is only nearly parallel costs a residual of
 /// at most `2 z* Σ |J_j · ŷ*|` in `Jᵀτ = F`, which this bound keeps at rounding level.
-const PARALLEL_ULPS: f64 = 1024.0;
+pub(super) const PARALLEL_ULPS: f64 = 1024.0;
 
 #[inline(always)]
 fn cross<T: Real>(ax: T, ay: T, bx: T, by: T) -> T {
     ax * by - ay * bx
 }
 
-/// The optimal value `z* = min { max_i |τ_i| : Jᵀτ = F }` alone, in the unit of `τ` (N·mm):
-/// `z* = max_i |J_i × F| / Σ_j |J_i × J_j|`. Branch-free; see [`min_max`].
-pub fn min_max_value<T: Real, const N: usize>(j: &SMatrix<T, N, 2>, f: &SVector<T, 2>) -> T {
-    select_dual(j, f).0
+/// The optimal value `z* = min { max_i |τ_i| : Jᵀτ = F }` alone, in the unit of `τ` (N·mm).
+///
+/// `M = 2`: `z* = max_i |J_i × F| / Σ_j |J_i × J_j|`. `M = 3`:
+/// `z* = max_{i<j} |det[J_i; J_j; W]| / Σ_k |det[J_i; J_j; J_k]|`. Branch-free; see
+/// [`min_max`].
+///
+/// # Example
+/// ```
+/// use kinegen::distribution::{max_abs, min_max, min_max_value};
+/// use kinegen::nalgebra::{Matrix4x3, Vector3};
+///
+/// let j = Matrix4x3::<f64>::new(1.0, 0.0, 2.0, 0.0, 1.0, -1.0, 1.0, 1.0, 0.5, -1.0, 2.0, 3.0);
+/// let w = Vector3::new(1.0, 2.0, 10.0);
+/// assert!((min_max_value(&j, &w) - max_abs(&min_max(&j, &w))).abs() < 1e-12);
+/// ```
+pub fn min_max_value<T: Real, const N: usize, const M: usize>(
+    j: &SMatrix<T, N, M>,
+    f: &SVector<T, M>,
+) -> T
+where
+    Const<M>: TaskDim,
+{
+    if M == 2 {
+        select_dual::<T, N>(&retype(j), &retype(f)).0
+    } else {
+        min_max3::select_dual::<T, N>(&retype(j), &retype(f)).z
+    }
 }
 
 /// `(z*, J_i*)`: the optimal value and the row `i*` that attains the maximum in
@@ -48,19 +75,25 @@ fn select_dual<T: Real, const N: usize>(j: &SMatrix<T, N, 2>, f: &SVector<T, 2>)
 
 /// The exact min-max torques: `τ* = argmin max_i |τ_i|` subject to `Jᵀτ = F`, the quantity the
 /// paper's Eq. (17) compares methods by (its Table I), here optimised exactly instead of
-/// approached by a heuristic.
+/// approached by a heuristic. One function for the point task (`M = 2`, `F` in N, `J` in 1/mm)
+/// and the pose task (`M = 3`, `F = W = (F_x, F_y, M_z)` in N, N, N·mm with the moment about the
+/// moving point `C`, `J` in [1/mm, 1/mm, 1]); `τ` in N·mm.
 ///
-/// By LP duality (SPEC §5), for the 2-D task space and any `N ≥ 2`:
+/// It is the linear programme `min z s.t. Jᵀτ = F, −z ≤ τ_i ≤ z`, whose dual is
+/// `max yᵀF s.t. Σ_i |J_i · y| ≤ 1`: so `z* = max_y yᵀF / Σ_i |J_i · y|`, attained at a vertex
+/// `y*` of the dual polytope, where `M − 1` rows of `J` are orthogonal to `y*`. For every optimum
+/// `τ`, complementary slackness gives `τ_k = z* · sign(J_k · y*)` wherever `J_k · y* ≠ 0`.
+///
+/// # The 2-D task space (SPEC §5), any `N ≥ 2`
 /// ```text
 /// z*  = max_i |J_i × F| / Σ_j |J_i × J_j|        (× the 2-D cross product of rows of J)
 /// y*  = sign(J_i* × F) · perp(J_i*)              (i* the arg-max: the optimal dual vertex)
 /// τ_j = z* · sign(J_j · y*)     for j ≠ i*       (N − 1 actuators saturated at ±z*)
 /// τ_i* from Jᵀτ = F:  τ_i* = J_i* · (F − Σ_{j≠i*} τ_j J_j) / |J_i*|²
 /// ```
-/// `max_i |τ_i| = z*` and `Jᵀτ = F`. Units: `J` in 1/mm, `F` in N, `τ` in N·mm. For `N = 2` it
-/// is the unique solution `J⁻ᵀF`; for `F = 0` it is `0`.
+/// `max_i |τ_i| = z*` and `Jᵀτ = F`. For `N = 2` it is the unique solution `J⁻ᵀF`; for
+/// `F = 0` it is `0`.
 ///
-/// # The non-unique case
 /// When another row `J_j` is parallel to `J_i*` (so `J_j · y* = 0`) complementary slackness does
 /// not fix `τ_j`, and the sign above is rounding noise: the plain rule can then return a
 /// `|τ_i*|` above `z*`. Here every row parallel to `J_i*` (the sine of the
@@ -74,11 +107,40 @@ fn select_dual<T: Real, const N: usize>(j: &SMatrix<T, N, 2>, f: &SVector<T, 2>)
 /// which satisfies `Σ_P τ_j c_j = R · J_i*`, and `|τ_j| ≤ z*` because some optimum exists (its
 /// freed entries have `|τ_j| ≤ z*` and the same weighted sum). So the result is a valid optimum
 /// (the one that spreads the load evenly over the parallel actuators), never NaN for a finite,
-/// full-rank input, and when `P = {i*}` the formula is exactly the `τ_i*` above. The optimum is
-/// then not unique: compare `max|τ|` and feasibility, not `τ`.
+/// full-rank input, and when `P = {i*}` the formula is exactly the `τ_i*` above.
 ///
-/// Branch-free (`simd_gt`/`select`/`copysign`; the arg-max is a running selection),
-/// allocation-free and generic over `T: Real`, so it runs lane by lane on SIMD types.
+/// # The 3-D task space (SPEC §9), any `N ≥ 3`
+/// The dual vertices are `y ∝ J_i × J_j` (the 3-D cross product) for the pairs `i < j`, so
+/// ```text
+/// z*  = max_{i<j} |det[J_i; J_j; W]| / Σ_k |det[J_i; J_j; J_k]|     (pair S* = {i*, j*})
+/// y*  = sign(W · (J_i* × J_j*)) · (J_i* × J_j*)                      (so that y* · W ≥ 0)
+/// τ_k = z* · sign(J_k · y*)     for k ∉ S*                          (N − 2 saturated at ±z*)
+/// τ_S* from Jᵀτ = W:  [J_i* J_j*] τ_S* = W − Σ_{k∉S*} τ_k J_k       (a 2×2 normal solve)
+/// ```
+/// The degenerate case is another row coplanar with `S*` (`J_k · y* = 0`,
+/// `|det[J_i*; J_j*; J_k]| ≤ 1024 ε |J_i*| |J_j*| |J_k|`). Then the sign of `J_k · y*` is noise
+/// and the plain rule returns an infeasible `|τ_S*| > z*` in about 40 % of such cases (SPEC §9;
+/// 54 % of the constructed coplanar cases of the tests, which include parallel rows). Instead
+/// every coplanar row joins `S*` in the free set `P`; the forced rows are exact as above, and
+/// what is left, `R = W − Σ_{k∉P} τ_k J_k`, lies in the plane `Π = y*⊥`. The freed rows solve the
+/// same problem one dimension lower: with the orthonormal basis `e_1 = J_i*/|J_i*|`,
+/// `e_2 = y* × J_i* / (|y*| |J_i*|)` of `Π`, the 2-D closed form above on the projections
+/// `(J_k · e_1, J_k · e_2)`, `k ∈ P`, and the load `(R · e_1, R · e_2)` (its own parallel-row case
+/// included). Its optimum is at most `z*` (the freed entries of any 3-D optimum are feasible for
+/// it), so the result has `max|τ| = z*`. Finally `τ_S*` is re-solved from `Jᵀτ = W` with the
+/// other entries fixed, as one refinement step `δ_S* = (J_S*ᵀJ_S*)⁻¹ J_S*ᵀ (W − Jᵀτ)`, which
+/// takes the rounding of the projection out of the residual. A pair of rows parallel to
+/// rounding (`|J_i × J_j| ≤ 1024 ε |J_i| |J_j|`) is never selected: its cross product is noise;
+/// the vertex it stands for is found through a third row, with the parallel row freed.
+/// Without a coplanar row `P = S*`, the 2-D problem has two independent rows and one solution, and
+/// the two paths agree; the code always takes the general one, so there is no branch.
+///
+/// In both dimensions the optimum is then not unique: compare `max|τ|` and feasibility, not `τ`.
+/// For `N = M` every optimum is the unique `J⁻ᵀF`.
+///
+/// Branch-free (`simd_gt`/`select`/`copysign`; the arg-max is a running selection, the free set a
+/// lane mask), allocation-free and generic over `T: Real`, so it runs lane by lane on SIMD types.
+/// Cost: `O(N²)` for `M = 2`, `O(N³)` for `M = 3` (`N(N − 1)/2` pairs, `N` determinants each).
 ///
 /// # Panics
 /// Never. At a singular pose (rank-deficient `Jᵀ`) the result is non-finite; use
@@ -87,7 +149,7 @@ fn select_dual<T: Real, const N: usize>(j: &SMatrix<T, N, 2>, f: &SVector<T, 2>)
 /// # Example
 /// ```
 /// use kinegen::distribution::{max_abs, min_max, min_norm};
-/// use kinegen::nalgebra::{Matrix3x2, Vector2};
+/// use kinegen::nalgebra::{Matrix3x2, Matrix4x3, Vector2, Vector3};
 ///
 /// let j = Matrix3x2::<f64>::new(1.0, 0.0, 0.0, 1.0, 1.0, 1.0);
 /// let f = Vector2::new(1.0, 2.0);
@@ -95,8 +157,37 @@ fn select_dual<T: Real, const N: usize>(j: &SMatrix<T, N, 2>, f: &SVector<T, 2>)
 /// assert!((j.transpose() * tau - f).norm() < 1e-12);
 /// assert!(max_abs(&tau) <= max_abs(&min_norm(&j, &f)));
 /// assert!((max_abs(&tau) - 1.0).abs() < 1e-12); // τ = (0, 1, 1)
+///
+/// // The pose task, degenerate: rows 0, 1 and 3 lie in the plane orthogonal to the optimal
+/// // dual y* = (0, 0, 1). τ_2 = 1 is forced; rows 0, 1, 3 share (0.8, 0.1), not uniquely.
+/// let j = Matrix4x3::<f64>::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 0.0);
+/// let w = Vector3::new(0.8, 0.1, 1.0);
+/// let tau = min_max(&j, &w);
+/// assert!((j.transpose() * tau - w).norm() < 1e-12);
+/// assert!((max_abs(&tau) - 1.0).abs() < 1e-12 && (tau[2] - 1.0).abs() < 1e-12);
 /// ```
-pub fn min_max<T: Real, const N: usize>(j: &SMatrix<T, N, 2>, f: &SVector<T, 2>) -> SVector<T, N> {
+pub fn min_max<T: Real, const N: usize, const M: usize>(
+    j: &SMatrix<T, N, M>,
+    f: &SVector<T, M>,
+) -> SVector<T, N>
+where
+    Const<M>: TaskDim,
+{
+    if M == 2 {
+        min_max2::<T, N>(&retype(j), &retype(f))
+    } else {
+        min_max3::min_max3::<T, N>(&retype(j), &retype(f))
+    }
+}
+
+/// The 2-D closed form of [`min_max`] (SPEC §5), also the lower-dimensional solve of the 3-D
+/// degenerate case. Rows of zeros are ignored (their ratio is `0/0`, they add nothing to the
+/// sums), and their own entries of the result are meaningless.
+#[inline(always)]
+pub(super) fn min_max2<T: Real, const N: usize>(
+    j: &SMatrix<T, N, 2>,
+    f: &SVector<T, 2>,
+) -> SVector<T, N> {
     let (z, sx, sy) = select_dual(j, f);
     let one = T::one();
     let sine = c::<T>(PARALLEL_ULPS) * T::simd_default_epsilon();

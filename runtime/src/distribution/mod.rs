@@ -1,4 +1,4 @@
-//! Torque distribution for redundantly actuated robots (SPEC §5): which actuator torques `τ`
+//! Torque distribution for redundantly actuated robots (SPEC §5, §9): which actuator torques `τ`
 //! balance an end-effector load `F = Jᵀτ` when there are more actuators than task dimensions.
 //!
 //! Every solution is `τ = τ_m + N Z` (the paper's Eq. (10)): the minimum-norm torques plus a
@@ -9,25 +9,36 @@
 //! | [`min_norm`] | `Z = 0` | `‖τ‖₂` | Eq. (10), first term |
 //! | [`weighted_pseudo_inverse`] | weights `w` | `Σ w_i τ_i²` | Eq. (11) |
 //! | [`paper_weighted`] | `w = |τ_m|` | (heuristic) | Eq. (11), Sec. 4 |
-//! | [`geometric`] | a virtual geometry | (heuristic) | Sec. 3.2 |
+//! | [`geometric`] | a virtual geometry | (heuristic) | Sec. 3.2 (point task only) |
 //! | [`min_max`] | the L∞ optimum | `max_i |τ_i|` exactly | Eq. (17), Table I |
 //!
-//! This module owns these solvers for the point task (`M = 2`), any chain count `N ≥ 2`
-//! (`N = 2` is not redundant: every method returns the unique `J⁻ᵀF`), and the checked entry
-//! point [`distribute`]. Units: `J` in 1/mm, `F` in N, `τ` in N·mm.
+//! This module owns these solvers and the checked entry point [`distribute`], for both tasks:
+//! one generic API over the task dimension `M` ([`TaskDim`]), any chain count `N ≥ M` (`N = M`
+//! is not redundant: every method returns the unique `J⁻ᵀF`).
+//! - Point task, `M = 2` (`ParallelRobot<N, 2>`): `F = (F_x, F_y)` in N, `J` in 1/mm.
+//! - Pose task, `M = 3` (`ParallelRobot<N, 3>`): the wrench `W = (F_x, F_y, M_z)` in N, N, N·mm,
+//!   `J` (row `i` = `[s_x, s_y, cross(q_i, s_i)] / r_i`) in [1/mm, 1/mm, 1]. The moment `M_z` is
+//!   taken **about the moving point `C`** (the platform's reference point), not the fixed
+//!   origin: `W = Jᵀτ` holds in that convention (about the origin add `cross(C, F)` to `M_z`).
+//!   The paper's [`geometric`] method is defined for the point task only;
+//!   [`distribute`] returns [`DistributionError::Unsupported`] for it on a pose robot.
 //!
-//! [`min_norm`] and [`min_max`] are the real-time hot path: straight-line, allocation-free and
-//! generic over [`Real`](crate::Real), so they run on SIMD lanes (`simba::simd::WideF64x4`).
-//! The weighted methods are too; [`geometric`] branches and takes scalar `RealField` types. The
-//! unchecked functions return non-finite numbers at singular poses and never panic;
-//! [`distribute`] checks the input and the pose and never returns a non-finite number in an `Ok`.
+//! `τ` is in N·mm in both. [`min_norm`] and [`min_max`] are the real-time hot path:
+//! straight-line, allocation-free and generic over [`Real`](crate::Real), so they run on SIMD
+//! lanes (`simba::simd::WideF64x4`); that holds for `M = 3` too, including the degenerate case
+//! of [`min_max`]. The weighted methods are branch-free as well; [`geometric`] branches and takes
+//! scalar `RealField` types. The unchecked functions return non-finite numbers at singular
+//! poses and never panic; [`distribute`] checks the input and the pose and never returns a
+//! non-finite number in an `Ok`.
 
 mod error;
 mod geometric;
 mod linear;
 mod min_max;
+mod min_max3;
+mod task;
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{ComplexField, Const, SMatrix, SVector};
 
 use crate::ParallelRobot;
 
@@ -38,6 +49,7 @@ pub use linear::{
     weighted_pseudo_inverse,
 };
 pub use min_max::{min_max, min_max_value};
+pub use task::TaskDim;
 
 /// A distribution method of [`distribute`] (SPEC §8).
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
@@ -47,7 +59,8 @@ pub enum Method {
     /// [`paper_weighted`]: the paper's weighted pseudo-inverse with `W = diag|τ_m|`. For other
     /// weights use [`distribute_weighted`].
     WeightedPseudoInverse,
-    /// [`geometric`]: the paper's proposed method (Sec. 3.2, SPEC §5 interpretation A).
+    /// [`geometric`]: the paper's proposed method (Sec. 3.2, SPEC §5 interpretation A). Point
+    /// task only: [`DistributionError::Unsupported`] on a pose robot.
     Geometric,
     /// [`min_max`]: the exact minimum of `max_i |τ_i|`.
     MinMax,
@@ -75,17 +88,25 @@ impl core::fmt::Display for Method {
     }
 }
 
-/// The torques (N·mm) that balance the load `f` (N) at the pose `x` (mm) by `method`, checked.
+/// The torques (N·mm) that balance the load `f` at the pose `x` by `method`, checked; for either
+/// task.
 ///
-/// Checks, in order: `x` and `f` finite, the pose reachable and no chain singular
-/// ([`ParallelRobot::check_pose`]), `J` finite and `Jᵀ` of full rank (the relative Gram
-/// determinant above [`RANK_TOLERANCE`]); then evaluates the method on `J` and checks that every
-/// torque is finite. An `Ok` satisfies `Jᵀτ = F` to a relative `ε · cond(J)²` or better.
+/// Point task (`R: ParallelRobot<N, 2>`): `x = (x, y)` in mm, `f = F = (F_x, F_y)` in N. Pose
+/// task (`R: ParallelRobot<N, 3>`): `x = X = (x, y, γ)` in mm, mm, rad and
+/// `f = W = (F_x, F_y, M_z)` in N, N, N·mm, the moment about the moving point `C`.
+///
+/// Checks, in order: `x` and `f` finite, the method defined for the task, the pose reachable and
+/// no chain singular ([`ParallelRobot::check_pose`]), `J` finite and `Jᵀ` of full rank (the
+/// relative Gram determinant above [`RANK_TOLERANCE`]); then evaluates the method on `J` and
+/// checks that every torque is finite. An `Ok` satisfies `Jᵀτ = F` to a relative
+/// `ε · cond(J)²` or better.
 ///
 /// # Errors
 /// [`DistributionError::NonFiniteInput`] for a NaN or infinite coordinate of `x` or `f`,
+/// [`DistributionError::Unsupported`] for [`Method::Geometric`] on a pose robot,
 /// [`DistributionError::Kinematics`] when the pose fails [`ParallelRobot::check_pose`],
-/// [`DistributionError::RankDeficient`] when all rows of `J` are (nearly) parallel, and
+/// [`DistributionError::RankDeficient`] when `Jᵀ` is (nearly) rank-deficient (all distal lines
+/// nearly parallel, or for the pose task nearly concurrent), and
 /// [`DistributionError::NonFiniteResult`] if a torque still overflows.
 ///
 /// # Example
@@ -111,16 +132,47 @@ impl core::fmt::Display for Method {
 /// assert!(distribute(&Reference, &far, &f, Method::MinNorm).is_err());
 /// # Ok::<(), kinegen::distribution::DistributionError>(())
 /// ```
-pub fn distribute<R, const N: usize>(
+///
+/// The pose task, with the same function: SPEC §9's R1 (three chains, so every method gives the
+/// unique `J⁻ᵀW`).
+/// ```
+/// use kinegen::distribution::{distribute, max_abs, DistributionError, Method};
+/// use kinegen::nalgebra::Vector3;
+/// use kinegen::Robot;
+///
+/// #[derive(Robot)]
+/// #[robot(task = "pose")]
+/// #[chain(base = [0.0, 300.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [0.0, 60.0])]
+/// #[chain(base = [-259.8076211353316, -150.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [-51.96152422706632, -30.0])]
+/// #[chain(base = [259.8076211353316, -150.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [51.96152422706632, -30.0])]
+/// struct R1;
+///
+/// let x = Vector3::zeros(); // (x, y, γ) in mm, mm, rad
+/// let w = Vector3::new(1.0, 1.0, 10.0); // (F_x, F_y, M_z about C) in N, N, N·mm
+/// let tau = distribute(&R1, &x, &w, Method::MinMax)?;
+/// assert!((max_abs(&tau) - 165.8667).abs() < 1e-3);
+/// let unsupported = distribute(&R1, &x, &w, Method::Geometric);
+/// assert!(matches!(unsupported, Err(DistributionError::Unsupported { .. })));
+/// # Ok::<(), kinegen::distribution::DistributionError>(())
+/// ```
+pub fn distribute<R, const N: usize, const M: usize>(
     robot: &R,
-    x: &SVector<f64, 2>,
-    f: &SVector<f64, 2>,
+    x: &SVector<f64, M>,
+    f: &SVector<f64, M>,
     method: Method,
 ) -> Result<SVector<f64, N>, DistributionError>
 where
-    R: ParallelRobot<N, 2> + ?Sized,
+    R: ParallelRobot<N, M> + ?Sized,
+    Const<M>: TaskDim,
 {
-    let j = checked_jacobian(robot, x, f)?;
+    if x.iter().chain(f.iter()).any(|v| !v.is_finite()) {
+        return Err(DistributionError::NonFiniteInput);
+    }
+    // `M` is a compile-time constant: the paper's method needs the point task's geometry.
+    if method == Method::Geometric && M != 2 {
+        return Err(DistributionError::Unsupported { method, task_dim: M });
+    }
+    let j = checked_jacobian(robot, x)?;
     let tau = match method {
         Method::MinNorm => min_norm(&j, f),
         Method::WeightedPseudoInverse => paper_weighted(&j, f),
@@ -134,13 +186,17 @@ where
                 (b[i] - base) / chains[i].proximal
             });
             let a = SVector::<f64, N>::from_fn(|i, _| chains[i].proximal);
-            geometric(&j, f, &phi, &u, &a)
+            // M == 2 here: restate J and F as the point task's types.
+            let j2 = SMatrix::<f64, N, 2>::from_fn(|r, k| j[(r, k)]);
+            let f2 = SVector::<f64, 2>::new(f[0], f[1]);
+            geometric(&j2, &f2, &phi, &u, &a)
         }
     };
     error::finite(tau)
 }
 
-/// [`weighted_pseudo_inverse`] with the weights `w`, checked like [`distribute`].
+/// [`weighted_pseudo_inverse`] with the weights `w`, checked like [`distribute`]; for either
+/// task (the units of [`distribute`]).
 ///
 /// # Errors
 /// As [`distribute`], and [`DistributionError::InvalidWeight`] for a weight that is not a finite
@@ -166,36 +222,49 @@ where
 /// assert!(distribute_weighted(&Reference, &x, &f, &Vector3::new(1.0, 0.0, 1.0)).is_err());
 /// # Ok::<(), kinegen::distribution::DistributionError>(())
 /// ```
-pub fn distribute_weighted<R, const N: usize>(
+pub fn distribute_weighted<R, const N: usize, const M: usize>(
     robot: &R,
-    x: &SVector<f64, 2>,
-    f: &SVector<f64, 2>,
+    x: &SVector<f64, M>,
+    f: &SVector<f64, M>,
     w: &SVector<f64, N>,
 ) -> Result<SVector<f64, N>, DistributionError>
 where
-    R: ParallelRobot<N, 2> + ?Sized,
+    R: ParallelRobot<N, M> + ?Sized,
+    Const<M>: TaskDim,
 {
     if let Some(chain) = w.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
         return Err(DistributionError::InvalidWeight { chain });
     }
-    let j = checked_jacobian(robot, x, f)?;
-    error::finite(weighted_pseudo_inverse(&j, f, w))
-}
-
-/// `J` at `x` after every check of [`distribute`] before the method runs.
-fn checked_jacobian<R, const N: usize>(
-    robot: &R,
-    x: &SVector<f64, 2>,
-    f: &SVector<f64, 2>,
-) -> Result<SMatrix<f64, N, 2>, DistributionError>
-where
-    R: ParallelRobot<N, 2> + ?Sized,
-{
     if x.iter().chain(f.iter()).any(|v| !v.is_finite()) {
         return Err(DistributionError::NonFiniteInput);
     }
+    let j = checked_jacobian(robot, x)?;
+    error::finite(weighted_pseudo_inverse(&j, f, w))
+}
+
+/// `J` at the finite pose `x` after the pose and rank checks of [`distribute`].
+fn checked_jacobian<R, const N: usize, const M: usize>(
+    robot: &R,
+    x: &SVector<f64, M>,
+) -> Result<SMatrix<f64, N, M>, DistributionError>
+where
+    R: ParallelRobot<N, M> + ?Sized,
+    Const<M>: TaskDim,
+{
     robot.check_pose(x).map_err(DistributionError::Kinematics)?;
     let j = error::finite(robot.jacobian(x))?;
-    error::check_rank(&j)?;
+    // The pose task's length scale L = rms |P_i − C| (mm) for the rank measure; the point task
+    // has none (P_i = C).
+    let length = if M == 2 {
+        1.0
+    } else {
+        let ends = robot.attachment_points(x);
+        let square: f64 = ends
+            .iter()
+            .map(|p| (p[0] - x[0]) * (p[0] - x[0]) + (p[1] - x[1]) * (p[1] - x[1]))
+            .sum();
+        ComplexField::sqrt(square / N as f64)
+    };
+    error::check_rank(&j, length)?;
     Ok(j)
 }

@@ -1,0 +1,154 @@
+//! The exact L∞-optimal distribution for the 3-D task space of the pose task (SPEC §9), with the
+//! degenerate (coplanar-row) case reduced to the 2-D closed form of [`super::min_max`].
+
+use nalgebra::{SMatrix, SVector};
+
+use super::min_max::{min_max2, PARALLEL_ULPS};
+use crate::__private::c;
+use crate::Real;
+
+type V3<T> = [T; 3];
+
+#[inline(always)]
+fn row<T: Real, const N: usize>(j: &SMatrix<T, N, 3>, k: usize) -> V3<T> {
+    [j[(k, 0)], j[(k, 1)], j[(k, 2)]]
+}
+
+#[inline(always)]
+fn dot<T: Real>(a: V3<T>, b: V3<T>) -> T {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+#[inline(always)]
+fn cross<T: Real>(a: V3<T>, b: V3<T>) -> V3<T> {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+
+#[inline(always)]
+fn pick<T: Real>(a: V3<T>, cond: T::SimdBool, b: V3<T>) -> V3<T> {
+    [a[0].select(cond, b[0]), a[1].select(cond, b[1]), a[2].select(cond, b[2])]
+}
+
+/// The optimal dual vertex, selected lane by lane: `z*`, the unoriented normal
+/// `y = J_i* × J_j*`, the two rows of `S* = {i*, j*}` and their indices (as `T`, for lane masks).
+pub(super) struct Dual<T> {
+    /// `z* = |W · y| / Σ_k |J_k · y|`.
+    pub(super) z: T,
+    y: V3<T>,
+    ji: V3<T>,
+    jj: V3<T>,
+    i: T,
+    j: T,
+}
+
+/// `max_{i<j} |det[J_i; J_j; W]| / Σ_k |det[J_i; J_j; J_k]|` and its arg-max (ties: the first
+/// pair in lexicographic order), with `det[J_i; J_j; v] = v · (J_i × J_j)`.
+///
+/// A pair whose rows are parallel to rounding (`|J_i × J_j| ≤ 1024 ε |J_i| |J_j|`) is not a
+/// vertex: its computed `J_i × J_j` is rounding noise in a random direction, so it never wins
+/// (in exact arithmetic its ratio is `0/0`). The vertex it stands for is also spanned by `J_i`
+/// and a third row, where the parallel row is coplanar and freed. The sum keeps the terms
+/// `k ∈ {i, j}` (zero up to rounding): then every `y`, even a noisy one, has a ratio of at most
+/// `z*` by weak duality (`y · W = Σ τ*_k J_k · y ≤ z* Σ |J_k · y|`).
+#[inline(always)]
+pub(super) fn select_dual<T: Real, const N: usize>(
+    j: &SMatrix<T, N, 3>,
+    w: &SVector<T, 3>,
+) -> Dual<T> {
+    let zero = [T::zero(); 3];
+    let mut d = Dual { z: -T::one(), y: zero, ji: zero, jj: zero, i: T::zero(), j: T::zero() };
+    let w = [w[0], w[1], w[2]];
+    let tol = c::<T>(PARALLEL_ULPS) * T::simd_default_epsilon();
+    for a in 0..N {
+        let ja = row(j, a);
+        for b in a + 1..N {
+            let jb = row(j, b);
+            let y = cross(ja, jb);
+            let mut den = T::zero();
+            for k in 0..N {
+                den += dot(row(j, k), y).simd_abs();
+            }
+            let q = dot(w, y).simd_abs() / den;
+            let vertex = dot(y, y).simd_gt(tol * tol * dot(ja, ja) * dot(jb, jb));
+            // Strictly greater: a tie keeps the earlier pair; a NaN ratio never wins.
+            let better = q.simd_gt(d.z) & vertex;
+            d.z = q.select(better, d.z);
+            d.y = pick(y, better, d.y);
+            d.ji = pick(ja, better, d.ji);
+            d.jj = pick(jb, better, d.jj);
+            d.i = c::<T>(a as f64).select(better, d.i);
+            d.j = c::<T>(b as f64).select(better, d.j);
+        }
+    }
+    d
+}
+
+/// [`min_max`](super::min_max) for `M = 3`; the algorithm and its degenerate case are documented
+/// there. Straight-line: the free set `P` (the rows of `S*` and every row coplanar with them) is
+/// a lane mask, and the 2-D solve on the projections runs for every input, with the rows outside
+/// `P` zeroed (which [`min_max2`] ignores).
+pub(super) fn min_max3<T: Real, const N: usize>(
+    j: &SMatrix<T, N, 3>,
+    w: &SVector<T, 3>,
+) -> SVector<T, N> {
+    let d = select_dual(j, w);
+    let one = T::one();
+    let tol = c::<T>(PARALLEL_ULPS) * T::simd_default_epsilon();
+    let wv = [w[0], w[1], w[2]];
+    // Orient y* so that y* · W ≥ 0.
+    let side = one.simd_copysign(dot(wv, d.y));
+    let (nii, njj) = (dot(d.ji, d.ji), dot(d.jj, d.jj));
+    let in_s: [T::SimdBool; N] = core::array::from_fn(|k| {
+        let k = c::<T>(k as f64);
+        k.simd_eq(d.i) | k.simd_eq(d.j)
+    });
+    // Forced rows: τ_k = z* sign(J_k · y*) unless det[J_i*; J_j*; J_k] is rounding noise.
+    let mut forced = SVector::<T, N>::zeros();
+    let mut free = in_s;
+    let mut r = wv;
+    for k in 0..N {
+        let jk = row(j, k);
+        let g = dot(jk, d.y);
+        let coplanar = (g * g).simd_le(tol * tol * nii * njj * dot(jk, jk));
+        free[k] = in_s[k] | coplanar;
+        let tau = T::zero().select(free[k], d.z * side * one.simd_copysign(g));
+        forced[k] = tau;
+        for e in 0..3 {
+            r[e] -= tau * jk[e];
+        }
+    }
+    // The plane Π = y*⊥ in the orthonormal basis e1 = J_i*/|J_i*|, e2 = y* × J_i*/(|y*||J_i*|).
+    let s1 = one / nii.simd_sqrt();
+    let s2 = one / (dot(d.y, d.y) * nii).simd_sqrt();
+    let e1 = [d.ji[0] * s1, d.ji[1] * s1, d.ji[2] * s1];
+    let e2 = {
+        let v = cross(d.y, d.ji);
+        [v[0] * s2, v[1] * s2, v[2] * s2]
+    };
+    let p = SMatrix::<T, N, 2>::from_fn(|k, col| {
+        let e = if col == 0 { e1 } else { e2 };
+        dot(row(j, k), e).select(free[k], T::zero())
+    });
+    let rp = SVector::<T, 2>::new(dot(r, e1), dot(r, e2));
+    let t = min_max2(&p, &rp);
+    let mut tau = SVector::<T, N>::from_fn(|k, _| t[k].select(free[k], forced[k]));
+    // Re-solve S* from Jᵀτ = W: one refinement step δ = (J_SᵀJ_S)⁻¹ J_Sᵀ (W − Jᵀτ) on its rows
+    // (zero in exact arithmetic; it takes the rounding of the projection out of the residual).
+    let mut res = wv;
+    for k in 0..N {
+        let jk = row(j, k);
+        for e in 0..3 {
+            res[e] -= tau[k] * jk[e];
+        }
+    }
+    let (nij, bi, bj) = (dot(d.ji, d.jj), dot(d.ji, res), dot(d.jj, res));
+    let inv_det = one / (nii * njj - nij * nij);
+    let di = (njj * bi - nij * bj) * inv_det;
+    let dj = (nii * bj - nij * bi) * inv_det;
+    for k in 0..N {
+        let kk = c::<T>(k as f64);
+        let delta = di.select(kk.simd_eq(d.i), dj.select(kk.simd_eq(d.j), T::zero()));
+        tau[k] += delta;
+    }
+    tau
+}
