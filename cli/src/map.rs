@@ -1,10 +1,13 @@
-//! `kinegen map`: a workspace map of the reference robot R0.
+//! `kinegen map`: a workspace map of a reference robot: R0 (point task, the default), or R1 or
+//! R2 (pose task) at a fixed platform orientation γ.
 //!
 //! Over a grid of cell centres covering the bounding box of the intersection of the chains'
 //! reach disks, per point: reachable or not ([`check_pose`](ParallelRobot::check_pose)),
 //! `cond(J)`, `min_i |r_i|` and the worst-case min-max torque, `max` over load directions of
-//! `max_i |τ_i|` with the exact [`min_max`] distribution, for a load of the given magnitude.
-//! The grid is evaluated in parallel (rayon), one row per task.
+//! `max_i |τ_i|` with the exact [`min_max`] distribution, for a load of the given magnitude
+//! (a pure force through `C` for a pose robot: `W = (F_x, F_y, 0)`). For a pose robot `cond(J)`
+//! is that of `J · diag(1, 1, 1/L)`, `L = rms |c_i|` (SPEC §9), since raw `J` mixes 1/mm and
+//! 1/1 columns. The grid is evaluated in parallel (rayon), one row per task.
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -13,14 +16,35 @@ use std::time::{Duration, Instant};
 
 use anyhow::{bail, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use kinegen::distribution::{distribute, max_abs, min_max, DistributionError, Method};
-use kinegen::nalgebra::{SMatrix, Vector2};
-use kinegen::{ChainGeometry, KinematicsError, ParallelRobot};
+use kinegen::distribution::{distribute, max_abs, min_max, DistributionError, Method, TaskDim};
+use kinegen::nalgebra::{Const, DMatrix, SMatrix, SVector, Vector2};
+use kinegen::{KinematicsError, ParallelRobot};
 use rayon::prelude::*;
 
 use crate::heatmap::{self, Heatmap, Scale, Value};
 use crate::output::{self, File};
-use crate::robots::{centroid, Reference};
+use crate::robots::{centroid, Reference, R1, R2};
+
+/// The robots `kinegen map` knows.
+#[derive(clap::ValueEnum, Copy, Clone, Debug, PartialEq, Eq)]
+pub enum RobotName {
+    /// R0 of SPEC §6, the paper's point-task robot.
+    R0,
+    /// R1 of SPEC §9, the classic 3-RRR with a moving platform.
+    R1,
+    /// R2 of SPEC §9, a redundant 4-RRR with a moving platform.
+    R2,
+}
+
+impl RobotName {
+    fn label(self) -> &'static str {
+        match self {
+            RobotName::R0 => "R0",
+            RobotName::R1 => "R1",
+            RobotName::R2 => "R2",
+        }
+    }
+}
 
 /// Arguments of `kinegen map`.
 #[derive(clap::Args, Debug)]
@@ -37,6 +61,19 @@ pub struct Args {
     /// Load directions, evenly spaced over the full turn.
     #[arg(long, default_value_t = 72, value_parser = clap::value_parser!(u32).range(1..=3600))]
     pub directions: u32,
+    /// The robot to map.
+    #[arg(long, value_enum, default_value_t = RobotName::R0)]
+    pub robot: RobotName,
+    /// The platform orientation γ (degrees) a pose robot is mapped at; ignored for R0.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = parse_angle)]
+    pub gamma: f64,
+}
+
+fn parse_angle(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => Err(format!("`{s}` is not a finite angle in degrees")),
+    }
 }
 
 fn parse_force(s: &str) -> Result<f64, String> {
@@ -93,13 +130,13 @@ impl Grid {
 }
 
 /// The bounding box `((x_min, x_max), (y_min, y_max))` of the intersection of the disks
-/// `|x − A_i| ≤ a_i + b_i`, or `None` if they do not all overlap.
+/// (centre, radius), or `None` if they do not all overlap. For a chain of a point robot the disk
+/// is `|C − A_i| ≤ a_i + b_i`; on a platform at orientation γ it is centred at `A_i − R(γ)c_i`.
 ///
 /// The box of a convex intersection of disks is attained at a disk's extreme point (±x, ±y)
 /// that lies in every other disk, or at an intersection point of two circles.
-pub fn reach_box(chains: &[ChainGeometry]) -> Option<((f64, f64), (f64, f64))> {
-    let disks: Vec<(Vector2<f64>, f64)> =
-        chains.iter().map(|c| (Vector2::from(c.base), c.proximal + c.distal)).collect();
+pub fn reach_box(disks: &[(Vector2<f64>, f64)]) -> Option<((f64, f64), (f64, f64))> {
+    let disks = disks.to_vec();
     let mut candidates = Vec::new();
     for &(c, r) in &disks {
         for d in [Vector2::x(), -Vector2::x(), Vector2::y(), -Vector2::y()] {
@@ -145,23 +182,44 @@ fn loads(args: &Args) -> Vec<Vector2<f64>> {
     loads_for(args.force, args.directions as usize)
 }
 
-/// Evaluates one grid point.
-fn evaluate(x: &Vector2<f64>, directions: &[Vector2<f64>]) -> Point {
+/// The task coordinates of the grid point `c` (mm) at orientation `gamma` (rad): `(x, y)` or
+/// `(x, y, γ)`.
+fn pose<const M: usize>(c: Vector2<f64>, gamma: f64) -> SVector<f64, M> {
+    SVector::from_fn(|i, _| [c.x, c.y, gamma][i])
+}
+
+/// The wrench of a pure force `f` through `C`: `F` or `(F_x, F_y, 0)`.
+fn wrench<const M: usize>(f: Vector2<f64>) -> SVector<f64, M> {
+    SVector::from_fn(|i, _| [f.x, f.y, 0.0][i])
+}
+
+/// Evaluates one grid point of `robot` at `x`; `unit` is the length `L` that scales the
+/// orientation column of `J` for its condition number (ignored for the point task).
+fn evaluate<R, const N: usize, const M: usize>(
+    robot: &R,
+    x: &SVector<f64, M>,
+    directions: &[SVector<f64, M>],
+    unit: f64,
+) -> Point
+where
+    R: ParallelRobot<N, M>,
+    Const<M>: TaskDim,
+{
     // The checked call classifies the pose (reach, singular chain, rank of Jᵀ) once.
-    match distribute(&Reference, x, &directions[0], Method::MinMax) {
+    match distribute(robot, x, &directions[0], Method::MinMax) {
         Ok(_) => {}
         Err(DistributionError::Kinematics(KinematicsError::Unreachable { .. })) => {
             return Point::Unreachable
         }
         Err(_) => return Point::Singular,
     }
-    let j: SMatrix<f64, 3, 2> = Reference.jacobian(x);
-    let g = j.transpose() * j;
-    let (a, b, d) = (g[(0, 0)], g[(0, 1)], g[(1, 1)]);
-    let mid = 0.5 * (a + d);
-    let rad = (0.25 * (a - d) * (a - d) + b * b).sqrt();
-    let cond = ((mid + rad) / (mid - rad)).sqrt();
-    let min_arm = Reference.moment_arms(x).abs().min();
+    let j: SMatrix<f64, N, M> = robot.jacobian(x);
+    let scaled =
+        SMatrix::<f64, N, M>::from_fn(|r, c| if c < 2 { j[(r, c)] } else { j[(r, c)] / unit });
+    // Const-generic SVD needs dimension bounds the caller cannot name; a dynamic copy is cheap.
+    let sv = DMatrix::from_column_slice(N, M, scaled.as_slice()).singular_values();
+    let cond = sv.max() / sv.min();
+    let min_arm = robot.moment_arms(x).abs().min();
     let worst = directions.iter().map(|f| max_abs(&min_max(&j, f))).fold(0.0, f64::max);
     if cond.is_finite() && worst.is_finite() {
         Point::Regular { cond, min_arm, worst }
@@ -170,13 +228,45 @@ fn evaluate(x: &Vector2<f64>, directions: &[Vector2<f64>]) -> Point {
     }
 }
 
+/// The reach disks of `robot`'s chains for its end point `C` at orientation `gamma`, and the
+/// rms attachment distance `L` (1 for a point robot).
+fn disks<R, const N: usize, const M: usize>(
+    robot: &R,
+    gamma: f64,
+) -> (Vec<(Vector2<f64>, f64)>, f64)
+where
+    R: ParallelRobot<N, M>,
+{
+    let origin = pose::<M>(Vector2::zeros(), gamma);
+    let q = robot.attachment_points(&origin);
+    let chains = robot.chains();
+    let disks = chains
+        .iter()
+        .zip(&q)
+        .map(|(c, q)| (Vector2::from(c.base) - q, c.proximal + c.distal))
+        .collect();
+    let l = (q.iter().map(|q| q.norm_squared()).sum::<f64>() / N as f64).sqrt();
+    (disks, if l > 0.0 { l } else { 1.0 })
+}
+
 /// Evaluates the whole grid in parallel, with a progress bar on a terminal once the run has
 /// taken longer than a moment. `directions` must be at least 1.
 ///
 /// # Errors
 /// When the chains' reach disks have no common point.
-pub fn evaluate_grid(resolution: usize, force: f64, directions: usize) -> Result<Grid> {
-    let Some((x_range, y_range)) = reach_box(&Reference.chains()) else {
+pub fn evaluate_grid<R, const N: usize, const M: usize>(
+    robot: &R,
+    gamma: f64,
+    resolution: usize,
+    force: f64,
+    directions: usize,
+) -> Result<Grid>
+where
+    R: ParallelRobot<N, M> + Sync,
+    Const<M>: TaskDim,
+{
+    let (disks, unit) = disks(robot, gamma);
+    let Some((x_range, y_range)) = reach_box(&disks) else {
         bail!("the chains' reach disks do not overlap: the robot has no workspace");
     };
     let (w, h) = (x_range.1 - x_range.0, y_range.1 - y_range.0);
@@ -185,7 +275,8 @@ pub fn evaluate_grid(resolution: usize, force: f64, directions: usize) -> Result
     } else {
         (((resolution as f64 * w / h).round() as usize).max(2), resolution)
     };
-    let loads = loads_for(force, directions);
+    let loads: Vec<SVector<f64, M>> =
+        loads_for(force, directions).into_iter().map(wrench).collect();
     let mut grid = Grid { nx, ny, x_range, y_range, points: Vec::new() };
 
     let bar = ProgressBar::with_draw_target(Some(ny as u64), ProgressDrawTarget::hidden());
@@ -200,7 +291,9 @@ pub fn evaluate_grid(resolution: usize, force: f64, directions: usize) -> Result
     let rows: Vec<Vec<Point>> = (0..ny)
         .into_par_iter()
         .map(|iy| {
-            let row = (0..nx).map(|ix| evaluate(&grid.centre(ix, iy), &loads)).collect();
+            let row = (0..nx)
+                .map(|ix| evaluate(robot, &pose(grid.centre(ix, iy), gamma), &loads, unit))
+                .collect();
             bar.inc(1);
             if on_terminal
                 && start.elapsed() > Duration::from_millis(300)
@@ -221,11 +314,30 @@ pub fn evaluate_grid(resolution: usize, force: f64, directions: usize) -> Result
 /// # Errors
 /// A robot without workspace, a failed figure, or the first file that cannot be written.
 pub fn run(args: &Args) -> Result<()> {
-    let start = Instant::now();
-    let grid = evaluate_grid(args.resolution as usize, args.force, args.directions as usize)?;
-    let evaluated = start.elapsed();
+    match args.robot {
+        RobotName::R0 => run_for(&Reference, args),
+        RobotName::R1 => run_for(&R1, args),
+        RobotName::R2 => run_for(&R2, args),
+    }
+}
 
-    let bases: Vec<[f64; 2]> = Reference.chains().iter().map(|c| c.base).collect();
+fn run_for<R, const N: usize, const M: usize>(robot: &R, args: &Args) -> Result<()>
+where
+    R: ParallelRobot<N, M> + Sync,
+    Const<M>: TaskDim,
+{
+    let start = Instant::now();
+    let gamma = args.gamma.to_radians();
+    let (resolution, directions) = (args.resolution as usize, args.directions as usize);
+    let grid = evaluate_grid(robot, gamma, resolution, args.force, directions)?;
+    let evaluated = start.elapsed();
+    let name = if M == 3 {
+        format!("{} at γ = {}°", args.robot.label(), args.gamma)
+    } else {
+        args.robot.label().to_string()
+    };
+
+    let bases: Vec<[f64; 2]> = robot.chains().iter().map(|c| c.base).collect();
     let figure = |title: String, bar: &str, scale, f: &dyn Fn(f64, f64, f64) -> f64| {
         let values = grid
             .points
@@ -252,12 +364,12 @@ pub fn run(args: &Args) -> Result<()> {
         File::text("map.csv", csv(&grid)),
         File::text(
             "map_cond.svg",
-            figure("R0 workspace: cond(J)".into(), "cond(J)", Scale::Log10, &|c, _, _| c)?,
+            figure(format!("{name} workspace: cond(J)"), "cond(J)", Scale::Log10, &|c, _, _| c)?,
         ),
         File::text(
             "map_min_moment_arm.svg",
             figure(
-                "R0 workspace: min_i |r_i|".into(),
+                format!("{name} workspace: min_i |r_i|"),
                 "min |r_i| (mm)",
                 Scale::Linear,
                 &|_, r, _| r,
@@ -267,7 +379,7 @@ pub fn run(args: &Args) -> Result<()> {
             "map_worst_torque.svg",
             figure(
                 format!(
-                    "R0 workspace: worst-case min-max torque, |F| = {} N, {} directions",
+                    "{name} workspace: worst-case min-max torque, |F| = {} N, {} directions",
                     args.force, args.directions
                 ),
                 "worst-case max_i |τ_i| (N·mm)",
@@ -278,7 +390,7 @@ pub fn run(args: &Args) -> Result<()> {
     ];
     let written = output::write_all(&args.out, &files)?;
 
-    print!("{}", summary(&grid, args));
+    print!("{}", summary(robot, &grid, args, &name));
     println!("wrote {} files to {}:", written.len(), args.out.display());
     for p in &written {
         println!("  {}", p.display());
@@ -291,14 +403,24 @@ pub fn run(args: &Args) -> Result<()> {
     Ok(())
 }
 
-/// The counts and ranges of the map, and its best point.
-fn summary(grid: &Grid, args: &Args) -> String {
+/// The counts and ranges of the map, and its values at R0's base centroid or a pose robot's
+/// home `C = 0`.
+fn summary<R, const N: usize, const M: usize>(
+    robot: &R,
+    grid: &Grid,
+    args: &Args,
+    name: &str,
+) -> String
+where
+    R: ParallelRobot<N, M>,
+    Const<M>: TaskDim,
+{
     let total = grid.points.len();
     let unreachable = grid.points.iter().filter(|p| **p == Point::Unreachable).count();
     let singular = grid.points.iter().filter(|p| **p == Point::Singular).count();
     let regular = total - unreachable - singular;
     let mut s = format!(
-        "R0 workspace map: {} × {} grid over x {:.2}..{:.2} mm, y {:.2}..{:.2} mm\n\
+        "{name} workspace map: {} × {} grid over x {:.2}..{:.2} mm, y {:.2}..{:.2} mm\n\
          {regular} regular, {singular} singular, {unreachable} unreachable of {total} points\n",
         grid.nx, grid.ny, grid.x_range.0, grid.x_range.1, grid.y_range.0, grid.y_range.1
     );
@@ -327,10 +449,14 @@ fn summary(grid: &Grid, args: &Args) -> String {
             args.force
         );
     }
-    let c = centroid();
-    if let Point::Regular { cond, min_arm, worst } = evaluate(&c, &loads(args)) {
+    let (c, place) =
+        if M == 2 { (centroid(), "the base centroid") } else { (Vector2::zeros(), "home") };
+    let (_, unit) = disks(robot, args.gamma.to_radians());
+    let loads: Vec<SVector<f64, M>> = loads(args).into_iter().map(wrench).collect();
+    let x = pose::<M>(c, args.gamma.to_radians());
+    if let Point::Regular { cond, min_arm, worst } = evaluate(robot, &x, &loads, unit) {
         s += &format!(
-            "at the base centroid c = ({:.2}, {:.2}) mm: cond(J) {cond:.4}, min |r_i| {min_arm:.2} mm, \
+            "at {place} C = ({:.2}, {:.2}) mm: cond(J) {cond:.4}, min |r_i| {min_arm:.2} mm, \
              worst-case min-max torque {worst:.2} N·mm\n",
             c.x, c.y
         );

@@ -67,3 +67,23 @@ fn map_at_low_resolution_writes_its_files() {
         assert!((printed - worst).abs() <= 1e-9 * worst, "{r:?}: {worst}");
     }
 }
+
+#[test]
+fn map_accepts_a_pose_robot_at_a_fixed_orientation() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("map-r1");
+    let output = Command::new(env!("CARGO_BIN_EXE_kinegen"))
+        .args(["map", "--robot", "r1", "--gamma", "-5", "--resolution", "16", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&output.stderr));
+    assert!(stdout.contains("R1 at γ = -5° workspace map"), "{stdout}");
+    let csv = std::fs::read_to_string(out.join("map.csv")).unwrap();
+    assert!(csv.lines().skip(1).any(|l| l.contains(",regular,")));
+    for name in ["map_cond.svg", "map_min_moment_arm.svg", "map_worst_torque.svg"] {
+        let text = std::fs::read_to_string(out.join(name)).unwrap();
+        roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
+}
