@@ -260,7 +260,20 @@ pub fn generate_impl(robot: &Robot) -> Result<TokenStream, String> {
             Elbow::Left => quote!(#rt::Elbow::Left),
             Elbow::Right => quote!(#rt::Elbow::Right),
         };
-        quote!(#rt::ChainGeometry { base: [#bx, #by], proximal: #a, distal: #b, elbow: #elbow })
+        let platform = match &c.platform {
+            Some([cx, cy]) => {
+                let (cx, cy) = (v(cx), v(cy));
+                quote!(::core::option::Option::Some([#cx, #cy]))
+            }
+            None => quote!(::core::option::Option::None),
+        };
+        quote!(#rt::ChainGeometry {
+            base: [#bx, #by],
+            proximal: #a,
+            distal: #b,
+            elbow: #elbow,
+            platform: #platform,
+        })
     });
 
     Ok(quote! {

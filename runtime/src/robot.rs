@@ -35,6 +35,9 @@ pub struct ChainGeometry {
     pub distal: f64,
     /// The elbow side.
     pub elbow: Elbow,
+    /// `c_i`, the attachment point in the platform frame (mm), for the pose task; `None` for
+    /// the point task.
+    pub platform: Option<[f64; 2]>,
 }
 
 /// A planar parallel robot with `N` RRR chains and an `M`-dimensional task space: `M = 2` for the
