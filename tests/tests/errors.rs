@@ -68,10 +68,7 @@ macro_rules! fixture {
 #[test]
 fn unknown_key() {
     let (name, src) = fixture!("bad_unknown_key");
-    insta::assert_snapshot!(errors(name, src), @r#"
-    unknown key `distl` (expected one of `base`, `proximal`, `distal`, `elbow`, `platform`); did you mean `distal`?
-    chain 0 is missing `distal`
-    "#);
+    insta::assert_snapshot!(errors(name, src), @"unknown key `distl` (expected one of `base`, `proximal`, `distal`, `elbow`, `platform`); did you mean `distal`?");
     assert!(has_stub(name, src));
 }
 

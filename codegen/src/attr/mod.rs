@@ -219,13 +219,14 @@ fn parse_chain(attr: &Attribute, index: usize, errors: &mut Errors) -> Option<(C
     ))
 }
 
-/// Whether `key` appears as a key in the attribute (so a bad value is not also reported missing).
+/// Whether `key` appears in the attribute, or a misspelling of it that the unknown-key error
+/// already suggests it for (so neither a bad value nor a typo is also reported as missing).
 fn attr_mentions(attr: &Attribute, key: &str) -> bool {
     attr.parse_args_with(|input: ParseStream| {
         let mut found = false;
         while !input.is_empty() {
-            let k = input.call(Ident::parse_any)?;
-            found |= k == key;
+            let k = input.call(Ident::parse_any)?.to_string();
+            found |= k == key || nearest(&k, sym::CHAIN_KEYS) == Some(key);
             input.parse::<Token![=]>()?;
             input.parse::<Expr>()?;
             if !input.is_empty() {
