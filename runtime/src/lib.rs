@@ -46,8 +46,13 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 
+// Lets the derive's `::kinegen::…` paths resolve inside this crate (for `reference`).
+extern crate self as kinegen;
+
 mod checked;
 pub mod distribution;
+#[cfg(feature = "derive")]
+pub mod reference;
 mod robot;
 pub mod testing;
 
