@@ -8,10 +8,10 @@
 use std::str::FromStr;
 
 use kinegen::distribution::{distribute, Method};
-use kinegen::nalgebra::Vector2;
+use kinegen::nalgebra::{SVector, Vector2, Vector3};
 use kinegen::{KinematicsError, ParallelRobot};
 use kinegen_codegen::{attr, derive};
-use kinegen_tests::robots::{Param3, Reference};
+use kinegen_tests::robots::{Param3, Reference, R1, R2};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 
@@ -232,4 +232,54 @@ fn checked_evaluation_never_leaks_non_finite_numbers() {
         b: [150.0, 210.0, 170.0],
     };
     assert!(soak(&param, 2) > 0);
+}
+
+/// The pose task: random platform poses in and around the workspace of R1 and R2 (|γ| ≤ 1 rad). Every `Ok` is finite; a pose where some attachment point is outside its chain's
+/// annulus is `Unreachable`.
+fn soak_pose<R: ParallelRobot<N, 3>, const N: usize>(robot: &R, seed: u64) -> usize {
+    let mut rng = Rng(seed);
+    let count = env_count("KINEGEN_POSES", 100_000) / 4;
+    let chains = robot.chains();
+    let (tau, k) = (SVector::<f64, N>::repeat(10.0), SVector::<f64, N>::repeat(1e4));
+    let mut ok = 0;
+    for _ in 0..count {
+        let x =
+            Vector3::new(rng.range(-300.0, 300.0), rng.range(-300.0, 300.0), rng.range(-1.0, 1.0));
+        let p = robot.attachment_points(&x);
+        let outside = chains.iter().zip(&p).any(|(c, p)| {
+            let d = (p - Vector2::from(c.base)).norm();
+            d > c.proximal + c.distal || d < (c.proximal - c.distal).abs()
+        });
+        let finite = |m: &[f64]| m.iter().all(|v| v.is_finite());
+        match robot.try_jacobian(&x) {
+            Ok(j) => {
+                assert!(!outside && finite(j.as_slice()), "{x:?}");
+                ok += 1;
+            }
+            Err(KinematicsError::Unreachable { .. }) => assert!(outside, "{x:?}"),
+            Err(KinematicsError::Singular { .. }) => assert!(!outside, "{x:?}"),
+            Err(e) => panic!("{x:?}: unexpected {e:?}"),
+        }
+        if let Ok(h) = robot.try_hessian(&x) {
+            assert!(h.iter().all(|m| finite(m.as_slice())), "{x:?}");
+        }
+        for m in [robot.try_stiffness(&x, &tau, &k), robot.try_screw_stiffness(&x, &tau, &k)] {
+            if let Ok(m) = m {
+                assert!(finite(m.as_slice()), "{x:?}");
+            }
+        }
+        for method in [Method::MinNorm, Method::WeightedPseudoInverse, Method::MinMax] {
+            if let Ok(t) = distribute(robot, &x, &Vector3::new(1.0, -2.0, 5.0), method) {
+                assert!(finite(t.as_slice()), "{x:?} {method:?}");
+            }
+        }
+    }
+    println!("{count} platform poses: {ok} ok");
+    ok
+}
+
+#[test]
+fn checked_pose_evaluation_never_leaks_non_finite_numbers() {
+    assert!(soak_pose(&R1, 3) > 0);
+    assert!(soak_pose(&R2, 4) > 0);
 }
