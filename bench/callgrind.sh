@@ -4,6 +4,9 @@
 #
 #   bench/callgrind.sh [REPS] [FUNCTION[:METHOD] ...]      (default: 100 j jh k)
 #
+# FUNCTION is R0's `ik j jh k minmax` or R1's `r1j r1jh r1k`; R1's are measured against the
+# `r1none` loop (`r1none:x4` for lanes), R0's against `none` (`none:x4`).
+#
 # BIN overrides the binary (default target/release/callgrind_loop, built if missing).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -35,7 +38,8 @@ for f in "${functions[@]}"; do
     method=gen
     [[ $f == *:* ]] && method=${f#*:}
     overhead=none
-    [ "$method" = x4 ] && overhead=none:x4
+    [[ $name == r1* ]] && overhead=r1none
+    [ "$method" = x4 ] && overhead=$overhead:x4
     [ -n "${base[$overhead]:-}" ] || base[$overhead]=$(ir "$overhead")
     total=$(ir "$f")
     per=$(awk -v t="$total" -v b="${base[$overhead]}" -v n="$reps" \

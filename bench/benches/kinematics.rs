@@ -1,14 +1,15 @@
 //! Criterion benches of every case of `kinegen_bench::cases` (the same sweeps as the
 //! `kinegen-bench` table): one group per function, one bench per method, each iteration a sweep
-//! over R0's 360 circle poses (throughput in poses).
+//! over R0's 360 circle poses (throughput in poses); groups `r1j`, `r1jh`, `r1k` do the same for
+//! R1 (task "pose") over its 360 poses.
 //!
 //! `cargo bench -p kinegen-bench` runs them all (about a minute); for a quick look
-//! `cargo bench -p kinegen-bench -- --quick jh`, or narrow with a filter such as `j/gen`.
+//! `cargo bench -p kinegen-bench -- --quick ^jh/`, or narrow with a filter such as `^j/gen`.
 
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use kinegen_bench::cases::{cases, Inputs};
+use kinegen_bench::cases::{cases, r1_cases, Inputs, R1_FUNCTIONS};
 use kinegen_bench::Function;
 
 fn sweeps(c: &mut Criterion) {
@@ -18,6 +19,15 @@ fn sweeps(c: &mut Criterion) {
         let mut group = c.benchmark_group(function.name());
         group.throughput(Throughput::Elements(inputs.evaluations() as u64));
         for case in all.iter().filter(|c| c.function == function) {
+            group.bench_function(case.method.name(), |b| b.iter(|| (case.sweep)(&inputs)));
+        }
+        group.finish();
+    }
+    let r1 = r1_cases();
+    for function in R1_FUNCTIONS {
+        let mut group = c.benchmark_group(format!("r1{}", function.name()));
+        group.throughput(Throughput::Elements(inputs.r1_poses.len() as u64));
+        for case in r1.iter().filter(|c| c.function == function) {
             group.bench_function(case.method.name(), |b| b.iter(|| (case.sweep)(&inputs)));
         }
         group.finish();

@@ -1,10 +1,10 @@
-//! What is timed: one [`Case`] per function and method, each a sweep over the 360 circle poses
-//! with inputs and outputs behind [`black_box`], so nothing is hoisted out of the loop or
-//! removed as dead code.
+//! What is timed: one [`Case`] per function and method, each a sweep over R0's 360 circle poses
+//! ([`cases`]) or R1's 360 poses ([`r1_cases`]) with inputs and outputs behind [`black_box`], so
+//! nothing is hoisted out of the loop or removed as dead code.
 //!
 //! Every sweep is its own `#[inline(never)]` function (`kinegen_bench::cases::j_generated`, …)
 //! so the timing harness, the criterion benches and the callgrind loop run the same machine code,
-//! and `objdump -d -C` finds each loop by name. Functions called inside a sweep are inlined into
+//! and `objdump -d -C` finds each loop by name (R1's are `r1j_generated`, `r1jh_x4`, …). Functions called inside a sweep are inlined into
 //! it as they would be in a user's loop.
 
 use std::hint::black_box;
@@ -15,7 +15,7 @@ use kinegen::simba::simd::{SimdValue, WideF64x4};
 use kinegen::ParallelRobot;
 use serde::Serialize;
 
-use crate::robot::{self, Reference};
+use crate::robot::{self, Reference, R1};
 use crate::{diff, dual, hand};
 
 /// Four poses in SIMD lanes.
@@ -129,14 +129,19 @@ impl Method {
     }
 }
 
-/// The inputs every sweep reads: the circle poses (and in lanes), the generated `J` at each pose
-/// for `min_max`, and the fixed load, torques and stiffnesses.
+/// The inputs every sweep reads: R0's circle poses (and in lanes), the generated `J` at each pose
+/// for `min_max`, R1's poses (and in lanes), and the fixed load, torques and stiffnesses (R1's
+/// `K` uses the same `τ` and `k` as R0's: both have three chains).
 #[derive(Clone, Debug)]
 pub struct Inputs {
     /// The 360 circle poses.
     pub poses: Vec<Vector2<f64>>,
     /// The same, four per element (90 elements).
     pub lanes: Vec<Vector2<Lanes>>,
+    /// R1's 360 poses `(x, y, γ)` ([`robot::r1_poses`]).
+    pub r1_poses: Vec<Vector3<f64>>,
+    /// The same, four per element (90 elements).
+    pub r1_lanes: Vec<Vector3<Lanes>>,
     /// The generated `J` at each pose.
     pub jacobians: Vec<Matrix3x2<f64>>,
     /// The same, four per element.
@@ -173,10 +178,17 @@ impl Inputs {
             .chunks_exact(4)
             .map(|j| Matrix3x2::from_fn(|r, c| pack(j, |m| m[(r, c)])))
             .collect();
+        let r1_poses = robot::r1_poses();
+        let r1_lanes =
+            r1_poses.chunks_exact(4).map(|p| Vector3::from_fn(|r, _| pack(p, |x| x[r]))).collect();
+        // The harness divides every sweep's time by one evaluation count.
+        assert_eq!(r1_poses.len(), poses.len());
         let (load, tau, k) = (Vector2::from(robot::LOAD), robot::torques(), robot::stiffnesses());
         Inputs {
             poses,
             lanes,
+            r1_poses,
+            r1_lanes,
             jacobians,
             jacobian_lanes,
             load,
@@ -188,7 +200,7 @@ impl Inputs {
         }
     }
 
-    /// The number of evaluations (poses) one sweep makes.
+    /// The number of evaluations (poses) one sweep makes, R0's or R1's (both 360).
     pub fn evaluations(&self) -> usize {
         self.poses.len()
     }
@@ -277,6 +289,25 @@ sweeps! {
     minmax_generated: jacobians => |j, inp| min_max(j, black_box(&inp.load));
     /// `min_max` on lanes.
     minmax_x4: jacobian_lanes => |j, inp| min_max(j, black_box(&inp.load_lanes));
+    /// The loop alone over R1's poses.
+    r1none: r1_poses => |x, inp| x;
+    /// The loop alone over R1's poses in lanes.
+    r1none_x4: r1_lanes => |x, inp| x;
+    /// R1's generated `J`.
+    r1j_generated: r1_poses => |x, inp| R1.jacobian(x);
+    /// R1's generated `J`, four poses per call.
+    r1j_x4: r1_lanes => |x, inp| R1.jacobian(x);
+    /// R1's generated `J` and `H`.
+    r1jh_generated: r1_poses => |x, inp| R1.jacobian_and_hessian(x);
+    /// R1's generated `J` and `H`, four poses per call.
+    r1jh_x4: r1_lanes => |x, inp| R1.jacobian_and_hessian(x);
+    /// R1's `J` and `H` by central differences over the generated `inverse_kinematics` (the
+    /// reference alternative).
+    r1jh_cd: r1_poses => |x, inp| diff::pose_jacobian_and_hessian(&R1, x);
+    /// R1's generated `K`.
+    r1k_generated: r1_poses => |x, inp| R1.stiffness(x, black_box(&inp.tau), black_box(&inp.k));
+    /// R1's generated `K`, four poses per call.
+    r1k_x4: r1_lanes => |x, inp| R1.stiffness(x, black_box(&inp.tau_lanes), black_box(&inp.k_lanes));
 }
 
 /// Every case, in table order.
@@ -305,6 +336,41 @@ pub fn cases() -> Vec<Case> {
         case(F::MinMax, M::Generated, minmax_generated),
         case(F::MinMax, M::GeneratedX4, minmax_x4),
     ]
+}
+
+/// R1's cases (task "pose"), in table order: `J`, `J+H`, `K` generated over `f64` and lanes, and
+/// `J+H` by central differences for reference.
+pub fn r1_cases() -> Vec<Case> {
+    use Function as F;
+    use Method as M;
+    let case = |function, method, sweep| Case { function, method, sweep };
+    vec![
+        case(F::J, M::Generated, r1j_generated as fn(&Inputs)),
+        case(F::J, M::GeneratedX4, r1j_x4),
+        case(F::Jh, M::Generated, r1jh_generated),
+        case(F::Jh, M::GeneratedX4, r1jh_x4),
+        case(F::Jh, M::CentralDiff, r1jh_cd),
+        case(F::K, M::Generated, r1k_generated),
+        case(F::K, M::GeneratedX4, r1k_x4),
+    ]
+}
+
+/// The functions R1's cases cover, in table order.
+pub const R1_FUNCTIONS: [Function; 3] = [Function::J, Function::Jh, Function::K];
+
+/// The case of R1's `function` by `method`, if there is one.
+pub fn find_r1(function: Function, method: Method) -> Option<Case> {
+    r1_cases().into_iter().find(|c| c.function == function && c.method == method)
+}
+
+/// The loop-only sweep over R1's poses matching `method`'s layout ([`r1none_x4`] for lanes,
+/// else [`r1none`]).
+pub fn r1_overhead(method: Method) -> fn(&Inputs) {
+    if method == Method::GeneratedX4 {
+        r1none_x4
+    } else {
+        r1none
+    }
 }
 
 /// The case of `function` by `method`, if there is one.

@@ -1,9 +1,9 @@
-//! The generator's operation counts for R0, per generated method, from
-//! `kinegen_codegen::generate::functions` on the same declaration the benchmarks run.
+//! The generator's operation counts for R0 and R1, per generated method, from
+//! `kinegen_codegen::generate::functions` on the same declarations the benchmarks run.
 
 use serde::Serialize;
 
-use crate::robot::R0_SOURCE;
+use crate::robot::{R0_SOURCE, R1_SOURCE};
 
 /// The operations of one generated method's straight-line body.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
@@ -31,13 +31,34 @@ pub struct OpCount {
 /// # Panics
 /// If [`R0_SOURCE`] does not parse, which the derive on the same tokens rules out.
 pub fn r0_model() -> kinegen_codegen::model::Robot {
-    let input: syn::DeriveInput = syn::parse_str(R0_SOURCE).expect("R0 declaration parses");
-    kinegen_codegen::attr::parse_robot(&input).expect("R0 declaration is valid")
+    model(R0_SOURCE)
+}
+
+/// The model of R1 as the derive sees it.
+///
+/// # Panics
+/// If [`R1_SOURCE`] does not parse, which the derive on the same tokens rules out.
+pub fn r1_model() -> kinegen_codegen::model::Robot {
+    model(R1_SOURCE)
+}
+
+fn model(source: &str) -> kinegen_codegen::model::Robot {
+    let input: syn::DeriveInput = syn::parse_str(source).expect("the declaration parses");
+    kinegen_codegen::attr::parse_robot(&input).expect("the declaration is valid")
 }
 
 /// The operation counts of every generated method of R0, in the generator's order.
 pub fn op_counts() -> Vec<OpCount> {
-    kinegen_codegen::generate::functions(&r0_model())
+    counts_of(&r0_model())
+}
+
+/// The operation counts of every generated method of R1, in the generator's order.
+pub fn r1_op_counts() -> Vec<OpCount> {
+    counts_of(&r1_model())
+}
+
+fn counts_of(model: &kinegen_codegen::model::Robot) -> Vec<OpCount> {
+    kinegen_codegen::generate::functions(model)
         .iter()
         .map(|f| {
             let c = f.counts();
@@ -60,6 +81,18 @@ pub fn op_counts() -> Vec<OpCount> {
 /// # Panics
 /// If generation fails for R0, which the derive compiling rules out.
 pub fn generated_source() -> String {
-    let tokens = kinegen_codegen::generate::generate_impl(&r0_model()).expect("R0 generates");
+    source_of(&r0_model())
+}
+
+/// The formatted source of R1's generated `impl`.
+///
+/// # Panics
+/// If generation fails for R1, which the derive compiling rules out.
+pub fn r1_generated_source() -> String {
+    source_of(&r1_model())
+}
+
+fn source_of(model: &kinegen_codegen::model::Robot) -> String {
+    let tokens = kinegen_codegen::generate::generate_impl(model).expect("the robot generates");
     kinegen_codegen::emit::format_file(&tokens)
 }

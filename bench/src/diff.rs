@@ -1,8 +1,13 @@
 //! Central differences over the hand-written trig inverse kinematics
 //! [`hand::inverse_kinematics`]: `J` from two evaluations per column, `J` and `H` together from
-//! the nine-point stencil (second differences of `θ`), `K` assembled from those.
+//! the nine-point stencil (second differences of `θ`), `K` assembled from those. For the pose
+//! task, [`pose_jacobian_and_hessian`]: the 19-point stencil over a robot's generated
+//! `inverse_kinematics` (R1's reference alternative).
 
-use kinegen::nalgebra::{Matrix2, Matrix3x2, Vector2, Vector3};
+use core::f64::consts::{PI, TAU};
+
+use kinegen::nalgebra::{Matrix2, Matrix3, Matrix3x2, Vector2, Vector3};
+use kinegen::ParallelRobot;
 
 use crate::hand;
 
@@ -61,4 +66,69 @@ pub fn stiffness(x: &Vector2<f64>, tau: &Vector3<f64>, k: &Vector3<f64>) -> Matr
     out.set_column(0, &(out.column(0) + ht_x));
     out.set_column(1, &(out.column(1) + ht_y));
     out
+}
+
+/// The step of [`pose_jacobian_and_hessian`] in `x` and `y` (mm), as [`STEP_H`] for the point
+/// task.
+pub const POSE_STEP: f64 = 2.0e-2;
+
+/// The length (mm) that turns [`POSE_STEP`] into the step in `γ`: `POSE_STEP / POSE_LENGTH` rad
+/// moves a platform point at this distance from `C` as far as the step in `x` or `y` moves it.
+/// R1's attachment radius (rms `|c_i|`).
+pub const POSE_LENGTH: f64 = 60.0;
+
+/// `d` wrapped to `(−π, π]`: differences of angles that straddle the `atan2` cut.
+#[inline]
+fn wrap(d: f64) -> f64 {
+    if d > PI {
+        d - TAU
+    } else if d <= -PI {
+        d + TAU
+    } else {
+        d
+    }
+}
+
+/// `(J, [∂J/∂x, ∂J/∂y, ∂J/∂γ])` of a three-chain pose robot by central differences over its
+/// generated `inverse_kinematics`: the 19-point stencil (the centre, `±h_k e_k`, and
+/// `±h_k e_k ± h_l e_l` for each pair), first differences for `J`, second and mixed differences
+/// for `H` (`H[k][(i, p)] = ∂²θ_i/∂X_k∂X_p`); steps `h = (`[`POSE_STEP`]`, POSE_STEP,
+/// POSE_STEP / `[`POSE_LENGTH`]`)`. Differences of `θ` are wrapped to `(−π, π]`.
+#[inline]
+pub fn pose_jacobian_and_hessian<R: ParallelRobot<3, 3>>(
+    robot: &R,
+    x: &Vector3<f64>,
+) -> (Matrix3<f64>, [Matrix3<f64>; 3]) {
+    let h = [POSE_STEP, POSE_STEP, POSE_STEP / POSE_LENGTH];
+    let c = robot.inverse_kinematics(x);
+    // θ(x + Σ s_k h_k e_k) − θ(x), wrapped.
+    let d = |s: [f64; 3]| {
+        let at = Vector3::new(x.x + s[0] * h[0], x.y + s[1] * h[1], x.z + s[2] * h[2]);
+        (robot.inverse_kinematics(&at) - c).map(wrap)
+    };
+    let unit = |k: usize, s: f64| {
+        let mut v = [0.0; 3];
+        v[k] = s;
+        v
+    };
+    let plus: [Vector3<f64>; 3] = core::array::from_fn(|k| d(unit(k, 1.0)));
+    let minus: [Vector3<f64>; 3] = core::array::from_fn(|k| d(unit(k, -1.0)));
+    let mut j = Matrix3::zeros();
+    let mut hs = [Matrix3::zeros(); 3];
+    for k in 0..3 {
+        j.set_column(k, &((plus[k] - minus[k]) * (0.5 / h[k])));
+        hs[k].set_column(k, &((plus[k] + minus[k]) * (1.0 / (h[k] * h[k]))));
+        for l in k + 1..3 {
+            let pair = |a: f64, b: f64| {
+                let mut s = [0.0; 3];
+                (s[k], s[l]) = (a, b);
+                d(s)
+            };
+            let mixed = (pair(1.0, 1.0) - pair(1.0, -1.0) - pair(-1.0, 1.0) + pair(-1.0, -1.0))
+                * (0.25 / (h[k] * h[l]));
+            hs[k].set_column(l, &mixed);
+            hs[l].set_column(k, &mixed);
+        }
+    }
+    (j, hs)
 }

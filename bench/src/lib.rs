@@ -11,13 +11,17 @@
 //! 5. a hand-written closed-form nalgebra `J` (and one with the algebra fused by hand);
 //!
 //! side by side in one run, with each one's ratio to (1), issue 7's targets, and the
-//! generator's operation counts. The `kinegen bench` command prints [`run`]'s [`Report`].
+//! generator's operation counts. A second, small table does the same for R1 (SPEC §9, task
+//! "pose"): `J`, `J` with `H` and `K` generated over `f64` and `WideF64x4` over 360 poses
+//! `(20 cos t, 20 sin t, 10° sin 2t)`, with central differences over the generated inverse
+//! kinematics as a reference alternative. The `kinegen bench` command prints [`run`]'s
+//! [`Report`].
 //!
 //! ```
 //! let report = kinegen_bench::run(&kinegen_bench::Options::quick());
 //! println!("{report}");           // the table
 //! let json = report.to_json();    // the same for machines
-//! assert!(json.contains("\"rows\""));
+//! assert!(json.contains("\"rows\"") && json.contains("\"r1\""));
 //! ```
 //!
 //! Every alternative computes the same numbers as the generated code (the crate's tests check
@@ -36,37 +40,20 @@ mod timing;
 
 pub use cases::{Function, Inputs, Method};
 pub use counts::{op_counts, OpCount};
-pub use report::{Build, Cell, Report, Row, Target};
+pub use report::{Build, Cell, Report, Row, Section, Target};
 pub use timing::{measure, Measurement, Options};
 
-/// Times every function by every method over R0's circle and returns the report (a few seconds
-/// with the default [`Options`]).
+/// Times every function by every method over R0's circle, and R1's `J`, `J+H` and `K` over its
+/// poses, in one round-robin run, and returns the report (a few seconds with the default
+/// [`Options`]).
 pub fn run(options: &Options) -> Report {
     let inputs = Inputs::new();
-    let cases = cases::cases();
-    let measured = measure(&cases, &inputs, options);
-    let rows = Function::ALL
-        .into_iter()
-        .map(|function| {
-            let gen = cases
-                .iter()
-                .zip(&measured)
-                .find(|(c, _)| c.function == function && c.method == Method::Generated)
-                .map(|(_, m)| m.median_ns);
-            let cells = Method::ALL
-                .into_iter()
-                .filter_map(|method| {
-                    let (_, m) = cases
-                        .iter()
-                        .zip(&measured)
-                        .find(|(c, _)| c.function == function && c.method == method)?;
-                    let ratio = gen.map_or(f64::NAN, |g| m.median_ns / g);
-                    Some(Cell { method, ns: m.median_ns, min_ns: m.min_ns, ratio })
-                })
-                .collect();
-            Row { function, cells }
-        })
-        .collect::<Vec<_>>();
+    let r0 = cases::cases();
+    let r1 = cases::r1_cases();
+    let all: Vec<_> = r0.iter().chain(&r1).copied().collect();
+    let measured = measure(&all, &inputs, options);
+    let (m0, m1) = measured.split_at(r0.len());
+    let rows = table(&Function::ALL, &r0, m0);
     Report {
         robot: "R0".to_string(),
         poses: inputs.evaluations(),
@@ -76,5 +63,41 @@ pub fn run(options: &Options) -> Report {
         targets: Report::check_targets(&rows),
         rows,
         op_counts: op_counts(),
+        r1: Section {
+            robot: "R1".to_string(),
+            task: "pose".to_string(),
+            path: "(x, y, γ) = (20 cos t, 20 sin t, 10° sin 2t) mm, rad".to_string(),
+            poses: inputs.r1_poses.len(),
+            rows: table(&cases::R1_FUNCTIONS, &r1, m1),
+            reference: vec![Method::CentralDiff],
+            op_counts: counts::r1_op_counts(),
+        },
     }
+}
+
+/// One row per function of `functions`, a cell per method measured, ratios to the generated
+/// `f64` cell.
+fn table(functions: &[Function], cases: &[cases::Case], measured: &[Measurement]) -> Vec<Row> {
+    let find = |function: Function, method: Method| {
+        cases
+            .iter()
+            .zip(measured)
+            .find(|(c, _)| c.function == function && c.method == method)
+            .map(|(_, m)| m)
+    };
+    functions
+        .iter()
+        .map(|&function| {
+            let gen = find(function, Method::Generated).map(|m| m.median_ns);
+            let cells = Method::ALL
+                .into_iter()
+                .filter_map(|method| {
+                    let m = find(function, method)?;
+                    let ratio = gen.map_or(f64::NAN, |g| m.median_ns / g);
+                    Some(Cell { method, ns: m.median_ns, min_ns: m.min_ns, ratio })
+                })
+                .collect();
+            Row { function, cells }
+        })
+        .collect()
 }

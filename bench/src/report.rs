@@ -1,5 +1,6 @@
-//! The report: the timing table with ratios, the issue's targets, the generator's operation
-//! counts; shown as a text table ([`Display`](fmt::Display)) or JSON ([`Report::to_json`]).
+//! The report: R0's timing table with ratios, the issue's targets, the generator's operation
+//! counts, then R1's (task "pose") small table and counts ([`Section`]); shown as a text table
+//! ([`Display`](fmt::Display)) or JSON ([`Report::to_json`]).
 
 use std::fmt;
 
@@ -81,6 +82,34 @@ impl Build {
     }
 }
 
+/// A further robot's small table: R1 (task "pose") in this crate's report. Its times come from
+/// the same round-robin run as R0's.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Section {
+    /// The robot (`R1`).
+    pub robot: String,
+    /// Its task (`pose`).
+    pub task: String,
+    /// The poses swept, in words.
+    pub path: String,
+    /// Evaluations per sweep (360 poses).
+    pub poses: usize,
+    /// The timing table (`J`, `J+H`, `K`).
+    pub rows: Vec<Row>,
+    /// Methods timed as a reference alternative only (no target): `central-diff`, over the
+    /// generated `inverse_kinematics`.
+    pub reference: Vec<Method>,
+    /// The generator's operation counts per generated method.
+    pub op_counts: Vec<OpCount>,
+}
+
+impl Section {
+    /// The row of `function`, if measured.
+    pub fn row(&self, function: Function) -> Option<&Row> {
+        self.rows.iter().find(|r| r.function == function)
+    }
+}
+
 /// Everything one run measured.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Report {
@@ -101,6 +130,8 @@ pub struct Report {
     pub targets: Vec<Target>,
     /// The generator's operation counts per generated method.
     pub op_counts: Vec<OpCount>,
+    /// R1's (task "pose") table and operation counts.
+    pub r1: Section,
 }
 
 impl Report {
@@ -145,6 +176,74 @@ impl Report {
 const FIRST: usize = 9;
 const WIDTH: usize = 17;
 
+/// The table of `rows`: one column per method measured in any row, `reference` methods marked `*`.
+fn write_table(f: &mut fmt::Formatter<'_>, rows: &[Row], reference: &[Method]) -> fmt::Result {
+    let methods: Vec<Method> =
+        Method::ALL.into_iter().filter(|m| rows.iter().any(|r| r.cell(*m).is_some())).collect();
+    write!(f, "{:<FIRST$}", "function")?;
+    for m in &methods {
+        let mark = if reference.contains(m) { "*" } else { "" };
+        write!(f, "{:>WIDTH$}", format!("{}{mark}", m.label()))?;
+    }
+    writeln!(f)?;
+    for row in rows {
+        write!(f, "{:<FIRST$}", row.function.label())?;
+        for m in &methods {
+            let text = match row.cell(*m) {
+                None => "—".to_string(),
+                Some(c) if c.method == Method::Generated => format!("{:.1}", c.ns),
+                Some(c) => format!("{:.1} (×{:.2})", c.ns, c.ratio),
+            };
+            write!(f, "{text:>WIDTH$}")?;
+        }
+        writeln!(f)?;
+    }
+    Ok(())
+}
+
+/// The generator's operation counts of `robot`.
+fn write_counts(f: &mut fmt::Formatter<'_>, robot: &str, counts: &[OpCount]) -> fmt::Result {
+    if counts.is_empty() {
+        return Ok(());
+    }
+    writeln!(f, "\ngenerator operation counts ({robot})")?;
+    writeln!(
+        f,
+        "  {:<22}{:>6}{:>6}{:>6}{:>6}{:>6}{:>8}{:>7}",
+        "function", "add", "mul", "div", "neg", "sqrt", "transc", "total"
+    )?;
+    for c in counts {
+        writeln!(
+            f,
+            "  {:<22}{:>6}{:>6}{:>6}{:>6}{:>6}{:>8}{:>7}",
+            c.function, c.add, c.mul, c.div, c.neg, c.sqrt, c.transcendental, c.total
+        )?;
+    }
+    Ok(())
+}
+
+impl fmt::Display for Section {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "{} (task \"{}\"), {} poses {}: ns per evaluation (per pose for f64x4); \
+             (×r) = time / kinegen f64",
+            self.robot, self.task, self.poses, self.path
+        )?;
+        write_table(f, &self.rows, &self.reference)?;
+        for m in &self.reference {
+            let what = match m {
+                Method::CentralDiff => {
+                    "central differences (19-point stencil) over the generated inverse_kinematics"
+                }
+                _ => m.label(),
+            };
+            writeln!(f, "* reference alternative, no target: {what}")?;
+        }
+        write_counts(f, &self.robot, &self.op_counts)
+    }
+}
+
 impl fmt::Display for Report {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(
@@ -155,27 +254,7 @@ impl fmt::Display for Report {
         )?;
         let features = self.build.target_features.join(", ");
         writeln!(f, "build: {}, target features: {}", self.build.profile, features)?;
-        let methods: Vec<Method> = Method::ALL
-            .into_iter()
-            .filter(|m| self.rows.iter().any(|r| r.cell(*m).is_some()))
-            .collect();
-        write!(f, "{:<FIRST$}", "function")?;
-        for m in &methods {
-            write!(f, "{:>WIDTH$}", m.label())?;
-        }
-        writeln!(f)?;
-        for row in &self.rows {
-            write!(f, "{:<FIRST$}", row.function.label())?;
-            for m in &methods {
-                let text = match row.cell(*m) {
-                    None => "—".to_string(),
-                    Some(c) if c.method == Method::Generated => format!("{:.1}", c.ns),
-                    Some(c) => format!("{:.1} (×{:.2})", c.ns, c.ratio),
-                };
-                write!(f, "{text:>WIDTH$}")?;
-            }
-            writeln!(f)?;
-        }
+        write_table(f, &self.rows, &[])?;
         if !self.targets.is_empty() {
             writeln!(f, "\ntargets (issue 7): speed-up of the generated code")?;
             for t in &self.targets {
@@ -187,21 +266,8 @@ impl fmt::Display for Report {
                 )?;
             }
         }
-        if !self.op_counts.is_empty() {
-            writeln!(f, "\ngenerator operation counts ({})", self.robot)?;
-            writeln!(
-                f,
-                "  {:<22}{:>6}{:>6}{:>6}{:>6}{:>6}{:>8}{:>7}",
-                "function", "add", "mul", "div", "neg", "sqrt", "transc", "total"
-            )?;
-            for c in &self.op_counts {
-                writeln!(
-                    f,
-                    "  {:<22}{:>6}{:>6}{:>6}{:>6}{:>6}{:>8}{:>7}",
-                    c.function, c.add, c.mul, c.div, c.neg, c.sqrt, c.transcendental, c.total
-                )?;
-            }
-        }
-        Ok(())
+        write_counts(f, &self.robot, &self.op_counts)?;
+        writeln!(f)?;
+        write!(f, "{}", self.r1)
     }
 }

@@ -3,10 +3,10 @@
 //! error (rounding for closed forms and AD, truncation and cancellation for differences).
 
 use kinegen::distribution::min_max;
-use kinegen::nalgebra::{Matrix3x2, SMatrix, Vector2};
+use kinegen::nalgebra::{Matrix3, Matrix3x2, SMatrix, Vector2, Vector3};
 use kinegen::{Elbow, ParallelRobot};
 use kinegen_bench::cases::{self, lane, Inputs};
-use kinegen_bench::robot::{circle_poses, stiffnesses, torques, Reference};
+use kinegen_bench::robot::{circle_poses, r1_poses, stiffnesses, torques, Reference, R1};
 use kinegen_bench::{diff, dual, hand, Function, Method};
 
 /// Every 45th circle pose plus a few elsewhere in the workspace.
@@ -140,4 +140,128 @@ fn every_case_sweeps_and_has_a_name() {
     }
     cases::none(&inputs);
     cases::none_x4(&inputs);
+}
+
+/// Every 45th of R1's poses plus the centre and two poses off the path.
+fn r1_test_poses() -> Vec<Vector3<f64>> {
+    let mut p: Vec<_> = r1_poses().into_iter().step_by(45).collect();
+    p.extend([Vector3::zeros(), Vector3::new(-15.0, 25.0, 0.2), Vector3::new(30.0, -10.0, -0.25)]);
+    p
+}
+
+/// `diag(L, L, 1)` with `L` = R1's attachment radius: `J S` and `S H_k S` (times `L` for the
+/// `x`, `y` slices) are `J` and `H` in the coordinates `(x / L, y / L, γ)`, where every entry has
+/// the same unit (rad per unit), so one relative tolerance fits the whole matrix.
+fn r1_scale() -> Matrix3<f64> {
+    Matrix3::from_diagonal(&Vector3::new(60.0, 60.0, 1.0))
+}
+
+#[test]
+fn r1_is_spec_r1() {
+    let x = Vector3::<f64>::zeros();
+    for (i, r) in R1.moment_arms(&x).iter().enumerate() {
+        assert!((r + 192.0).abs() < 1e-9, "r_{i} = {r}");
+    }
+    for psi in R1.link_angles(&x).iter() {
+        assert!((psi.to_degrees() - 73.7398).abs() < 1e-4, "ψ = {}", psi.to_degrees());
+    }
+}
+
+#[test]
+fn r1_poses_are_reachable_and_well_conditioned() {
+    let poses = r1_poses();
+    assert_eq!(poses.len(), 360);
+    for x in &poses {
+        R1.check_pose(x).expect("reachable, not singular");
+        for (r, c) in R1.moment_arms(x).iter().zip(R1.chains()) {
+            assert!(r.abs() > 0.9 * c.proximal, "|r| = {} at {x:?}", r.abs());
+        }
+        // θ stays clear of the atan2 cut, so no difference wraps (they would be handled).
+        assert!(R1.inverse_kinematics(x).amax() < 3.0);
+    }
+}
+
+#[test]
+fn r1_jacobian_and_hessian_match_central_differences() {
+    let s = r1_scale();
+    for x in r1_test_poses() {
+        let (j, h) = R1.jacobian_and_hessian(&x);
+        let (jc, hc) = diff::pose_jacobian_and_hessian(&R1, &x);
+        close(&(jc * s), &(j * s), 1e-6, "R1 central-difference J");
+        for k in 0..3 {
+            let sk = s[(k, k)];
+            close(&(hc[k] * s * sk), &(h[k] * s * sk), 1e-6, "R1 central-difference H");
+        }
+        close(&j, &R1.jacobian(&x), 1e-14, "R1 J of J+H");
+        let hs = R1.hessian(&x);
+        for k in 0..3 {
+            close(&h[k], &hs[k], 1e-14, "R1 H of J+H");
+        }
+    }
+}
+
+#[test]
+fn r1_stiffness_is_jt_k_j_plus_active_part() {
+    let (tau, k, s) = (torques(), stiffnesses(), r1_scale());
+    for x in r1_test_poses() {
+        let kk = R1.stiffness(&x, &tau, &k);
+        let assemble = |j: Matrix3<f64>, h: [Matrix3<f64>; 3]| {
+            let mut out = j.transpose() * Matrix3::from_diagonal(&k) * j;
+            for (c, hc) in h.iter().enumerate() {
+                let col = out.column(c) + hc.transpose() * tau;
+                out.set_column(c, &col);
+            }
+            out
+        };
+        let (j, h) = R1.jacobian_and_hessian(&x);
+        close(&kk, &assemble(j, h), 1e-12, "R1 K from generated J, H");
+        let (jc, hc) = diff::pose_jacobian_and_hessian(&R1, &x);
+        close(&(s * kk * s), &(s * assemble(jc, hc) * s), 1e-6, "R1 K from differences");
+    }
+}
+
+#[test]
+fn r1_lanes_match_scalars() {
+    let inputs = Inputs::new();
+    assert_eq!(inputs.r1_poses, r1_poses());
+    assert_eq!(inputs.r1_lanes.len(), 90);
+    // Lanes take sin γ and cos γ from wide's vector polynomials, not libm: a few ulps apart.
+    let tol = 1e-13;
+    for (n, xs) in inputs.r1_lanes.iter().enumerate().step_by(15) {
+        let j = R1.jacobian(xs);
+        let (jj, hh) = R1.jacobian_and_hessian(xs);
+        let kk = R1.stiffness(xs, &inputs.tau_lanes, &inputs.k_lanes);
+        for l in 0..4 {
+            let x = inputs.r1_poses[4 * n + l];
+            assert_eq!(lane(xs, l), x);
+            close(&lane(&j, l), &R1.jacobian(&x), tol, "R1 lane J");
+            let (j1, h1) = R1.jacobian_and_hessian(&x);
+            close(&lane(&jj, l), &j1, tol, "R1 lane J of J+H");
+            for k in 0..3 {
+                close(&lane(&hh[k], l), &h1[k], tol, "R1 lane H");
+            }
+            let k1 = R1.stiffness(&x, &inputs.tau, &inputs.k);
+            close(&lane(&kk, l), &k1, tol, "R1 lane K");
+        }
+    }
+}
+
+#[test]
+fn every_r1_case_sweeps_and_is_findable() {
+    let inputs = Inputs::new();
+    let all = cases::r1_cases();
+    assert_eq!(all.len(), 7);
+    for case in &all {
+        (case.sweep)(&inputs);
+        assert!(cases::R1_FUNCTIONS.contains(&case.function));
+        let found = cases::find_r1(case.function, case.method).expect("findable");
+        assert_eq!(found.sweep as usize, case.sweep as usize);
+    }
+    cases::r1none(&inputs);
+    cases::r1none_x4(&inputs);
+    assert_eq!(
+        cases::r1_overhead(Method::GeneratedX4) as usize,
+        cases::r1none_x4 as fn(&Inputs) as usize
+    );
+    assert!(cases::find_r1(Function::Ik, Method::Generated).is_none());
 }

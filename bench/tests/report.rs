@@ -1,6 +1,7 @@
 //! The report's structure (not its numbers: no timing assertions), the JSON rendering, and the
 //! operation counts' source.
 
+use kinegen_bench::counts::r1_op_counts;
 use kinegen_bench::{op_counts, run, Function, Method, Options};
 
 #[test]
@@ -33,6 +34,43 @@ fn quick_report_has_every_row_cell_and_target() {
 }
 
 #[test]
+fn quick_report_has_r1_section() {
+    let report = run(&Options::quick());
+    let r1 = &report.r1;
+    assert_eq!((r1.robot.as_str(), r1.task.as_str(), r1.poses), ("R1", "pose", 360));
+    let functions: Vec<_> = r1.rows.iter().map(|r| r.function).collect();
+    assert_eq!(functions, [Function::J, Function::Jh, Function::K]);
+    let methods =
+        |f| -> Vec<Method> { r1.row(f).expect("row").cells.iter().map(|c| c.method).collect() };
+    assert_eq!(methods(Function::J), [Method::Generated, Method::GeneratedX4]);
+    assert_eq!(
+        methods(Function::Jh),
+        [Method::Generated, Method::GeneratedX4, Method::CentralDiff]
+    );
+    assert_eq!(methods(Function::K), [Method::Generated, Method::GeneratedX4]);
+    assert_eq!(r1.reference, [Method::CentralDiff]);
+    for row in &r1.rows {
+        assert_eq!(row.cell(Method::Generated).expect("generated").ratio, 1.0);
+        for c in &row.cells {
+            assert!(c.ns > 0.0 && c.ns.is_finite() && c.min_ns <= c.ns);
+        }
+    }
+    // R0's table is untouched by R1's section.
+    assert_eq!(report.rows.len(), Function::ALL.len());
+    assert_eq!(report.targets.len(), 4);
+
+    let text = report.to_string();
+    for needle in ["R1 (task \"pose\")", "central diff*", "reference alternative", "(R1)"] {
+        assert!(text.contains(needle), "table lacks {needle}:\n{text}");
+    }
+    let json: serde_json::Value = serde_json::from_str(&report.to_json()).expect("valid JSON");
+    assert_eq!(json["r1"]["rows"][1]["function"], "jh");
+    assert_eq!(json["r1"]["rows"][1]["cells"][2]["method"], "central-diff");
+    assert_eq!(json["r1"]["reference"][0], "central-diff");
+    assert!(json["r1"]["op_counts"].as_array().is_some_and(|a| !a.is_empty()));
+}
+
+#[test]
 fn op_counts_cover_the_benchmarked_methods() {
     let counts = op_counts();
     for name in ["inverse_kinematics", "jacobian", "jacobian_and_hessian", "stiffness"] {
@@ -43,4 +81,19 @@ fn op_counts_cover_the_benchmarked_methods() {
     }
     let ik = counts.iter().find(|c| c.function == "inverse_kinematics").unwrap();
     assert_eq!(ik.transcendental, 3, "one atan2 per chain");
+}
+
+#[test]
+fn r1_op_counts_cover_the_benchmarked_methods() {
+    let counts = r1_op_counts();
+    for name in ["inverse_kinematics", "jacobian", "jacobian_and_hessian", "stiffness"] {
+        let c = counts.iter().find(|c| c.function == name).expect(name);
+        assert!(
+            c.total > 0 && c.total == c.add + c.mul + c.div + c.neg + c.sqrt + c.transcendental
+        );
+    }
+    // γ enters through sin γ and cos γ; the inverse kinematics adds one atan2 per chain.
+    let j = counts.iter().find(|c| c.function == "jacobian").unwrap();
+    let ik = counts.iter().find(|c| c.function == "inverse_kinematics").unwrap();
+    assert_eq!(ik.transcendental, j.transcendental + 3);
 }

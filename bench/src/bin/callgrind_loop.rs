@@ -1,10 +1,11 @@
 //! `callgrind_loop FUNCTION[:METHOD] REPS`: runs the 360-pose sweep of one function REPS times,
 //! for instruction counts under `valgrind --tool=callgrind`.
 //!
-//! FUNCTION is `ik`, `j`, `jh`, `k`, `minmax`, or `none` (the loop with no call, to subtract);
-//! METHOD is `gen` (the default), `x4`, `dual`, `cd`, `hand` or `fused`. Instructions per
-//! evaluation = (Ir(FUNCTION) − Ir(none)) / (360 · REPS); for `x4` subtract `none:x4`. See the
-//! crate's README for the commands.
+//! FUNCTION is `ik`, `j`, `jh`, `k`, `minmax`, or `none` (the loop with no call, to subtract) for
+//! R0; `r1j`, `r1jh`, `r1k` or `r1none` for R1 (task "pose", its own 360 poses). METHOD is `gen`
+//! (the default), `x4`, `dual`, `cd`, `hand` or `fused` (R1: `gen`, `x4`, and `cd` for `r1jh`).
+//! Instructions per evaluation = (Ir(FUNCTION) − Ir(none)) / (360 · REPS); for `x4` subtract
+//! `none:x4`, for R1 `r1none` (`r1none:x4`). See the crate's README for the commands.
 
 use std::process::ExitCode;
 
@@ -14,8 +15,8 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let usage = || {
         eprintln!(
-            "usage: callgrind_loop FUNCTION[:METHOD] REPS\n  FUNCTION: ik j jh k minmax none\n  \
-             METHOD: gen x4 dual cd hand fused"
+            "usage: callgrind_loop FUNCTION[:METHOD] REPS\n  FUNCTION: ik j jh k minmax none \
+             (R0) | r1j r1jh r1k r1none (R1)\n  METHOD: gen x4 dual cd hand fused"
         );
         ExitCode::FAILURE
     };
@@ -23,14 +24,25 @@ fn main() -> ExitCode {
     let Ok(reps) = reps.parse::<u64>() else { return usage() };
     let (function, method) = which.split_once(':').unwrap_or((which, "gen"));
     let Some(method) = Method::from_name(method) else { return usage() };
+    let (r1, function) = match function.strip_prefix("r1") {
+        Some(rest) => (true, rest),
+        None => (false, function),
+    };
     let sweep = if function == "none" {
-        cases::overhead(method)
+        if r1 {
+            cases::r1_overhead(method)
+        } else {
+            cases::overhead(method)
+        }
     } else {
         let Some(function) = Function::from_name(function) else { return usage() };
-        match cases::find(function, method) {
+        let case =
+            if r1 { cases::find_r1(function, method) } else { cases::find(function, method) };
+        match case {
             Some(case) => case.sweep,
             None => {
-                eprintln!("no `{}` variant of `{}`", method.name(), function.name());
+                let prefix = if r1 { "r1" } else { "" };
+                eprintln!("no `{}` variant of `{prefix}{}`", method.name(), function.name());
                 return ExitCode::FAILURE;
             }
         }

@@ -1,5 +1,5 @@
 //! Prints the benchmark table: `kinegen-bench [--json] [--quick] [--samples N] [--sample-ms MS]`,
-//! or `kinegen-bench --source` for R0's generated code. Run it in release.
+//! or `kinegen-bench --source` (`--source-r1`) for R0's (R1's) generated code. Run it in release.
 
 use std::process::ExitCode;
 use std::time::Duration;
@@ -31,9 +31,14 @@ fn main() -> ExitCode {
                 print!("{}", kinegen_bench::counts::generated_source());
                 return ExitCode::SUCCESS;
             }
+            "--source-r1" => {
+                print!("{}", kinegen_bench::counts::r1_generated_source());
+                return ExitCode::SUCCESS;
+            }
             _ => {
                 eprintln!(
-                    "usage: kinegen-bench [--json] [--quick] [--samples N] [--sample-ms MS] | --source"
+                    "usage: kinegen-bench [--json] [--quick] [--samples N] [--sample-ms MS] \
+                     | --source | --source-r1"
                 );
                 return ExitCode::FAILURE;
             }
