@@ -263,10 +263,10 @@ fn soak_pose<R: ParallelRobot<N, 3>, const N: usize>(robot: &R, seed: u64) -> us
         if let Ok(h) = robot.try_hessian(&x) {
             assert!(h.iter().all(|m| finite(m.as_slice())), "{x:?}");
         }
-        for m in [robot.try_stiffness(&x, &tau, &k), robot.try_screw_stiffness(&x, &tau, &k)] {
-            if let Ok(m) = m {
-                assert!(finite(m.as_slice()), "{x:?}");
-            }
+        let stiffnesses =
+            [robot.try_stiffness(&x, &tau, &k), robot.try_screw_stiffness(&x, &tau, &k)];
+        for m in stiffnesses.into_iter().flatten() {
+            assert!(finite(m.as_slice()), "{x:?}");
         }
         for method in [Method::MinNorm, Method::WeightedPseudoInverse, Method::MinMax] {
             if let Ok(t) = distribute(robot, &x, &Vector3::new(1.0, -2.0, 5.0), method) {
