@@ -41,25 +41,8 @@ pub struct Param4 {
     pub b: [f64; 4],
 }
 
-/// R1 of SPEC §9: the classic 3-RRR with a moving platform (non-redundant). Bases on a circle of
-/// radius 300 mm at 90°, 210°, 330°; links 200 mm; attachments on a circle of radius 60 mm at
-/// the same angles; all elbows left.
-#[derive(Robot, Debug, Clone, Copy, Default)]
-#[robot(task = "pose")]
-#[chain(base = [0.0, 300.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [0.0, 60.0])]
-#[chain(base = [-259.8076211353316, -150.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [-51.96152422706632, -30.0])]
-#[chain(base = [259.8076211353316, -150.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [51.96152422706632, -30.0])]
-pub struct R1;
-
-/// R2 of SPEC §9: a redundantly actuated 4-RRR (1-D null space). Square base of side 600 mm,
-/// links 205 mm, square platform of side 100 mm, elbows left, right, left, right.
-#[derive(Robot, Debug, Clone, Copy, Default)]
-#[robot(task = "pose")]
-#[chain(base = [-300, -300], proximal = 205, distal = 205, elbow = "left", platform = [-50, -50])]
-#[chain(base = [300, -300], proximal = 205, distal = 205, elbow = "right", platform = [50, -50])]
-#[chain(base = [300, 300], proximal = 205, distal = 205, elbow = "left", platform = [50, 50])]
-#[chain(base = [-300, 300], proximal = 205, distal = 205, elbow = "right", platform = [-50, 50])]
-pub struct R2;
+/// The pose-task reference robots R1 and R2 of SPEC §9, as the runtime ships them.
+pub use kinegen::reference::{R1, R2};
 
 /// A pose robot whose geometry, attachments included, is read at run time (elbows fixed: left,
 /// right, left).

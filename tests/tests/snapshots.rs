@@ -15,9 +15,9 @@ const REFERENCE: &str = include_str!("../fixtures/reference.rs");
 const PARAM3: &str = include_str!("../fixtures/param3.rs");
 /// Literals and runtime values mixed in one chain, integer and negative literals, `crate = ..`.
 const MIXED: &str = include_str!("../fixtures/mixed.rs");
-/// R1 of SPEC §9: the classic 3-RRR with a moving platform.
+/// R1 of SPEC §9 as `kinegen::reference` declares it: the classic 3-RRR with a moving platform.
 const R1: &str = include_str!("../fixtures/r1.rs");
-/// R2 of SPEC §9: a redundant 4-RRR with a moving platform.
+/// R2 of SPEC §9 as `kinegen::reference` declares it: a redundant 4-RRR with a moving platform.
 const R2: &str = include_str!("../fixtures/r2.rs");
 
 fn parse(src: &str) -> syn::DeriveInput {
@@ -92,21 +92,26 @@ fn op_counts_r2() {
 #[test]
 fn fixtures_match_the_compiled_robots() {
     let robots = syn::parse_file(include_str!("../src/robots.rs")).expect("robots.rs parses");
+    let shipped = syn::parse_file(include_str!("../../runtime/src/reference.rs"))
+        .expect("reference.rs parses");
     for fixture in [REFERENCE, PARAM3, R1, R2] {
         let fixture = parse(fixture);
         let compiled = robots
             .items
             .iter()
+            .chain(&shipped.items)
             .find_map(|item| match item {
                 syn::Item::Struct(s) if s.ident == fixture.ident => Some(s),
                 _ => None,
             })
-            .unwrap_or_else(|| panic!("`{}` is not in src/robots.rs", fixture.ident));
+            .unwrap_or_else(|| {
+                panic!("`{}` is not in src/robots.rs or reference.rs", fixture.ident)
+            });
         let tokens = |t: &dyn quote::ToTokens| t.to_token_stream().to_string();
         assert_eq!(
             tokens(&fixture),
             tokens(compiled),
-            "tests/fixtures differs from src/robots.rs for `{}`",
+            "tests/fixtures differs from the compiled declaration of `{}`",
             fixture.ident
         );
     }

@@ -97,7 +97,7 @@ fn toml_and_derive_generate_the_same_impl() {
 fn a_pose_robot_from_toml_matches_its_derive() {
     let from_toml =
         Builder::new().emit_rerun_if_changed(false).load(fixture("r1.toml")).expect("valid");
-    let file = syn::parse_file(include_str!("../src/robots.rs")).expect("robots.rs parses");
+    let file = syn::parse_file(include_str!("../../runtime/src/reference.rs")).expect("parses");
     let item = file
         .items
         .iter()
