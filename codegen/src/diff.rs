@@ -1,5 +1,5 @@
 //! Symbolic differentiation. Derivatives are built with the smart constructors of
-//! [`crate::simplify`] in the same pool, so a function and its derivatives share subexpressions
+//! `simplify.rs` in the same pool, so a function and its derivatives share subexpressions
 //! (a derivative of `1/b` reuses the node `1/b`, a derivative of `sqrt(a)` reuses `sqrt(a)`), and
 //! results are memoized per `(node, symbol)`.
 

@@ -5,9 +5,10 @@
 //! is a topological order and every pass (evaluation, differentiation, lowering) can walk ids
 //! upwards without recursion limits.
 //!
-//! Nodes are only created through the smart constructors in [`crate::simplify`], which fold
-//! constants, drop neutral elements and put the operands of commutative operations in canonical
-//! (ascending id) order, so `a + b` and `b + a` are one node.
+//! Nodes are only created through the smart constructors of `simplify.rs` (methods of
+//! [`ExprPool`] such as [`ExprPool::add`]), which fold constants, drop neutral elements and put
+//! the operands of commutative operations in canonical (ascending id) order, so `a + b` and
+//! `b + a` are one node.
 
 use std::collections::HashMap;
 use std::fmt;
@@ -169,7 +170,7 @@ impl ExprPool {
     }
 
     /// Returns the id of `node`, adding it if it is new. Callers go through the constructors in
-    /// [`crate::simplify`]; this is the raw hash-consing step.
+    /// `simplify.rs` (methods of [`ExprPool`] such as [`ExprPool::add`]); this is the raw hash-consing step.
     pub(crate) fn intern(&mut self, node: Node) -> ExprId {
         if let Some(&id) = self.interner.get(&node) {
             return id;
