@@ -5,7 +5,7 @@ use proc_macro2::TokenStream;
 use quote::{quote, ToTokens};
 
 use crate::attr;
-use crate::generate::generate_impl;
+use crate::generate::generate_impl_spanned;
 
 /// Expands `#[derive(Robot)]` on `input` (the item the derive is on).
 ///
@@ -17,8 +17,8 @@ pub fn expand(input: TokenStream) -> TokenStream {
         Ok(i) => i,
         Err(e) => return e.to_compile_error(),
     };
-    match attr::parse_robot(&input) {
-        Ok(robot) => match generate_impl(&robot) {
+    match attr::parse_robot_spanned(&input) {
+        Ok((robot, runtime)) => match generate_impl_spanned(&robot, &runtime) {
             Ok(tokens) => tokens,
             Err(message) => syn::Error::new_spanned(&input.ident, message).to_compile_error(),
         },

@@ -1,6 +1,8 @@
 //! Model to tokens: the `impl ParallelRobot<N, M>` for a [`Robot`], one lowered [`Program`] per
 //! method, all from one expression graph so the programs share their construction.
 
+use std::collections::HashMap;
+
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
@@ -131,6 +133,19 @@ fn lower_method(k: &mut PointKinematics, m: &Method) -> Program {
 /// A message when a runtime expression or the runtime path of the model does not parse as Rust
 /// (the attribute front end never produces such a model; a hand-built one can).
 pub fn generate_impl(robot: &Robot) -> Result<TokenStream, String> {
+    generate_impl_spanned(robot, &HashMap::new())
+}
+
+/// [`generate_impl`], reading each runtime expression from `runtime` (its original tokens, see
+/// [`crate::attr::RuntimeTokens`]) where present, so rustc's errors about it point at the user's
+/// code.
+///
+/// # Errors
+/// As [`generate_impl`].
+pub fn generate_impl_spanned(
+    robot: &Robot,
+    runtime: &HashMap<String, TokenStream>,
+) -> Result<TokenStream, String> {
     let rt: syn::Path = syn::parse_str(&robot.runtime_path)
         .map_err(|e| format!("runtime path `{}`: {e}", robot.runtime_path))?;
     let name = Ident::new(&robot.name, Span::call_site());
@@ -141,11 +156,7 @@ pub fn generate_impl(robot: &Robot) -> Result<TokenStream, String> {
     let params = k
         .params
         .iter()
-        .map(|(id, src)| {
-            let expr: syn::Expr =
-                syn::parse_str(src).map_err(|e| format!("runtime value `{src}`: {e}"))?;
-            Ok((*id, expr))
-        })
+        .map(|(id, src)| Ok((*id, runtime_expr(src, runtime)?)))
         .collect::<Result<Vec<_>, String>>()?;
 
     let vector = quote!(#rt::nalgebra::SVector);
@@ -250,10 +261,7 @@ pub fn generate_impl(robot: &Robot) -> Result<TokenStream, String> {
     let chains = robot.chains.iter().map(|c| {
         let v = |v: &Value| match v {
             Value::Literal(c) => float_literal(*c),
-            Value::Runtime(src) => {
-                let e: syn::Expr = syn::parse_str(src).expect("checked above");
-                quote!(#e)
-            }
+            Value::Runtime(src) => runtime_expr(src, runtime).expect("checked above"),
         };
         let (bx, by, a, b) = (v(&c.base[0]), v(&c.base[1]), v(&c.proximal), v(&c.distal));
         let elbow = match c.elbow {
@@ -286,4 +294,15 @@ pub fn generate_impl(robot: &Robot) -> Result<TokenStream, String> {
             #fns
         }
     })
+}
+
+/// The tokens of a runtime expression: the user's own (with spans) if known, else parsed from
+/// its source text.
+fn runtime_expr(src: &str, runtime: &HashMap<String, TokenStream>) -> Result<TokenStream, String> {
+    match runtime.get(src) {
+        Some(tokens) => Ok(tokens.clone()),
+        None => syn::parse_str::<syn::Expr>(src)
+            .map(|e| quote!(#e))
+            .map_err(|e| format!("runtime value `{src}`: {e}")),
+    }
 }

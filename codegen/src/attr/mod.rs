@@ -7,7 +7,9 @@ pub mod sym;
 
 pub use errors::Errors;
 
-use proc_macro2::Span;
+use std::collections::HashMap;
+
+use proc_macro2::{Span, TokenStream};
 use quote::ToTokens;
 use syn::ext::IdentExt;
 use syn::parse::ParseStream;
@@ -39,7 +41,21 @@ impl ChainSpans {
 /// something other than a plain struct, unknown, duplicate or missing keys, values of the wrong
 /// kind, and the model checks of [`model::validate`].
 pub fn parse_robot(input: &syn::DeriveInput) -> Result<Robot, syn::Error> {
+    parse_robot_spanned(input).map(|(robot, _)| robot)
+}
+
+/// The original tokens (with their spans) of every runtime expression of a model, keyed by the
+/// source text its [`Value::Runtime`] holds, so generated code can point rustc's errors (a
+/// missing field, a wrong type) at what the user wrote.
+pub type RuntimeTokens = HashMap<String, TokenStream>;
+
+/// [`parse_robot`], also returning the [`RuntimeTokens`] of the declaration.
+///
+/// # Errors
+/// As [`parse_robot`].
+pub fn parse_robot_spanned(input: &syn::DeriveInput) -> Result<(Robot, RuntimeTokens), syn::Error> {
     let mut errors = Errors::new();
+    let mut runtime = RuntimeTokens::new();
     match &input.data {
         syn::Data::Struct(_) => {}
         syn::Data::Enum(e) => {
@@ -95,7 +111,7 @@ pub fn parse_robot(input: &syn::DeriveInput) -> Result<Robot, syn::Error> {
             }
         } else if attr.path().is_ident(sym::CHAIN) {
             let index = chains.len();
-            if let Some((chain, s)) = parse_chain(attr, index, &mut errors) {
+            if let Some((chain, s)) = parse_chain(attr, index, &mut errors, &mut runtime) {
                 chains.push(chain);
                 spans.push(s);
                 placeholders.push(false);
@@ -135,7 +151,7 @@ pub fn parse_robot(input: &syn::DeriveInput) -> Result<Robot, syn::Error> {
         }
     }
     errors.finish()?;
-    Ok(robot)
+    Ok((robot, runtime))
 }
 
 /// A stand-in for a chain whose attribute had errors, so validation does not report it again.
@@ -150,7 +166,12 @@ fn placeholder_chain() -> Chain {
 }
 
 /// `#[chain(base = [x, y], proximal = a, distal = b, elbow = "left")]`; `None` after an error.
-fn parse_chain(attr: &Attribute, index: usize, errors: &mut Errors) -> Option<(Chain, ChainSpans)> {
+fn parse_chain(
+    attr: &Attribute,
+    index: usize,
+    errors: &mut Errors,
+    rt: &mut RuntimeTokens,
+) -> Option<(Chain, ChainSpans)> {
     let mut base = None;
     let mut proximal = None;
     let mut distal = None;
@@ -163,25 +184,25 @@ fn parse_chain(attr: &Attribute, index: usize, errors: &mut Errors) -> Option<(C
             // base = [x, y]  or  base = self.bases[i]
             sym::BASE => {
                 spans.base = value.span();
-                base = pair(&value, sym::BASE, errors);
+                base = pair(&value, sym::BASE, errors, rt);
                 ok &= base.is_some();
             }
             // platform = [cx, cy]  or  platform = self.attach[i]  (pose task)
             sym::PLATFORM => {
                 spans.platform = value.span();
-                platform = pair(&value, sym::PLATFORM, errors);
+                platform = pair(&value, sym::PLATFORM, errors, rt);
                 ok &= platform.is_some();
             }
             // proximal = 200.0  or  proximal = self.a[0]
             sym::PROXIMAL => {
                 spans.proximal = value.span();
-                proximal = number(&value, sym::PROXIMAL, errors);
+                proximal = number(&value, sym::PROXIMAL, errors, rt);
                 ok &= proximal.is_some();
             }
             // distal = 200.0  or  distal = self.b[0]
             sym::DISTAL => {
                 spans.distal = value.span();
-                distal = number(&value, sym::DISTAL, errors);
+                distal = number(&value, sym::DISTAL, errors, rt);
                 ok &= distal.is_some();
             }
             // elbow = "left" | "right"
@@ -285,16 +306,27 @@ fn pairs(attr: &Attribute, known: &[&str], errors: &mut Errors) -> Vec<(Ident, E
 
 /// A pair `[x, y]` of numbers or `self.` expressions, or one `self.` expression of type
 /// `[f64; 2]`; reports anything else.
-fn pair(value: &Expr, key: &str, errors: &mut Errors) -> Option<[Value; 2]> {
+fn pair(
+    value: &Expr,
+    key: &str,
+    errors: &mut Errors,
+    rt: &mut RuntimeTokens,
+) -> Option<[Value; 2]> {
     match value {
         Expr::Array(arr) if arr.elems.len() == 2 => {
-            let x = number(&arr.elems[0], key, errors);
-            let y = number(&arr.elems[1], key, errors);
+            let x = number(&arr.elems[0], key, errors, rt);
+            let y = number(&arr.elems[1], key, errors, rt);
             x.zip(y).map(|(x, y)| [x, y])
         }
         e if is_self_expr(e) => {
             let src = e.to_token_stream().to_string();
-            Some([Value::Runtime(format!("({src})[0]")), Value::Runtime(format!("({src})[1]"))])
+            let [x, y] = [0usize, 1].map(|i| {
+                let text = format!("({src})[{i}]");
+                let i = proc_macro2::Literal::usize_unsuffixed(i);
+                rt.insert(text.clone(), quote::quote!((#e)[#i]));
+                Value::Runtime(text)
+            });
+            Some([x, y])
         }
         _ => {
             errors.error(
@@ -310,7 +342,7 @@ fn pair(value: &Expr, key: &str, errors: &mut Errors) -> Option<[Value; 2]> {
 }
 
 /// A number (`200`, `200.0`, `-3.5`) or a `self.` expression; reports anything else.
-fn number(e: &Expr, key: &str, errors: &mut Errors) -> Option<Value> {
+fn number(e: &Expr, key: &str, errors: &mut Errors, rt: &mut RuntimeTokens) -> Option<Value> {
     let literal = |lit: &Lit| -> Option<f64> {
         match lit {
             Lit::Float(f) => f.base10_parse::<f64>().ok(),
@@ -324,7 +356,11 @@ fn number(e: &Expr, key: &str, errors: &mut Errors) -> Option<Value> {
             Expr::Lit(ExprLit { lit, .. }) => literal(lit).map(|v| Value::Literal(-v)),
             _ => None,
         },
-        e if is_self_expr(e) => Some(Value::Runtime(e.to_token_stream().to_string())),
+        e if is_self_expr(e) => {
+            let text = e.to_token_stream().to_string();
+            rt.insert(text.clone(), e.to_token_stream());
+            Some(Value::Runtime(text))
+        }
         _ => None,
     };
     if value.is_none() {
