@@ -26,3 +26,18 @@ fn jacobian_is_isotropic_at_centroid() {
     let cond = sv.max() / sv.min();
     assert!((cond - 1.0).abs() < 1e-9, "cond(J) = {cond}");
 }
+
+/// A runtime field read as a whole base and as its coordinates is one symbol: the generated code
+/// reads it once.
+#[test]
+fn one_runtime_value_written_two_ways_is_one_parameter() {
+    let input: syn::DeriveInput = syn::parse_quote! {
+        #[chain(base = self.base[0], proximal = self.a, distal = self.a, elbow = "left")]
+        #[chain(base = [self.base[0][0], self.base[0][1]], proximal = self.a, distal = self.a, elbow = "right")]
+        struct Twin { base: [[f64; 2]; 1], a: f64 }
+    };
+    let robot = kinegen_codegen::attr::parse_robot(&input).expect("valid");
+    let k = kinegen_codegen::kinematics::Kinematics::build(&robot);
+    // base x, base y and a: three parameters, not five.
+    assert_eq!(k.params.len(), 3, "{:?}", k.params);
+}

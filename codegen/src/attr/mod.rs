@@ -319,11 +319,13 @@ fn pair(
             x.zip(y).map(|(x, y)| [x, y])
         }
         e if is_self_expr(e) => {
-            let src = e.to_token_stream().to_string();
+            // `self.b[i]` indexed again needs no parentheses (it is a postfix chain), and then
+            // reads exactly like `self.b[i][0]` written out, so both share one symbol.
             let [x, y] = [0usize, 1].map(|i| {
-                let text = format!("({src})[{i}]");
                 let i = proc_macro2::Literal::usize_unsuffixed(i);
-                rt.insert(text.clone(), quote::quote!((#e)[#i]));
+                let tokens = quote::quote!(#e[#i]);
+                let text = tokens.to_string();
+                rt.insert(text.clone(), tokens);
                 Value::Runtime(text)
             });
             Some([x, y])
