@@ -159,6 +159,19 @@ pub fn generate_impl_spanned(
         .map(|(id, src)| Ok((*id, runtime_expr(src, runtime)?)))
         .collect::<Result<Vec<_>, String>>()?;
 
+    // Where each symbol's value comes from: the arguments `x`, `tau`, `k`, or a runtime
+    // parameter read from `self` (converted to `T` once per call).
+    let mut sources: Vec<(ExprId, TokenStream)> = Vec::new();
+    let args = [("x", &k.input), ("tau", &k.torques), ("k", &k.stiffnesses)];
+    for (arg, symbols) in args {
+        let arg = Ident::new(arg, Span::call_site());
+        for (i, id) in symbols.iter().enumerate() {
+            let i = Literal::usize_unsuffixed(i);
+            sources.push((*id, quote!(#arg[#i])));
+        }
+    }
+    sources.extend(params.iter().map(|(id, expr)| (*id, quote!(__k::c::<T>(#expr)))));
+
     let vector = quote!(#rt::nalgebra::SVector);
     let matrix = quote!(#rt::nalgebra::SMatrix);
     let mut fns = TokenStream::new();
@@ -169,31 +182,11 @@ pub fn generate_impl_spanned(
         let out = &body.outputs;
         // Bind only the symbols this body reads, so no local is unused.
         let mut bindings = TokenStream::new();
-        for (i, input) in k.input.iter().enumerate() {
-            let sym = k.pool.as_symbol(*input).expect("input is a symbol");
+        for (id, source) in &sources {
+            let sym = k.pool.as_symbol(*id).expect("sources are symbols");
             if program.symbols.contains(&sym) {
                 let local = format_ident!("{}", k.pool.symbol_name(sym));
-                let i = Literal::usize_unsuffixed(i);
-                bindings.extend(quote!(let #local: T = x[#i];));
-            }
-        }
-        let vectors = [("tau", &k.torques), ("k", &k.stiffnesses)];
-        for (arg, symbols) in vectors {
-            for (i, id) in symbols.iter().enumerate() {
-                let sym = k.pool.as_symbol(*id).expect("argument is a symbol");
-                if program.symbols.contains(&sym) {
-                    let local = format_ident!("{}", k.pool.symbol_name(sym));
-                    let arg = Ident::new(arg, Span::call_site());
-                    let i = Literal::usize_unsuffixed(i);
-                    bindings.extend(quote!(let #local: T = #arg[#i];));
-                }
-            }
-        }
-        for (id, expr) in &params {
-            let sym = k.pool.as_symbol(*id).expect("parameter is a symbol");
-            if program.symbols.contains(&sym) {
-                let local = format_ident!("{}", k.pool.symbol_name(sym));
-                bindings.extend(quote!(let #local: T = __k::c::<T>(#expr);));
+                bindings.extend(quote!(let #local: T = #source;));
             }
         }
         let matrix_of = |vals: &[TokenStream], rows: usize| {
