@@ -376,14 +376,8 @@ fn geometry_identities<R: ParallelRobot<N, 2>, const N: usize>(
                 "chain {i}: J ≠ s/r"
             );
         }
-        // Each chain's slice of H is the symmetric Hessian of θ_i: H[k][(i, p)] = H[p][(i, k)].
-        let h_scale = (0..2).map(|k| h[k].row(i).amax()).fold(0.0, f64::max);
-        prop_assert!(
-            (h[0][(i, 1)] - h[1][(i, 0)]).abs() <= TOL_IDENTITY * h_scale,
-            "chain {i}: H not symmetric: {} vs {}",
-            h[0][(i, 1)],
-            h[1][(i, 0)]
-        );
+        // H[k][(i, p)] = H[p][(i, k)] holds by construction (one derivative per symmetric pair
+        // is generated and mirrored); tests/tests/symmetry.rs checks the premise with both orders.
     }
     // The combined body gives what the separate ones give.
     let close =

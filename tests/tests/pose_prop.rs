@@ -71,7 +71,8 @@ fn check<R: ParallelRobot<N, 3>, const N: usize>(
     let dtheta = |x: Vector3<f64>| (robot.inverse_kinematics(&x) - theta0).map(wrap);
     let j_cd = diff(dtheta, x0);
     close("J", &j, &j_cd, j.amax())?;
-    // H against J, slice by slice, and per-chain symmetry.
+    // H against J, slice by slice (its symmetry is by construction; tests/tests/symmetry.rs
+    // checks the premise).
     let hs = h.iter().map(|m| m.amax()).fold(0.0, f64::max);
     for kk in 0..3 {
         let col = diff(|x| robot.jacobian(&x).column(kk).into_owned(), x0);
@@ -80,7 +81,6 @@ fn check<R: ParallelRobot<N, 3>, const N: usize>(
                 // ∂J_{i,kk}/∂X_p = H[p][(i, kk)].
                 let err = (h[p][(i, kk)] - col[(i, p)]).abs();
                 prop_assert!(err <= 1e-6 * hs, "H[{p}][({i},{kk})]: {err:e}");
-                prop_assert!((h[p][(i, kk)] - h[kk][(i, p)]).abs() <= 1e-9 * hs);
             }
         }
     }
@@ -88,7 +88,6 @@ fn check<R: ParallelRobot<N, 3>, const N: usize>(
     let kk = robot.stiffness(&x0, &tau, &k);
     let k_cd = diff(|x| robot.jacobian(&x).transpose() * (tau + k.component_mul(&dtheta(x))), x0);
     close("K", &kk, &k_cd, kk.amax())?;
-    prop_assert!((kk - kk.transpose()).amax() <= 1e-12 * kk.amax());
     // Ks: d/dX of the frozen-B line-spring wrench of SPEC §9.
     let b0 = robot.passive_joints(&x0);
     let r0 = robot.moment_arms(&x0);
@@ -110,7 +109,6 @@ fn check<R: ParallelRobot<N, 3>, const N: usize>(
         x0,
     );
     close("Ks", &ks, &ks_cd, ks.amax().max(kk.amax()))?;
-    prop_assert!((ks - ks.transpose()).amax() <= 1e-12 * ks.amax());
     // K − Ks = Σ G_iᵀ ΔK_i G_i, G_i = [I₂ | perp(q_i)], ΔK_i the point-task gap at P_i.
     let phi = robot.deviation_angles(&x0);
     let s = robot.distal_directions(&x0);

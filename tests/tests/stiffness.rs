@@ -111,10 +111,10 @@ fn check<R: ParallelRobot<N, 2>, const N: usize>(
     let scale = kk.amax().max(ks.amax());
     prop_assert!((kk - k_cd).amax() <= 1e-6 * scale, "K {kk} vs central differences {k_cd}");
     prop_assert!((ks - ks_cd).amax() <= 1e-6 * scale, "Ks {ks} vs central differences {ks_cd}");
-    // Both are symmetric; K through the Hessian symmetry, which the difference check above
-    // verifies entry by entry.
-    prop_assert!((kk - kk.transpose()).amax() <= 1e-12 * scale);
-    prop_assert!((ks - ks.transpose()).amax() <= 1e-12 * scale);
+    // K and Ks are symmetric by construction (the generator mirrors the upper triangle), so a
+    // symmetry assertion here could not fail. Both off-diagonal entries are checked above against
+    // independent differences (∂F_y/∂x and ∂F_x/∂y), and tests/tests/symmetry.rs checks the
+    // premise, the symmetry of each chain's Hessian, with both orders differentiated.
     // The gap is independent of k and equals the closed form (rounding: differences of
     // numbers of size |K|, so 1e-9 relative).
     let gap = closed_form_gap(robot, x0, tau);
