@@ -1,8 +1,8 @@
 //! `#[derive(Robot)]`: tokens in, tokens out. The proc-macro crate only converts between
 //! `proc_macro` and `proc_macro2` and calls [`expand`].
 
-use proc_macro2::TokenStream;
-use quote::{quote, ToTokens};
+use proc_macro2::{Literal, TokenStream};
+use quote::quote;
 
 use crate::attr;
 use crate::generate::generate_impl_spanned;
@@ -17,34 +17,32 @@ pub fn expand(input: TokenStream) -> TokenStream {
         Ok(i) => i,
         Err(e) => return e.to_compile_error(),
     };
-    match attr::parse_robot_spanned(&input) {
-        Ok((robot, runtime)) => match generate_impl_spanned(&robot, &runtime) {
+    match attr::parse_with_outline(&input) {
+        (Ok((robot, runtime)), _) => match generate_impl_spanned(&robot, &runtime) {
             Ok(tokens) => tokens,
             Err(message) => syn::Error::new_spanned(&input.ident, message).to_compile_error(),
         },
-        Err(e) => {
+        (Err(e), outline) => {
             let mut out = e.to_compile_error();
-            out.extend(stub(&input));
+            out.extend(stub(&input, &outline));
             out
         }
     }
 }
 
-/// `impl ParallelRobot<N, 2>` with unreachable bodies, for a plain struct with at least two
-/// `#[chain]` attributes; nothing otherwise.
-fn stub(input: &syn::DeriveInput) -> TokenStream {
-    let n = input.attrs.iter().filter(|a| a.path().is_ident(attr::sym::CHAIN)).count();
-    if n < 2 || !matches!(input.data, syn::Data::Struct(_)) || !input.generics.params.is_empty() {
+/// `impl ParallelRobot<N, M>` with unreachable bodies, shaped by the declaration's outline, for a
+/// plain struct with at least two `#[chain]` attributes; nothing otherwise.
+fn stub(input: &syn::DeriveInput, outline: &attr::Outline) -> TokenStream {
+    let n = Literal::usize_unsuffixed(outline.chains);
+    let m = Literal::usize_unsuffixed(outline.task.dimension());
+    let plain = matches!(input.data, syn::Data::Struct(_)) && input.generics.params.is_empty();
+    let Ok(rt) = syn::parse_str::<syn::Path>(&outline.runtime_path) else {
+        return TokenStream::new();
+    };
+    if outline.chains < 2 || !plain {
         return TokenStream::new();
     }
     let name = &input.ident;
-    // The task decides `M`; read it loosely, since the attribute itself may be what failed.
-    let pose = input.attrs.iter().any(|a| {
-        a.path().is_ident(attr::sym::ROBOT)
-            && a.meta.to_token_stream().to_string().contains("\"pose\"")
-    });
-    let m: usize = if pose { 3 } else { 2 };
-    let rt = quote!(::kinegen);
     let v = quote!(#rt::nalgebra::SVector);
     let mat = quote!(#rt::nalgebra::SMatrix);
     quote! {

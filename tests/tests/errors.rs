@@ -142,3 +142,19 @@ fn every_mistake_is_reported() {
     `distal` must be a finite length > 0 mm, found inf
     "#);
 }
+
+/// The stub beside the errors has the declaration's shape: `ParallelRobot<N, M>` with `M` from
+/// the task and the runtime path from `crate = ..`, so uses of the type raise no follow-on errors.
+#[test]
+fn the_stub_follows_the_declared_task_and_runtime_path() {
+    let src = r#"
+        #[robot(task = "pose", crate = ::my_kinegen)]
+        #[chain(base = [0.0, 300.0], proximal = -1.0, distal = 200.0, elbow = "left", platform = [0.0, 60.0])]
+        #[chain(base = [-259.8, -150.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [-52.0, -30.0])]
+        #[chain(base = [259.8, -150.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [52.0, -30.0])]
+        struct Platform;
+    "#;
+    let out = expand("inline pose robot", src).to_string();
+    assert!(out.contains("compile_error"), "{out}");
+    assert!(out.contains("impl :: my_kinegen :: ParallelRobot < 3 , 3 > for Platform"), "{out}");
+}

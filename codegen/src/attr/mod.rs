@@ -54,6 +54,26 @@ pub type RuntimeTokens = HashMap<String, TokenStream>;
 /// # Errors
 /// As [`parse_robot`].
 pub fn parse_robot_spanned(input: &syn::DeriveInput) -> Result<(Robot, RuntimeTokens), syn::Error> {
+    parse_with_outline(input).0
+}
+
+/// What a declaration says about its shape even when it has mistakes: enough for the derive to
+/// emit a stub `impl` of the right `ParallelRobot<N, M>` beside the errors.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outline {
+    /// The task, `"point"` where it was missing or misspelt.
+    pub task: Task,
+    /// The runtime path, the default where it was missing or malformed.
+    pub runtime_path: String,
+    /// How many `#[chain(..)]` attributes there are, well-formed or not.
+    pub chains: usize,
+}
+
+/// [`parse_robot_spanned`], also returning the declaration's [`Outline`], which is known even
+/// when parsing failed.
+pub fn parse_with_outline(
+    input: &syn::DeriveInput,
+) -> (Result<(Robot, RuntimeTokens), syn::Error>, Outline) {
     let mut errors = Errors::new();
     let mut runtime = RuntimeTokens::new();
     match &input.data {
@@ -150,8 +170,12 @@ pub fn parse_robot_spanned(input: &syn::DeriveInput) -> Result<(Robot, RuntimeTo
             }
         }
     }
-    errors.finish()?;
-    Ok((robot, runtime))
+    let outline = Outline {
+        task: robot.task,
+        runtime_path: robot.runtime_path.clone(),
+        chains: robot.chains.len(),
+    };
+    (errors.finish().map(|()| (robot, runtime)), outline)
 }
 
 /// A stand-in for a chain whose attribute had errors, so validation does not report it again.
