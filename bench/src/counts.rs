@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use crate::robot::{R0_SOURCE, R1_SOURCE};
+use crate::robot::REFERENCE_SOURCE;
 
 /// The operations of one generated method's straight-line body.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
@@ -29,21 +29,31 @@ pub struct OpCount {
 /// The model of R0 as the derive sees it.
 ///
 /// # Panics
-/// If [`R0_SOURCE`] does not parse, which the derive on the same tokens rules out.
+/// If [`REFERENCE_SOURCE`] does not declare `R0`, which the compiled crate rules out.
 pub fn r0_model() -> kinegen_codegen::model::Robot {
-    model(R0_SOURCE)
+    model("R0")
 }
 
 /// The model of R1 as the derive sees it.
 ///
 /// # Panics
-/// If [`R1_SOURCE`] does not parse, which the derive on the same tokens rules out.
+/// As [`r0_model`], for `R1`.
 pub fn r1_model() -> kinegen_codegen::model::Robot {
-    model(R1_SOURCE)
+    model("R1")
 }
 
-fn model(source: &str) -> kinegen_codegen::model::Robot {
-    let input: syn::DeriveInput = syn::parse_str(source).expect("the declaration parses");
+/// The model of the struct `name` declared in `kinegen::reference`.
+fn model(name: &str) -> kinegen_codegen::model::Robot {
+    let file = syn::parse_file(REFERENCE_SOURCE).expect("reference.rs parses");
+    let item = file
+        .items
+        .into_iter()
+        .find_map(|item| match item {
+            syn::Item::Struct(s) if s.ident == name => Some(s),
+            _ => None,
+        })
+        .unwrap_or_else(|| panic!("no `{name}` in kinegen::reference"));
+    let input = syn::DeriveInput::from(item);
     kinegen_codegen::attr::parse_robot(&input).expect("the declaration is valid")
 }
 

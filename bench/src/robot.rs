@@ -1,46 +1,15 @@
-//! R0 (SPEC §6) and R1 (SPEC §9) declared with the derive, their declarations as source text for
-//! the generator's operation counts, and the benchmark inputs: R0's circle poses, R1's poses and
+//! The robots (the runtime's reference R0 and R1, with their declarations' source for the
+//! generator's operation counts) and the benchmark inputs: R0's circle poses, R1's poses and
 //! fixed torques and stiffnesses.
 
 use kinegen::nalgebra::{Vector2, Vector3};
 
-/// Declares a robot and keeps its source text beside it in the constant `$source`, so the
-/// operation counts are those of exactly the declaration the benchmarks run.
-macro_rules! declare {
-    ($(#[doc = $doc:literal])* $source:ident: $($item:tt)*) => {
-        $($item)*
+/// R0 (SPEC §6) and R1 (SPEC §9), the runtime's public reference robots.
+pub use kinegen::reference::{R0 as Reference, R1};
 
-        $(#[doc = $doc])*
-        pub const $source: &str = stringify!($($item)*);
-    };
-}
-
-declare! {
-    /// The source of the declaration of [`Reference`], for `kinegen_codegen::attr::parse_robot`.
-    R0_SOURCE:
-    /// R0 of SPEC §6: equilateral base of side 400 mm, all links 200 mm, all elbows left.
-    #[derive(kinegen::Robot, Debug, Clone, Copy, Default)]
-    #[robot(task = "point")]
-    #[chain(base = [0.0, 0.0], proximal = 200.0, distal = 200.0, elbow = "left")]
-    #[chain(base = [400.0, 0.0], proximal = 200.0, distal = 200.0, elbow = "left")]
-    #[chain(base = [200.0, 346.41016151377545], proximal = 200.0, distal = 200.0, elbow = "left")]
-    pub struct Reference;
-}
-
-declare! {
-    /// The source of the declaration of [`R1`], for `kinegen_codegen::attr::parse_robot`.
-    R1_SOURCE:
-    /// R1 of SPEC §9: the classic 3-RRR with a moving platform (task "pose", non-redundant).
-    /// Bases on a circle of radius 300 mm at 90°, 210°, 330°; links 200 mm; attachments on a
-    /// circle of radius 60 mm at the same angles; all elbows left. The same declaration as the
-    /// workspace tests' `R1`.
-    #[derive(kinegen::Robot, Debug, Clone, Copy, Default)]
-    #[robot(task = "pose")]
-    #[chain(base = [0.0, 300.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [0.0, 60.0])]
-    #[chain(base = [-259.8076211353316, -150.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [-51.96152422706632, -30.0])]
-    #[chain(base = [259.8076211353316, -150.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [51.96152422706632, -30.0])]
-    pub struct R1;
-}
+/// The source of `kinegen::reference`, where [`Reference`] and [`R1`] are declared, so the
+/// operation counts are those of exactly the declarations the benchmarks run.
+pub const REFERENCE_SOURCE: &str = include_str!("../../runtime/src/reference.rs");
 
 /// The number of circle poses (SPEC §6).
 pub const POSES: usize = 360;
