@@ -44,57 +44,37 @@ pub struct Param4 {
 /// The pose-task reference robots R1 and R2 of SPEC §9, as the runtime ships them.
 pub use kinegen::reference::{R1, R2};
 
-/// A pose robot whose geometry, attachments included, is read at run time (elbows fixed: left,
-/// right, left).
-#[derive(Robot, Debug, Clone, Copy, PartialEq)]
-#[robot(task = "pose")]
-#[chain(base = self.base[0], proximal = self.a[0], distal = self.b[0], elbow = "left", platform = self.c[0])]
-#[chain(base = self.base[1], proximal = self.a[1], distal = self.b[1], elbow = "right", platform = self.c[1])]
-#[chain(base = self.base[2], proximal = self.a[2], distal = self.b[2], elbow = "left", platform = self.c[2])]
-pub struct PoseParam3 {
-    /// Base joints `A_i`, mm.
-    pub base: [[f64; 2]; 3],
-    /// Proximal lengths `a_i`, mm.
-    pub a: [f64; 3],
-    /// Distal lengths `b_i`, mm.
-    pub b: [f64; 3],
-    /// Attachment points `c_i` in the platform frame, mm.
-    pub c: [[f64; 2]; 3],
+/// Declares a pose robot whose geometry, attachments included, is read at run time, one chain per
+/// `index: elbow` pair. Written through `macro_rules!` on purpose: the derive must also accept
+/// attributes assembled by another macro.
+macro_rules! pose_robot {
+    ($(#[$doc:meta])* $name:ident, $n:tt, [$($i:tt: $elbow:tt),*]) => {
+        $(#[$doc])*
+        #[derive(Robot, Debug, Clone, Copy, PartialEq)]
+        #[robot(task = "pose")]
+        $(#[chain(base = self.base[$i], proximal = self.a[$i], distal = self.b[$i], elbow = $elbow, platform = self.c[$i])])*
+        pub struct $name {
+            /// Base joints `A_i`, mm.
+            pub base: [[f64; 2]; $n],
+            /// Proximal lengths `a_i`, mm.
+            pub a: [f64; $n],
+            /// Distal lengths `b_i`, mm.
+            pub b: [f64; $n],
+            /// Attachment points `c_i` in the platform frame, mm.
+            pub c: [[f64; 2]; $n],
+        }
+    };
 }
 
-/// Four chains, elbows left, right, left, right; see [`PoseParam3`].
-#[derive(Robot, Debug, Clone, Copy, PartialEq)]
-#[robot(task = "pose")]
-#[chain(base = self.base[0], proximal = self.a[0], distal = self.b[0], elbow = "left", platform = self.c[0])]
-#[chain(base = self.base[1], proximal = self.a[1], distal = self.b[1], elbow = "right", platform = self.c[1])]
-#[chain(base = self.base[2], proximal = self.a[2], distal = self.b[2], elbow = "left", platform = self.c[2])]
-#[chain(base = self.base[3], proximal = self.a[3], distal = self.b[3], elbow = "right", platform = self.c[3])]
-pub struct PoseParam4 {
-    /// Base joints `A_i`, mm.
-    pub base: [[f64; 2]; 4],
-    /// Proximal lengths `a_i`, mm.
-    pub a: [f64; 4],
-    /// Distal lengths `b_i`, mm.
-    pub b: [f64; 4],
-    /// Attachment points `c_i` in the platform frame, mm.
-    pub c: [[f64; 2]; 4],
-}
-
-/// Five chains, elbows left, right, left, right, left; see [`PoseParam3`].
-#[derive(Robot, Debug, Clone, Copy, PartialEq)]
-#[robot(task = "pose")]
-#[chain(base = self.base[0], proximal = self.a[0], distal = self.b[0], elbow = "left", platform = self.c[0])]
-#[chain(base = self.base[1], proximal = self.a[1], distal = self.b[1], elbow = "right", platform = self.c[1])]
-#[chain(base = self.base[2], proximal = self.a[2], distal = self.b[2], elbow = "left", platform = self.c[2])]
-#[chain(base = self.base[3], proximal = self.a[3], distal = self.b[3], elbow = "right", platform = self.c[3])]
-#[chain(base = self.base[4], proximal = self.a[4], distal = self.b[4], elbow = "left", platform = self.c[4])]
-pub struct PoseParam5 {
-    /// Base joints `A_i`, mm.
-    pub base: [[f64; 2]; 5],
-    /// Proximal lengths `a_i`, mm.
-    pub a: [f64; 5],
-    /// Distal lengths `b_i`, mm.
-    pub b: [f64; 5],
-    /// Attachment points `c_i` in the platform frame, mm.
-    pub c: [[f64; 2]; 5],
-}
+pose_robot!(
+    /// Three chains, elbows left, right, left, geometry and attachments read at run time.
+    PoseParam3, 3, [0: "left", 1: "right", 2: "left"]
+);
+pose_robot!(
+    /// Four chains, elbows left, right, left, right; see [`PoseParam3`].
+    PoseParam4, 4, [0: "left", 1: "right", 2: "left", 3: "right"]
+);
+pose_robot!(
+    /// Five chains, elbows left, right, left, right, left; see [`PoseParam3`].
+    PoseParam5, 5, [0: "left", 1: "right", 2: "left", 3: "right", 4: "left"]
+);
