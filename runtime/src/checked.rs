@@ -117,7 +117,24 @@ pub(crate) fn finite<const R: usize, const C: usize>(
     }
 }
 
-pub(crate) fn finite_input<const R: usize>(v: &SVector<f64, R>) -> Result<(), KinematicsError> {
+/// A statics quantity after checking the torques, the stiffnesses and the pose.
+pub(crate) fn statics<R, const N: usize, const M: usize>(
+    robot: &R,
+    x: &SVector<f64, M>,
+    tau: &SVector<f64, N>,
+    k: &SVector<f64, N>,
+    evaluate: impl FnOnce() -> SMatrix<f64, M, M>,
+) -> Result<SMatrix<f64, M, M>, KinematicsError>
+where
+    R: ParallelRobot<N, M> + ?Sized,
+{
+    finite_input(tau)?;
+    finite_input(k)?;
+    robot.check_pose(x)?;
+    finite(evaluate())
+}
+
+fn finite_input<const R: usize>(v: &SVector<f64, R>) -> Result<(), KinematicsError> {
     if v.iter().all(|x| x.is_finite()) {
         Ok(())
     } else {

@@ -186,10 +186,7 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
         tau: &SVector<f64, N>,
         k: &SVector<f64, N>,
     ) -> Result<SMatrix<f64, M, M>, KinematicsError> {
-        checked::finite_input(tau)?;
-        checked::finite_input(k)?;
-        self.check_pose(x)?;
-        checked::finite(self.stiffness(x, tau, k))
+        checked::statics(self, x, tau, k, || self.stiffness(x, tau, k))
     }
 
     /// [`screw_stiffness`](Self::screw_stiffness) after [`check_pose`](Self::check_pose).
@@ -202,10 +199,7 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
         tau: &SVector<f64, N>,
         k: &SVector<f64, N>,
     ) -> Result<SMatrix<f64, M, M>, KinematicsError> {
-        checked::finite_input(tau)?;
-        checked::finite_input(k)?;
-        self.check_pose(x)?;
-        checked::finite(self.screw_stiffness(x, tau, k))
+        checked::statics(self, x, tau, k, || self.screw_stiffness(x, tau, k))
     }
 
     /// [`hessian`](Self::hessian) after [`check_pose`](Self::check_pose).
