@@ -1,5 +1,5 @@
 //! The generator's operation counts for R0 and R1, per generated method, from
-//! `kinegen_codegen::generate::functions` on the same declarations the benchmarks run.
+//! `kinegen_codegen::internals::generate::functions` on the same declarations the benchmarks run.
 
 use serde::Serialize;
 
@@ -30,7 +30,7 @@ pub struct OpCount {
 ///
 /// # Panics
 /// If [`REFERENCE_SOURCE`] does not declare `R0`, which the compiled crate rules out.
-pub fn r0_model() -> kinegen_codegen::model::Robot {
+pub fn r0_model() -> kinegen_codegen::internals::model::ValidRobot {
     model("R0")
 }
 
@@ -38,12 +38,12 @@ pub fn r0_model() -> kinegen_codegen::model::Robot {
 ///
 /// # Panics
 /// As [`r0_model`], for `R1`.
-pub fn r1_model() -> kinegen_codegen::model::Robot {
+pub fn r1_model() -> kinegen_codegen::internals::model::ValidRobot {
     model("R1")
 }
 
 /// The model of the struct `name` declared in `kinegen::reference`.
-fn model(name: &str) -> kinegen_codegen::model::Robot {
+fn model(name: &str) -> kinegen_codegen::internals::model::ValidRobot {
     let file = syn::parse_file(REFERENCE_SOURCE).expect("reference.rs parses");
     let item = file
         .items
@@ -54,7 +54,7 @@ fn model(name: &str) -> kinegen_codegen::model::Robot {
         })
         .unwrap_or_else(|| panic!("no `{name}` in kinegen::reference"));
     let input = syn::DeriveInput::from(item);
-    kinegen_codegen::attr::parse_robot(&input).expect("the declaration is valid")
+    kinegen_codegen::internals::attr::parse_robot(&input).expect("the declaration is valid")
 }
 
 /// The operation counts of every generated method of R0, in the generator's order.
@@ -67,13 +67,13 @@ pub fn r1_op_counts() -> Vec<OpCount> {
     counts_of(&r1_model())
 }
 
-fn counts_of(model: &kinegen_codegen::model::Robot) -> Vec<OpCount> {
-    kinegen_codegen::generate::functions(model)
+fn counts_of(model: &kinegen_codegen::internals::model::ValidRobot) -> Vec<OpCount> {
+    kinegen_codegen::internals::generate::functions(model)
         .iter()
         .map(|f| {
             let c = f.counts();
             OpCount {
-                function: f.name.to_string(),
+                function: f.method.name.to_string(),
                 add: c.add,
                 mul: c.mul,
                 div: c.div,
@@ -102,7 +102,7 @@ pub fn r1_generated_source() -> String {
     source_of(&r1_model())
 }
 
-fn source_of(model: &kinegen_codegen::model::Robot) -> String {
-    let tokens = kinegen_codegen::generate::generate_impl(model).expect("the robot generates");
-    kinegen_codegen::emit::format_file(&tokens)
+fn source_of(model: &kinegen_codegen::internals::model::ValidRobot) -> String {
+    let tokens = kinegen_codegen::internals::generate::generate_impl(model);
+    kinegen_codegen::internals::emit::format_file(&tokens)
 }

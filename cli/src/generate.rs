@@ -27,22 +27,20 @@ pub fn run(args: &Args) -> Result<()> {
     let mut builder = Builder::new();
     builder.emit_rerun_if_changed(false);
     if args.stats {
-        let robot = builder.load(&args.robot)?;
+        let stats = builder.stats(&args.robot)?;
         println!(
             "{} ({} chains, task {}): operations per call",
-            robot.name,
-            robot.chains.len(),
-            robot.task.as_str()
+            stats.name, stats.chains, stats.task
         );
         println!(
             "{:<22} {:>5} {:>5} {:>5} {:>5} {:>5} {:>6} {:>6}",
             "function", "add", "mul", "div", "neg", "sqrt", "trans", "total"
         );
-        for f in kinegen_codegen::generate::functions(&robot) {
-            let c = f.counts();
+        for m in &stats.methods {
+            let c = m.counts;
             println!(
                 "{:<22} {:>5} {:>5} {:>5} {:>5} {:>5} {:>6} {:>6}",
-                f.name,
+                m.name,
                 c.add,
                 c.mul,
                 c.div,

@@ -1,5 +1,5 @@
 //! Times the generator on R0 and on a six-chain robot and prints its operation counts:
-//! `cargo run --release -p kinegen-codegen --example opcounts`.
+//! `cargo run --release -p kinegen-codegen --features internals --example opcounts`.
 
 use std::time::Instant;
 
@@ -42,9 +42,9 @@ fn main() {
             times[2], times[0], times[4]
         );
         let input: syn::DeriveInput = syn::parse_str(src).expect("derive input");
-        let robot = kinegen_codegen::attr::parse_robot(&input).expect("valid robot");
-        for f in kinegen_codegen::generate::functions(&robot) {
-            println!("  {:22} {}", f.name, f.counts());
+        let robot = kinegen_codegen::internals::attr::parse_robot(&input).expect("valid robot");
+        for f in kinegen_codegen::internals::generate::functions(&robot) {
+            println!("  {:22} {}", f.method.name, f.counts());
         }
     }
 }

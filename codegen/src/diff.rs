@@ -21,19 +21,13 @@ impl ExprPool {
         if let Some(&d) = self.diff_memo.get(&(e, sym)) {
             return d;
         }
-        // Walk the sub-DAG below `e` in id order, differentiating each node once.
-        let mut needed = vec![false; e.index() + 1];
-        needed[e.index()] = true;
-        for i in (0..=e.index()).rev() {
-            if needed[i] && !self.diff_memo.contains_key(&(ExprId(i as u32), sym)) {
-                for c in self.node(ExprId(i as u32)).children() {
-                    needed[c.index()] = true;
-                }
-            }
-        }
-        for (i, &need) in needed.iter().enumerate() {
+        // The sub-DAG below `e`, stopping at nodes already differentiated; then each node once,
+        // in id order, so its children's derivatives exist.
+        let memo = &self.diff_memo;
+        let needed = self.use_counts(&[e], |id| !memo.contains_key(&(id, sym)));
+        for (i, &uses) in needed.iter().enumerate() {
             let id = ExprId(i as u32);
-            if need && !self.diff_memo.contains_key(&(id, sym)) {
+            if uses > 0 && !self.diff_memo.contains_key(&(id, sym)) {
                 let d = self.diff_node(id, sym);
                 self.diff_memo.insert((id, sym), d);
             }

@@ -1,7 +1,7 @@
 //! Emission: a [`Program`] becomes Rust tokens with `quote`, generic over a scalar `T`.
 //!
 //! The tokens assume two names in scope, which the caller provides: the scalar type parameter `T`
-//! (bound by the runtime's `Real`) and `__k`, an alias of the runtime's `__private` module whose
+//! (bound by the runtime's `Real`) and `__rt`, an alias of the runtime's `__private` module whose
 //! helpers (`c`, `recip`, `sqrt`, `atan2`, `sin`, `cos`) hide the `simba` trait methods. Symbols
 //! are referred to by their pool names, so the caller binds a local of that name for each one.
 
@@ -27,7 +27,7 @@ pub fn emit_program(pool: &ExprPool, program: &Program) -> Emitted {
         match o {
             Operand::Const(c) => {
                 let lit = float_literal(c);
-                quote!(__k::c::<T>(#lit))
+                quote!(__rt::c::<T>(#lit))
             }
             Operand::Sym(s) => {
                 let name = Ident::new(pool.symbol_name(s), Span::call_site());
@@ -59,7 +59,7 @@ pub fn emit_program(pool: &ExprPool, program: &Program) -> Emitted {
         let name = temp(i);
         statements.extend(quote!(let #name: T = #value;));
     }
-    let outputs = program.outputs.iter().map(|(_, o)| operand(*o)).collect();
+    let outputs = program.outputs.iter().map(|o| operand(*o)).collect();
     Emitted { statements, outputs }
 }
 
@@ -73,7 +73,7 @@ fn binary(a: TokenStream, op: TokenStream, b: TokenStream) -> TokenStream {
 
 fn call(name: &str, args: &[TokenStream]) -> TokenStream {
     let f = Ident::new(name, Span::call_site());
-    quote!(__k::#f(#(#args),*))
+    quote!(__rt::#f(#(#args),*))
 }
 
 /// An `f64` literal token; non-finite values (which `Literal` cannot hold) become the `core`

@@ -1,8 +1,9 @@
 //! [`Error`]: what the build-script path ([`crate::build`]) and the CLI report.
 
+use std::fmt;
 use std::path::PathBuf;
 
-/// An error of the build-script API: reading, parsing, validating or writing a robot.
+/// An error of the build-script API: reading, validating or writing a robot.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
@@ -14,27 +15,58 @@ pub enum Error {
         /// The I/O error.
         source: std::io::Error,
     },
-    /// The description file has a mistake at a known place.
-    #[error("{}:{line}:{column}: {message}", path.display())]
+    /// The description file has mistakes, each at a known place.
+    #[error("{}", Listing { path, problems })]
     Description {
         /// The description file.
         path: PathBuf,
-        /// 1-based line.
-        line: usize,
-        /// 1-based column (in characters).
-        column: usize,
-        /// What is wrong, lower-case, keys in backticks.
-        message: String,
+        /// Every problem found, in file order of discovery (never empty).
+        problems: Vec<Diagnostic>,
     },
-    /// The generator could not produce code (a runtime path or expression that is not Rust).
-    #[error("{}: {message}", path.display())]
-    Generate {
-        /// The description file.
-        path: PathBuf,
-        /// What failed.
+    /// A [`Builder`](crate::build::Builder) option has a value the generator cannot use.
+    #[error("`Builder::{option}`: {message}")]
+    Option {
+        /// The option, for example `runtime_path`.
+        option: &'static str,
+        /// What is wrong with its value.
         message: String,
     },
     /// `OUT_DIR` is not set and no output directory was given (not running under a build script).
     #[error("OUT_DIR is not set: call this from a build script or set `Builder::out_dir`")]
     NoOutDir,
+}
+
+/// One problem of a description file, at a 1-based line and column (in characters).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Diagnostic {
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column, in characters.
+    pub column: usize,
+    /// What is wrong, lower-case, keys in backticks.
+    pub message: String,
+    /// Related places (a duplicate's first use, the other chain of a pair).
+    pub notes: Vec<Diagnostic>,
+}
+
+/// `path:line:column: message`, one line per problem and note.
+struct Listing<'a> {
+    path: &'a PathBuf,
+    problems: &'a [Diagnostic],
+}
+
+impl fmt::Display for Listing<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let path = self.path.display();
+        for (i, d) in self.problems.iter().enumerate() {
+            if i > 0 {
+                writeln!(f)?;
+            }
+            write!(f, "{path}:{}:{}: {}", d.line, d.column, d.message)?;
+            for n in &d.notes {
+                write!(f, "\n{path}:{}:{}: note: {}", n.line, n.column, n.message)?;
+            }
+        }
+        Ok(())
+    }
 }

@@ -1,43 +1,70 @@
 //! # kinegen-codegen
 //!
-//! The generator behind [kinegen](https://docs.rs/kinegen): a small symbolic engine and the
-//! robot model that uses it. A declared planar parallel robot (RRR chains) becomes an expression
-//! graph for its inverse kinematics, Jacobian and Jacobian derivative; the graph is simplified as
-//! it is built, differentiated symbolically, lowered to straight-line SSA (common subexpressions
-//! fall out there) and emitted as Rust tokens generic over the scalar.
+//! The generator behind [kinegen](https://docs.rs/kinegen): it turns a declared planar parallel
+//! robot (RRR chains) into straight-line Rust for its kinematics and statics. Users meet it in
+//! two places, and those are its stable surface:
 //!
-//! The pipeline, one module per stage: [`attr`] (syn to model) → [`model`] (plain data,
-//! validation) → [`kinematics`] (symbolic quantities in an [`expr::ExprPool`]) → [`lower`]
-//! ([`lower::Program`]) → [`emit`] (tokens) → [`generate`] (the `impl` block).
+//! - [`derive::expand`], the body of `#[derive(kinegen::Robot)]` (called by `kinegen-derive`);
+//! - [`build`], for `build.rs`: a TOML robot description becomes a file in `OUT_DIR`
+//!   ([`build::compile_robot`], [`build::Builder`], [`Error`]).
 //!
+//! ```no_run
+//! // build.rs
+//! kinegen_codegen::build::compile_robot("robot.toml").expect("robot.toml");
 //! ```
-//! use kinegen_codegen::expr::ExprPool;
 //!
-//! let mut pool = ExprPool::new();
-//! let x = pool.symbol("x");
-//! let x2 = pool.mul(x, x);            // interned as x²
-//! let d = pool.diff(x2, x);           // 2·x, in the same graph
-//! assert_eq!(pool.eval(d, &[3.0]), 6.0);
-//! ```
+//! Inside, one module per stage, each taking the previous stage's types: a front end per syntax
+//! (`attr` for the derive, `build` for TOML) produces one raw description; the shared `front`
+//! validates it into a `model::ValidRobot`; `kinematics` builds the robot's quantities in the
+//! hash-consed expression graph of `expr` (simplified as it is built, differentiated
+//! symbolically); `lower` turns each method of the `generate` table into a straight-line
+//! program (common subexpressions fall out there) and `emit` into tokens generic over the scalar.
+//! The conventions and formulas are in the repository's `docs/model.md`.
+//!
+//! Those stages are reachable through [`internals`] with the `internals` feature, for the
+//! project's own tests, benchmarks and tools. They are not a stable API: any release may change
+//! them.
 #![warn(missing_docs)]
+// Without `internals` the interpreter and other test-facing helpers of the engine have no user.
+#![cfg_attr(not(feature = "internals"), allow(dead_code))]
 
-pub mod attr;
+/// Declares the generator's stages: private, or public (hidden at the root, documented through
+/// [`internals`]) with the `internals` feature.
+macro_rules! stages {
+    ($($stage:ident),* $(,)?) => {$(
+        #[cfg(feature = "internals")]
+        #[doc(hidden)]
+        pub mod $stage;
+        #[cfg(not(feature = "internals"))]
+        mod $stage;
+    )*};
+}
+
+stages!(attr, emit, expr, front, generate, kinematics, lower, model, share);
+
 #[cfg(feature = "build")]
 pub mod build;
 pub mod derive;
 mod diff;
-pub mod emit;
 #[cfg(feature = "build")]
 mod error;
-pub mod expr;
-pub mod generate;
-pub mod kinematics;
-pub mod lower;
-pub mod model;
-mod share;
 mod simplify;
 
 #[cfg(feature = "build")]
-pub use error::Error;
+pub use error::{Diagnostic, Error};
+pub use lower::OpCounts;
 
-pub use share::share_reciprocals;
+/// The generator's stages, for the project's tests, benchmarks and tools. **Unstable**: not
+/// covered by semver; enable the `internals` feature only in code released with this crate.
+#[cfg(feature = "internals")]
+pub mod internals {
+    pub use crate::attr;
+    pub use crate::emit;
+    pub use crate::expr;
+    pub use crate::front;
+    pub use crate::generate;
+    pub use crate::kinematics;
+    pub use crate::lower;
+    pub use crate::model;
+    pub use crate::share::share_reciprocals;
+}

@@ -5,6 +5,10 @@
 //! Two fusions keep the program readable and cheap: a reciprocal used once, by a product, becomes a
 //! division `a / b`; a negation used once, by a sum, becomes a subtraction `a - b`. Integer powers
 //! become products by repeated squaring, so no `powi` call reaches the generated code.
+//!
+//! Constants sit where a reader expects them: a coefficient before what it scales (`0.5 * t`), a
+//! term after the rest of the sum, and a negative term as a subtraction (`x - 400`, not
+//! `x + -400`).
 
 use std::collections::HashMap;
 use std::fmt;
@@ -88,7 +92,7 @@ pub struct Program {
     /// The instructions; instruction `i` defines temporary `i` from earlier ones only.
     pub instrs: Vec<Instr>,
     /// The outputs, in the order they were requested.
-    pub outputs: Vec<(String, Operand)>,
+    pub outputs: Vec<Operand>,
     /// The symbols the program reads, ascending.
     pub symbols: Vec<SymId>,
 }
@@ -137,7 +141,7 @@ impl Program {
         }
         self.outputs
             .iter()
-            .map(|(_, o)| match *o {
+            .map(|o| match *o {
                 Operand::Const(c) => c,
                 Operand::Sym(s) => values[s.index()],
                 Operand::Temp(k) => t[k],
@@ -146,95 +150,78 @@ impl Program {
     }
 }
 
-/// Lowers the named outputs of `pool` to a [`Program`].
-pub fn lower(pool: &ExprPool, outputs: &[(String, ExprId)]) -> Program {
-    let Some(max) = outputs.iter().map(|(_, id)| *id).max() else {
-        return Program { instrs: Vec::new(), outputs: Vec::new(), symbols: Vec::new() };
-    };
-    // Reachability and use counts, walking ids downwards (children have smaller ids).
-    let mut uses = vec![0usize; max.index() + 1];
-    let mut reached = vec![false; max.index() + 1];
-    for (_, id) in outputs {
-        uses[id.index()] += 1;
-        reached[id.index()] = true;
-    }
-    for i in (0..=max.index()).rev() {
-        if reached[i] {
-            for c in pool.node(ExprId(i as u32)).children() {
-                uses[c.index()] += 1;
-                reached[c.index()] = true;
-            }
-        }
-    }
+/// A node folded into its only user, chosen before lowering.
+#[derive(Copy, Clone)]
+enum Fusion {
+    /// `kept * recip(den)` becomes `kept / den`.
+    Div { kept: ExprId, den: ExprId },
+    /// `kept + neg(sub)` becomes `kept - sub`.
+    Sub { kept: ExprId, sub: ExprId },
+}
+
+/// Lowers the outputs of `pool` (in order) to a [`Program`].
+pub fn lower(pool: &ExprPool, outputs: &[ExprId]) -> Program {
+    let uses = pool.use_counts(outputs, |_| true);
     // Pick the fusions up front: in `a * (1/b)` and `a + (-b)` the inner node is folded into its
     // only user. When both operands qualify, only the second is fused.
-    let single = |id: ExprId, want: fn(Node) -> bool| want(pool.node(id)) && uses[id.index()] == 1;
-    let is_recip = |n: Node| matches!(n, Node::Recip(_));
-    let is_neg = |n: Node| matches!(n, Node::Neg(_));
-    let mut skipped = vec![false; max.index() + 1];
-    let mut fused_operand: HashMap<ExprId, (ExprId, ExprId)> = HashMap::new();
-    for (i, &live) in reached.iter().enumerate() {
+    let single = |id: ExprId| uses[id.index()] == 1;
+    let mut skipped = vec![false; uses.len()];
+    let mut fusions: HashMap<ExprId, Fusion> = HashMap::new();
+    for (i, &n) in uses.iter().enumerate() {
         let id = ExprId(i as u32);
-        let want: fn(Node) -> bool = match pool.node(id) {
-            _ if !live => continue,
-            Node::Mul(..) => is_recip,
-            Node::Add(..) => is_neg,
-            _ => continue,
+        let fusion = match pool.node(id) {
+            _ if n == 0 => continue,
+            Node::Mul(a, b) => [(a, b), (b, a)].into_iter().find_map(|(kept, inner)| {
+                match pool.node(inner) {
+                    Node::Recip(den) if single(inner) => Some((inner, Fusion::Div { kept, den })),
+                    _ => None,
+                }
+            }),
+            Node::Add(a, b) => [(a, b), (b, a)].into_iter().find_map(|(kept, inner)| {
+                match pool.node(inner) {
+                    Node::Neg(sub) if single(inner) => Some((inner, Fusion::Sub { kept, sub })),
+                    _ => None,
+                }
+            }),
+            _ => None,
         };
-        let (Node::Mul(a, b) | Node::Add(a, b)) = pool.node(id) else { unreachable!() };
-        let pick = if single(b, want) {
-            Some((a, b))
-        } else if single(a, want) {
-            Some((b, a))
-        } else {
-            None
-        };
-        if let Some((kept, inner)) = pick {
+        if let Some((inner, fusion)) = fusion {
             skipped[inner.index()] = true;
-            fused_operand.insert(id, (kept, inner));
+            fusions.insert(id, fusion);
         }
     }
 
     let mut lowering = Lowering { pool, map: HashMap::new(), instrs: Vec::new() };
     let mut symbols = Vec::new();
-    for i in 0..=max.index() {
-        if !reached[i] || skipped[i] {
+    for (i, &n) in uses.iter().enumerate() {
+        if n == 0 || skipped[i] {
             continue;
         }
         let id = ExprId(i as u32);
-        let node = pool.node(id);
-        let operand = match node {
-            Node::Const(c) => Operand::Const(c.get()),
-            Node::Sym(s) => {
+        let operand = match (pool.node(id), fusions.get(&id)) {
+            (_, Some(&Fusion::Div { kept, den })) => lowering.binary(Instr::Div, kept, den),
+            (_, Some(&Fusion::Sub { kept, sub })) => lowering.binary(Instr::Sub, kept, sub),
+            (Node::Const(c), _) => Operand::Const(c.get()),
+            (Node::Sym(s), _) => {
                 symbols.push(s);
                 Operand::Sym(s)
             }
-            Node::Mul(..) | Node::Add(..) if fused_operand.contains_key(&id) => {
-                let (kept, inner) = fused_operand[&id];
-                let (Node::Recip(m) | Node::Neg(m)) = pool.node(inner) else { unreachable!() };
-                let (k, m) = (lowering.get(kept), lowering.get(m));
-                lowering.push(if matches!(node, Node::Mul(..)) {
-                    Instr::Div(k, m)
-                } else {
-                    Instr::Sub(k, m)
-                })
-            }
-            Node::Add(a, b) => lowering.binary(Instr::Add, a, b),
-            Node::Mul(a, b) => lowering.binary(Instr::Mul, a, b),
-            Node::Atan2(y, x) => lowering.binary(Instr::Atan2, y, x),
-            Node::Neg(a) => lowering.unary(Instr::Neg, a),
-            Node::Recip(a) => lowering.unary(Instr::Recip, a),
-            Node::Sqrt(a) => lowering.unary(Instr::Sqrt, a),
-            Node::Sin(a) => lowering.unary(Instr::Sin, a),
-            Node::Cos(a) => lowering.unary(Instr::Cos, a),
-            Node::Powi(a, n) => {
+            (Node::Add(a, b), _) => lowering.sum(a, b),
+            (Node::Mul(a, b), _) => lowering.product(a, b),
+            (Node::Atan2(y, x), _) => lowering.binary(Instr::Atan2, y, x),
+            (Node::Neg(a), _) => lowering.unary(Instr::Neg, a),
+            (Node::Recip(a), _) => lowering.unary(Instr::Recip, a),
+            (Node::Sqrt(a), _) => lowering.unary(Instr::Sqrt, a),
+            (Node::Sin(a), _) => lowering.unary(Instr::Sin, a),
+            (Node::Cos(a), _) => lowering.unary(Instr::Cos, a),
+            (Node::Powi(a, n), _) => {
                 let base = lowering.get(a);
                 lowering.power(base, n)
             }
         };
         lowering.map.insert(id, operand);
     }
-    let outputs = outputs.iter().map(|(name, id)| (name.clone(), lowering.get(*id))).collect();
+    let outputs = outputs.iter().map(|id| lowering.get(*id)).collect();
     Program { instrs: lowering.instrs, outputs, symbols }
 }
 
@@ -260,6 +247,27 @@ impl Lowering<'_> {
     fn binary(&mut self, f: fn(Operand, Operand) -> Instr, a: ExprId, b: ExprId) -> Operand {
         let (a, b) = (self.get(a), self.get(b));
         self.push(f(a, b))
+    }
+
+    /// `a + b` with a constant term last, and a negative constant term as a subtraction.
+    fn sum(&mut self, a: ExprId, b: ExprId) -> Operand {
+        let (mut a, mut b) = (self.get(a), self.get(b));
+        if matches!(a, Operand::Const(_)) {
+            std::mem::swap(&mut a, &mut b);
+        }
+        self.push(match b {
+            Operand::Const(c) if c < 0.0 => Instr::Sub(a, Operand::Const(-c)),
+            _ => Instr::Add(a, b),
+        })
+    }
+
+    /// `a * b` with a constant coefficient first.
+    fn product(&mut self, a: ExprId, b: ExprId) -> Operand {
+        let (mut a, mut b) = (self.get(a), self.get(b));
+        if matches!(b, Operand::Const(_)) {
+            std::mem::swap(&mut a, &mut b);
+        }
+        self.push(Instr::Mul(a, b))
     }
 
     fn unary(&mut self, f: fn(Operand) -> Instr, a: ExprId) -> Operand {

@@ -12,24 +12,11 @@ use crate::expr::{ExprId, ExprPool, Node};
 /// Rewrites the sub-DAG under `outputs` and returns the new output ids (same order). Nodes are
 /// only added to the pool, so other ids stay valid.
 pub fn share_reciprocals(pool: &mut ExprPool, outputs: &[ExprId]) -> Vec<ExprId> {
-    let Some(max) = outputs.iter().copied().max() else {
-        return Vec::new();
-    };
-    let mut reached = vec![false; max.index() + 1];
-    for o in outputs {
-        reached[o.index()] = true;
-    }
-    for i in (0..=max.index()).rev() {
-        if reached[i] {
-            for c in pool.node(ExprId(i as u32)).children() {
-                reached[c.index()] = true;
-            }
-        }
-    }
+    let reached = pool.use_counts(outputs, |_| true);
     // For each factor x of a reciprocal 1/(x·y): its cofactor y.
     let mut cofactor: HashMap<ExprId, ExprId> = HashMap::new();
-    for (i, &live) in reached.iter().enumerate() {
-        if let (true, Node::Recip(u)) = (live, pool.node(ExprId(i as u32))) {
+    for (i, &uses) in reached.iter().enumerate() {
+        if let (true, Node::Recip(u)) = (uses > 0, pool.node(ExprId(i as u32))) {
             if let Node::Mul(x, y) = pool.node(u) {
                 cofactor.entry(x).or_insert(y);
                 cofactor.entry(y).or_insert(x);
@@ -39,32 +26,24 @@ pub fn share_reciprocals(pool: &mut ExprPool, outputs: &[ExprId]) -> Vec<ExprId>
     if cofactor.is_empty() {
         return outputs.to_vec();
     }
-    let mut new: Vec<ExprId> = (0..=max.index() as u32).map(ExprId).collect();
-    for i in 0..=max.index() {
-        if !reached[i] {
+    // The id each reached node has after the rewrite; nodes below are rebuilt on new children.
+    let mut new: Vec<ExprId> = (0..reached.len() as u32).map(ExprId).collect();
+    for (i, &uses) in reached.iter().enumerate() {
+        if uses == 0 {
             continue;
         }
         let id = ExprId(i as u32);
         let node = pool.node(id);
-        let m = |c: ExprId| new[c.index()];
         new[i] = match node {
             Node::Recip(x) if cofactor.get(&x).is_some_and(|y| *y < id) => {
                 let y = cofactor[&x];
-                let xy = pool.mul(m(x), m(y));
+                let (x, y) = (new[x.index()], new[y.index()]);
+                let xy = pool.mul(x, y);
                 let r = pool.recip(xy);
-                pool.mul(m(y), r)
+                pool.mul(y, r)
             }
-            _ if node.children().all(|c| m(c) == c) => id,
-            Node::Const(_) | Node::Sym(_) => id,
-            Node::Add(a, b) => pool.add(m(a), m(b)),
-            Node::Mul(a, b) => pool.mul(m(a), m(b)),
-            Node::Neg(a) => pool.neg(m(a)),
-            Node::Recip(a) => pool.recip(m(a)),
-            Node::Powi(a, n) => pool.powi(m(a), n),
-            Node::Sqrt(a) => pool.sqrt(m(a)),
-            Node::Atan2(y, x) => pool.atan2(m(y), m(x)),
-            Node::Sin(a) => pool.sin(m(a)),
-            Node::Cos(a) => pool.cos(m(a)),
+            _ if node.children().all(|c| new[c.index()] == c) => id,
+            _ => pool.make(node.map_children(|c| new[c.index()])),
         };
     }
     outputs.iter().map(|o| new[o.index()]).collect()
@@ -84,9 +63,9 @@ mod tests {
         let r_ab = p.recip(ab);
         let r_a = p.recip(a);
         let s = p.add(r_ab, r_a);
-        let before = lower(&p, &[("s".into(), s)]).counts().div;
+        let before = lower(&p, &[s]).counts().div;
         let out = share_reciprocals(&mut p, &[s]);
-        let after = lower(&p, &[("s".into(), out[0])]);
+        let after = lower(&p, &out);
         assert_eq!((before, after.counts().div), (2, 1));
         let v = [1.7, -0.3];
         assert!((p.eval(s, &v) - after.run(&v)[0]).abs() < 1e-12);

@@ -16,6 +16,23 @@
 use crate::expr::{Const, ExprId, ExprPool, Node};
 
 impl ExprPool {
+    /// The node `node` built through the constructor of its kind, so a node rebuilt with new
+    /// children is simplified and interned like any other.
+    pub fn make(&mut self, node: Node) -> ExprId {
+        match node {
+            Node::Const(_) | Node::Sym(_) => self.intern(node),
+            Node::Add(a, b) => self.add(a, b),
+            Node::Mul(a, b) => self.mul(a, b),
+            Node::Neg(a) => self.neg(a),
+            Node::Recip(a) => self.recip(a),
+            Node::Powi(a, n) => self.powi(a, n),
+            Node::Sqrt(a) => self.sqrt(a),
+            Node::Atan2(y, x) => self.atan2(y, x),
+            Node::Sin(a) => self.sin(a),
+            Node::Cos(a) => self.cos(a),
+        }
+    }
+
     /// The constant `value`.
     pub fn constant(&mut self, value: f64) -> ExprId {
         self.intern(Node::Const(Const::new(value)))

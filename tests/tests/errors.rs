@@ -95,7 +95,7 @@ fn negative_length() {
 #[test]
 fn string_for_a_number() {
     let (name, src) = fixture!("bad_string_number");
-    insta::assert_snapshot!(errors(name, src), @"`proximal` expects a number (mm) or a `self.` expression of type `f64`");
+    insta::assert_snapshot!(errors(name, src), @"`proximal` expects a number (mm) or a `self.` expression of type `f64`; write the value without quotes");
     assert!(has_stub(name, src));
 }
 
@@ -112,7 +112,7 @@ fn bases_too_far_apart() {
 #[test]
 fn bad_elbow() {
     let (name, src) = fixture!("bad_elbow");
-    insta::assert_snapshot!(errors(name, src), @r#"`elbow` expects `"left"` or `"right"`"#);
+    insta::assert_snapshot!(errors(name, src), @r#"`elbow` expects `"left"` or `"right"`, found `"up"`"#);
 }
 
 #[test]
@@ -135,10 +135,10 @@ fn not_a_struct() {
 fn every_mistake_is_reported() {
     let (name, src) = fixture!("bad_many");
     insta::assert_snapshot!(errors(name, src), @r#"
+    `task` expects `"point"` or `"pose"`, found `"line"`
     unknown key `speed` (expected one of `task`, `crate`)
-    unknown task `line`, expected `"point"` or `"pose"`
-    `base` expects a pair `[x, y]` of numbers (mm) or a `self.` expression of type `[f64; 2]`
     `proximal` must be a finite length > 0 mm, found 0
+    `base` expects a pair `[x, y]` of numbers (mm) or a `self.` expression of type `[f64; 2]`, found an array of one value
     `distal` must be a finite length > 0 mm, found inf
     "#);
 }

@@ -19,8 +19,8 @@
 
 use std::collections::HashMap;
 
-use kinegen_codegen::expr::{ExprId, ExprPool, Node};
-use kinegen_codegen::lower::{lower, Instr, Operand, Program};
+use kinegen_codegen::internals::expr::{ExprId, ExprPool, Node};
+use kinegen_codegen::internals::lower::{lower, Instr, Operand, Program};
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
 
@@ -349,7 +349,7 @@ fn dead_instructions(program: &Program) -> Vec<usize> {
             }
         }
     }
-    for (_, o) in &program.outputs {
+    for o in &program.outputs {
         mark(o);
     }
     (0..used.len()).filter(|&i| !used[i]).collect()
@@ -450,15 +450,16 @@ proptest! {
     fn lowering_preserves_values((t, x) in case()) {
         let (mut p, syms) = pool(x.len());
         let f = t.build(&mut p, &syms);
-        let mut outputs = vec![("f".to_string(), f)];
-        for (k, s) in syms.iter().enumerate() {
-            outputs.push((format!("d{k}"), p.diff(f, *s)));
+        let mut outputs = vec![f];
+        for s in &syms {
+            outputs.push(p.diff(f, *s));
         }
         let program = lower(&p, &outputs);
         let run = program.run(&x);
         prop_assert_eq!(run.len(), outputs.len());
         let mut memo = HashMap::new();
-        for ((name, id), got) in outputs.iter().zip(&run) {
+        for (k, (id, got)) in outputs.iter().zip(&run).enumerate() {
+            let name = if k == 0 { "f".to_string() } else { format!("∂f/∂s{}", k - 1) };
             let want = p.eval(*id, &x);
             let e = pool_bound(&p, *id, &x, &mut memo).e;
             prop_assert!(close(*got, want, e), "{}: program {} vs pool {} (bound {:e} ε)", name, got, want, e);

@@ -16,16 +16,15 @@
 //!
 //! Checked per case: `J` against central differences of `inverse_kinematics` and `H` against
 //! central differences of `jacobian`; the generated code against the expression interpreter
-//! (`ExprPool::eval` of `PointKinematics::build` of the same declaration, parameters bound to the
+//! (`ExprPool::eval` of `Kinematics::build` of the same declaration, parameters bound to the
 //! same numbers); the geometric identities of SPEC §3; and `kinegen::testing::check_derivatives`.
 
 use std::f64::consts::PI;
-use std::sync::OnceLock;
 
 use kinegen::nalgebra::{SMatrix, SVector, Vector2};
 use kinegen::ParallelRobot;
-use kinegen_codegen::attr;
-use kinegen_codegen::kinematics::PointKinematics;
+use kinegen_codegen::internals::attr;
+use kinegen_codegen::internals::kinematics::Kinematics;
 use kinegen_tests::robots::{Param3, Param4};
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
@@ -165,7 +164,7 @@ fn boundary_distance<R: ParallelRobot<N, 2>, const N: usize>(robot: &R, x: &Vect
 
 /// The model of a struct declared in `src/robots.rs`, parsed from the very source the derive
 /// compiled, and its symbolic quantities.
-fn kinematics(name: &str) -> PointKinematics {
+fn kinematics(name: &str) -> Kinematics {
     let file = syn::parse_file(include_str!("../src/robots.rs")).expect("robots.rs parses");
     let item = file
         .items
@@ -178,17 +177,18 @@ fn kinematics(name: &str) -> PointKinematics {
     let input: syn::DeriveInput =
         syn::parse2(quote::ToTokens::into_token_stream(item)).expect("a struct is a derive input");
     let model = attr::parse_robot(&input).expect("the declaration is valid");
-    PointKinematics::build(&model)
+    Kinematics::build(&model)
 }
 
-fn param3_kinematics() -> &'static PointKinematics {
-    static K: OnceLock<PointKinematics> = OnceLock::new();
-    K.get_or_init(|| kinematics("Param3"))
+// The model holds the user's tokens, which cannot cross threads: one graph per test thread.
+fn param3_kinematics() -> &'static Kinematics {
+    thread_local!(static K: &'static Kinematics = Box::leak(Box::new(kinematics("Param3"))));
+    K.with(|k| *k)
 }
 
-fn param4_kinematics() -> &'static PointKinematics {
-    static K: OnceLock<PointKinematics> = OnceLock::new();
-    K.get_or_init(|| kinematics("Param4"))
+fn param4_kinematics() -> &'static Kinematics {
+    thread_local!(static K: &'static Kinematics = Box::leak(Box::new(kinematics("Param4"))));
+    K.with(|k| *k)
 }
 
 /// A value of a runtime-parameter source (`self.a[0]`, `(self.base[1])[0]`, ...).
@@ -233,12 +233,13 @@ fn read_source<'a, const N: usize>(e: &syn::Expr, c: &'a Case<N>) -> Field<'a> {
 /// The symbol values for `k` at a case: `__x`, `__y` and every runtime parameter. Other symbols
 /// of the graph (the torque and stiffness arguments of the statics methods) stay NaN, so a
 /// kinematic quantity that depended on one would show up as non-finite.
-fn symbol_values<const N: usize>(k: &PointKinematics, c: &Case<N>) -> Vec<f64> {
+fn symbol_values<const N: usize>(k: &Kinematics, c: &Case<N>) -> Vec<f64> {
     let mut values = vec![f64::NAN; k.pool.symbol_count()];
     for (id, v) in k.input.iter().zip(c.x) {
         values[k.pool.as_symbol(*id).expect("input symbol").index()] = v;
     }
     for (id, src) in &k.params {
+        let src = src.text();
         let expr: syn::Expr = syn::parse_str(src).expect("parameter source parses");
         let Field::Number(v) = read_source(&expr, c) else { panic!("`{src}` is not a number") };
         values[k.pool.as_symbol(*id).expect("parameter symbol").index()] = v;
@@ -269,14 +270,14 @@ fn agree(what: &str, i: usize, got: f64, want: f64, scale: f64) -> Result<(), Te
 
 fn matches_interpreter<R: ParallelRobot<N, 2>, const N: usize>(
     robot: &R,
-    k: &PointKinematics,
+    k: &Kinematics,
     c: &Case<N>,
 ) -> Result<(), TestCaseError> {
     let x = c.pose();
     let values = symbol_values(k, c);
     let max = k.chains.iter().flat_map(|ch| ch.hessian.iter().flatten()).max().copied();
-    let all = k.pool.eval_all(&values, max.expect("chains"));
-    let v = |id: kinegen_codegen::expr::ExprId| all[id.index()];
+    let all = k.pool.eval_all(max.expect("chains"), &values);
+    let v = |id: kinegen_codegen::internals::expr::ExprId| all[id.index()];
     let (theta, b, s, r) = (
         robot.inverse_kinematics(&x),
         robot.passive_joints(&x),

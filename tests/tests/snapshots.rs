@@ -7,7 +7,8 @@
 
 use std::fmt::Write as _;
 
-use kinegen_codegen::{attr, derive, generate};
+use kinegen_codegen::derive;
+use kinegen_codegen::internals::{attr, generate};
 
 /// R0 of SPEC §6, as declared in `src/robots.rs`.
 const REFERENCE: &str = include_str!("../fixtures/reference.rs");
@@ -37,7 +38,7 @@ fn op_counts(src: &str) -> String {
     let mut out = String::new();
     for f in generate::functions(&robot) {
         let c = f.counts();
-        writeln!(out, "{:<22} {c}, total {}", f.name, c.total()).unwrap();
+        writeln!(out, "{:<22} {c}, total {}", f.method.name, c.total()).unwrap();
     }
     out
 }

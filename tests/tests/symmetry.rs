@@ -10,24 +10,38 @@
 //! operations on well-conditioned poses).
 
 use kinegen::nalgebra::{Vector2, Vector3};
-use kinegen_codegen::kinematics::Kinematics;
-use kinegen_codegen::model::{Chain, Elbow, Robot, Task, Value};
+use kinegen_codegen::internals::attr::parse_robot;
+use kinegen_codegen::internals::kinematics::Kinematics;
+use kinegen_codegen::internals::model::ValidRobot;
 use kinegen_tests::sample::{place, place_pose, ChainSeed, PoseChainSeed};
 use proptest::prelude::*;
 
-fn chain(base: [f64; 2], a: f64, b: f64, elbow: Elbow, platform: Option<[f64; 2]>) -> Chain {
-    Chain {
-        base: base.map(Value::Literal),
-        proximal: Value::Literal(a),
-        distal: Value::Literal(b),
-        elbow,
-        platform: platform.map(|c| c.map(Value::Literal)),
-    }
+/// `#[chain(..)]` with literal values; the elbow is `"left"` or `"right"`.
+fn chain(
+    base: [f64; 2],
+    a: f64,
+    b: f64,
+    elbow: &str,
+    platform: Option<[f64; 2]>,
+) -> proc_macro2::TokenStream {
+    let [bx, by] = base;
+    let platform = platform.map(|[cx, cy]| quote::quote!(, platform = [#cx, #cy]));
+    quote::quote!(#[chain(base = [#bx, #by], proximal = #a, distal = #b, elbow = #elbow #platform)])
+}
+
+/// The robot declared by `chains` through the derive's front end.
+fn robot(task: &str, chains: Vec<proc_macro2::TokenStream>) -> ValidRobot {
+    let input: syn::DeriveInput = syn::parse_quote! {
+        #[robot(task = #task)]
+        #(#chains)*
+        struct R;
+    };
+    parse_robot(&input).expect("placed chains are valid")
 }
 
 /// The largest asymmetry of any chain's Hessian, relative to its largest entry, with both orders
 /// of every mixed derivative built separately.
-fn asymmetry(robot: &Robot, x: &[f64]) -> f64 {
+fn asymmetry(robot: &ValidRobot, x: &[f64]) -> f64 {
     let mut k = Kinematics::build(robot);
     let m = k.input.len();
     let mut worst: f64 = 0.0;
@@ -61,8 +75,8 @@ fn seed() -> impl Strategy<Value = ChainSeed> {
     [0.0..1.0f64, 0.0..1.0f64, 0.0..1.0f64, 0.0..1.0f64]
 }
 
-fn elbow() -> impl Strategy<Value = Elbow> {
-    prop_oneof![Just(Elbow::Left), Just(Elbow::Right)]
+fn elbow() -> impl Strategy<Value = &'static str> {
+    prop_oneof![Just("left"), Just("right")]
 }
 
 proptest! {
@@ -79,7 +93,7 @@ proptest! {
                 chain(base, a, b, e, None)
             })
             .collect();
-        let robot = Robot { name: "R".into(), task: Task::Point, chains, runtime_path: "::kinegen".into() };
+        let robot = robot("point", chains);
         let worst = asymmetry(&robot, x.as_slice());
         prop_assert!(worst <= 1e-9, "asymmetry {worst:e}");
     }
@@ -93,7 +107,7 @@ proptest! {
         let seeds: [PoseChainSeed; 4] = seeds;
         let (base, a, b, c) = place_pose(x, seeds);
         let chains = (0..4).map(|i| chain(base[i], a[i], b[i], elbows[i], Some(c[i]))).collect();
-        let robot = Robot { name: "R".into(), task: Task::Pose, chains, runtime_path: "::kinegen".into() };
+        let robot = robot("pose", chains);
         let worst = asymmetry(&robot, x.as_slice());
         prop_assert!(worst <= 1e-9, "asymmetry {worst:e}");
     }

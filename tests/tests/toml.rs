@@ -10,12 +10,14 @@ fn fixture(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/toml").join(name)
 }
 
-/// `(line, column, message)` of the error for a bad fixture.
+/// `(line, column, message)` of the error for a bad fixture, which has one mistake.
 fn error_of(name: &str) -> (usize, usize, String) {
     match Builder::new().emit_rerun_if_changed(false).generate_to_string(fixture(name)) {
-        Err(Error::Description { line, column, message, path }) => {
+        Err(Error::Description { problems, path }) => {
             assert!(path.ends_with(name), "{}", path.display());
-            (line, column, message)
+            assert_eq!(problems.len(), 1, "{name}: {problems:?}");
+            let d = &problems[0];
+            (d.line, d.column, d.message.clone())
         }
         Err(e) => panic!("{name}: expected a description error, got {e}"),
         Ok(_) => panic!("{name}: expected an error"),
@@ -26,23 +28,23 @@ fn error_of(name: &str) -> (usize, usize, String) {
 fn bad_descriptions_point_at_the_mistake() {
     // Lines and columns are 1-based; each points at the key or value at fault.
     let cases: &[(&str, usize, usize, &str)] = &[
-        ("unknown_key.toml", 5, 1, "unknown field `proximl`"),
-        ("missing_key.toml", 3, 1, "missing field `distal`"),
+        ("unknown_key.toml", 5, 1, "unknown key `proximl` (expected one of `base`, `proximal`, `distal`, `elbow`, `platform`); did you mean `proximal`?"),
+        ("missing_key.toml", 3, 1, "chain 0 is missing `distal`"),
         (
             "wrong_type.toml",
             5,
             12,
-            "`proximal` expects a number (mm) or a \"self.\" expression string, found boolean",
+            "`proximal` expects a number (mm) or a `self.` expression of type `f64`, found a boolean",
         ),
         ("negative_length.toml", 6, 10, "`distal` must be a finite length > 0 mm, found -5"),
         ("zero_length.toml", 5, 12, "`proximal` must be a finite length > 0 mm, found 0"),
-        ("one_chain.toml", 3, 1, "a point robot needs at least two chains, found 1"),
-        ("bad_elbow.toml", 7, 9, "`elbow` expects \"left\" or \"right\", found \"up\""),
+        ("one_chain.toml", 3, 3, "a point robot needs at least two chains, found 1"),
+        ("bad_elbow.toml", 7, 9, "`elbow` expects `\"left\"` or `\"right\"`, found `\"up\"`"),
         ("non_finite.toml", 5, 12, "`proximal` must be a finite length > 0 mm, found inf"),
         ("malformed.toml", 5, 1, "missing comma between array elements"),
-        ("base_not_pair.toml", 4, 8, "`base` expects a pair [x, y]"),
+        ("base_not_pair.toml", 4, 8, "`base` expects a pair `[x, y]`"),
         ("too_far_apart.toml", 4, 8, "chains 0 and 1 can never meet"),
-        ("bad_task.toml", 2, 8, "unknown task `spatial`, expected \"point\" or \"pose\""),
+        ("bad_task.toml", 2, 8, "`task` expects `\"point\"` or `\"pose\"`, found `\"spatial\"`"),
         ("bad_expression.toml", 5, 12, "is not a Rust expression"),
         ("platform_on_point.toml", 8, 12, "`platform` is only for `task = \"pose\"`"),
     ];
@@ -86,10 +88,10 @@ fn toml_and_derive_generate_the_same_impl() {
         })
         .expect("Reference is declared");
     let input: syn::DeriveInput = syn::parse_quote!(#item);
-    let from_derive = kinegen_codegen::attr::parse_robot(&input).expect("valid");
+    let from_derive = kinegen_codegen::internals::attr::parse_robot(&input).expect("valid");
     assert_eq!(from_toml, from_derive);
-    let a = kinegen_codegen::generate::generate_impl(&from_toml).expect("generates").to_string();
-    let b = kinegen_codegen::generate::generate_impl(&from_derive).expect("generates").to_string();
+    let a = kinegen_codegen::internals::generate::generate_impl(&from_toml).to_string();
+    let b = kinegen_codegen::internals::generate::generate_impl(&from_derive).to_string();
     assert_eq!(a, b);
 }
 
@@ -107,7 +109,7 @@ fn a_pose_robot_from_toml_matches_its_derive() {
         })
         .expect("R1 is declared");
     let input: syn::DeriveInput = syn::parse_quote!(#item);
-    let from_derive = kinegen_codegen::attr::parse_robot(&input).expect("valid");
+    let from_derive = kinegen_codegen::internals::attr::parse_robot(&input).expect("valid");
     assert_eq!(from_toml, from_derive);
 }
 

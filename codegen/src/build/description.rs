@@ -1,4 +1,5 @@
-//! The TOML robot description: the same model and keys as the attributes.
+//! The TOML robot description: the same model and keys as the attributes, read into the shared
+//! front end's [`Raw`] description and rendered back as `file:line:column` messages.
 //!
 //! ```toml
 //! name = "HapticShift"      # the Rust type the code is generated for
@@ -15,141 +16,118 @@
 //! Any number may instead be a string holding an `f64` expression on `self`, a runtime
 //! parameter read from the robot value once per call: `proximal = "self.a[0]"`,
 //! `base = "self.bases[1]"` (an `[f64; 2]`) or `base = ["self.x0", 0.0]`. A robot with runtime
-//! parameters declares its own struct; for an all-literal robot the generated file declares a unit
-//! struct.
+//! parameters declares its own struct, with the fields its expressions read; for an all-literal
+//! robot the generated file declares a unit struct.
 
 use std::ops::Range;
 use std::path::Path;
 
-use serde::Deserialize;
+use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
-use crate::error::Error;
-use crate::model::{self, Chain, Elbow, Field, Robot, Task, Value};
+use crate::error::{Diagnostic, Error};
+use crate::front::{self, Entry, Front, Item, Problem, Raw, RawValue, Section};
+use crate::model::ValidRobot;
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawRobot {
-    name: Spanned<String>,
-    task: Option<Spanned<String>>,
-    chain: Option<Spanned<Vec<Spanned<RawChain>>>>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawChain {
-    base: Spanned<toml::Value>,
-    proximal: Spanned<toml::Value>,
-    distal: Spanned<toml::Value>,
-    elbow: Spanned<String>,
-    platform: Option<Spanned<toml::Value>>,
-}
-
-/// Parses and validates a description; `path` is only used in messages.
+/// Reads and validates a description; `path` is only used in messages.
 ///
 /// # Errors
-/// [`Error::Description`] with the line and column of the first mistake: malformed TOML,
-/// unknown or missing keys, a value of the wrong type, a length that is not finite and
-/// positive, fewer than two chains, an unknown elbow or task, chains that can never meet.
-pub fn parse_description(source: &str, path: &Path, runtime_path: &str) -> Result<Robot, Error> {
-    let at = |span: Range<usize>, message: String| {
-        let (line, column) = line_column(source, span.start);
-        Error::Description { path: path.to_path_buf(), line, column, message }
+/// [`Error::Description`] with every problem, each with its line and column: malformed TOML
+/// (only that, since nothing after it can be read), and otherwise every problem the shared
+/// validation finds.
+pub(crate) fn parse_description(source: &str, path: &Path) -> Result<ValidRobot, Error> {
+    let fail = |problems: Vec<Problem<Range<usize>>>| {
+        let mut problems: Vec<Diagnostic> =
+            problems.into_iter().map(|p| diagnostic(source, p)).collect();
+        // In file order, as a compiler lists them (the sort is stable: one place keeps the
+        // order the checks found its problems in).
+        problems.sort_by_key(|d| (d.line, d.column));
+        Error::Description { path: path.to_path_buf(), problems }
     };
-    let raw: RawRobot = toml::from_str(source).map_err(|e| {
-        let message = e.message().to_string();
-        at(e.span().unwrap_or(0..0), message)
-    })?;
-    let name = raw.name.get_ref();
-    if syn::parse_str::<syn::Ident>(name).is_err() {
-        return Err(at(
-            raw.name.span(),
-            format!("`name` must be a Rust type name, found `{name}`"),
-        ));
-    }
-    let task = match &raw.task {
-        None => Task::Point,
-        Some(t) => Task::from_name(t.get_ref()).ok_or_else(|| {
-            at(t.span(), format!("unknown task `{}`, expected \"point\" or \"pose\"", t.get_ref()))
-        })?,
-    };
-    let Some(raw_chains) = raw.chain else {
-        return Err(at(0..0, "missing `[[chain]]` tables: a robot needs at least two".into()));
-    };
-    let mut chains = Vec::new();
-    let mut spans = Vec::new();
-    for c in raw_chains.get_ref() {
-        let c = c.get_ref();
-        let elbow = match c.elbow.get_ref().as_str() {
-            "left" => Elbow::Left,
-            "right" => Elbow::Right,
-            other => {
-                return Err(at(
-                    c.elbow.span(),
-                    format!("`elbow` expects \"left\" or \"right\", found \"{other}\""),
-                ))
-            }
-        };
-        let base = pair(c.base.get_ref(), "base").map_err(|m| at(c.base.span(), m))?;
-        let platform = match &c.platform {
-            Some(p) => Some(pair(p.get_ref(), "platform").map_err(|m| at(p.span(), m))?),
-            None => None,
-        };
-        let proximal =
-            value(c.proximal.get_ref(), "proximal").map_err(|m| at(c.proximal.span(), m))?;
-        let distal = value(c.distal.get_ref(), "distal").map_err(|m| at(c.distal.span(), m))?;
-        let platform_span = c.platform.as_ref().map_or(c.base.span(), |p| p.span());
-        chains.push(Chain { base, proximal, distal, elbow, platform });
-        spans.push((c.base.span(), c.proximal.span(), c.distal.span(), platform_span));
-    }
-    let robot = Robot { name: name.clone(), task, chains, runtime_path: runtime_path.to_string() };
-    if let Some(problem) = model::validate(&robot).into_iter().next() {
-        let span = match (problem.chains.first(), problem.field) {
-            (None, _) => raw_chains.span(),
-            (Some(&i), Some(Field::Base) | None) => spans[i].0.clone(),
-            (Some(&i), Some(Field::Proximal)) => spans[i].1.clone(),
-            (Some(&i), Some(Field::Distal)) => spans[i].2.clone(),
-            (Some(&i), Some(Field::Platform)) => spans[i].3.clone(),
-        };
-        return Err(at(span, problem.message));
-    }
-    Ok(robot)
+    let raw = read(source).map_err(|p| fail(vec![p]))?;
+    front::validate(raw).map_err(fail)
 }
 
-/// A pair `[x, y]` of values, or a string holding a `self.` expression of type `[f64; 2]`.
-fn pair(v: &toml::Value, key: &str) -> Result<[Value; 2], String> {
-    match v {
-        toml::Value::Array(xy) if xy.len() == 2 => Ok([value(&xy[0], key)?, value(&xy[1], key)?]),
-        toml::Value::String(s) if s.trim_start().starts_with("self") => {
-            Ok([Value::Runtime(format!("({s})[0]")), Value::Runtime(format!("({s})[1]"))])
-        }
-        _ => {
-            Err(format!("`{key}` expects a pair [x, y] of numbers (mm) or a \"self.\" expression"))
+/// The [`Raw`] description of a TOML file, or its syntax error.
+fn read(source: &str) -> Result<Raw<Range<usize>>, Problem<Range<usize>>> {
+    let table = DeTable::parse(source)
+        .map_err(|e| Problem::new(e.span().unwrap_or(0..0), e.message().to_string()))?;
+    let mut raw = Raw {
+        front: Front::Toml,
+        at: 0..0,
+        name: None,
+        robot: Vec::new(),
+        chains: Vec::new(),
+        problems: Vec::new(),
+    };
+    for (key, value) in table.get_ref() {
+        if key.get_ref() == "chain" {
+            raw.at = key.span();
+            match value.get_ref() {
+                DeValue::Array(tables) if tables.iter().all(|t| t.get_ref().is_table()) => {
+                    for t in tables {
+                        let DeValue::Table(entries) = t.get_ref() else { continue };
+                        raw.chains.push(Section {
+                            at: t.span(),
+                            entries: entries.iter().map(|(k, v)| entry(k, v)).collect(),
+                            unreadable: false,
+                        });
+                    }
+                }
+                _ => raw.problems.push(Problem::new(
+                    value.span(),
+                    "`chain` expects `[[chain]]` tables, one per chain",
+                )),
+            }
+        } else {
+            raw.robot.push(entry(key, value));
         }
     }
+    Ok(raw)
 }
 
-/// A number, or a string holding a `self.` expression that parses as Rust.
-fn value(v: &toml::Value, key: &str) -> Result<Value, String> {
-    match v {
-        toml::Value::Float(f) => Ok(Value::Literal(*f)),
-        toml::Value::Integer(i) => Ok(Value::Literal(*i as f64)),
-        toml::Value::String(s) if s.trim_start().starts_with("self") => {
-            match syn::parse_str::<syn::Expr>(s) {
-                Ok(_) => Ok(Value::Runtime(s.clone())),
-                Err(e) => Err(format!("`{key}`: \"{s}\" is not a Rust expression: {e}")),
-            }
+fn entry(
+    key: &Spanned<std::borrow::Cow<'_, str>>,
+    value: &Spanned<DeValue<'_>>,
+) -> Entry<Range<usize>> {
+    Entry { key: key.get_ref().to_string(), key_at: key.span(), value: item(value) }
+}
+
+fn item(value: &Spanned<DeValue<'_>>) -> Item<Range<usize>> {
+    let v = match value.get_ref() {
+        DeValue::String(s) => RawValue::Text(s.to_string()),
+        DeValue::Integer(i) => i64::from_str_radix(i.as_str(), i.radix())
+            .map_or(RawValue::Other("an integer out of range"), |i| RawValue::Number(i as f64)),
+        DeValue::Float(f) => {
+            f.as_str().parse::<f64>().map_or(RawValue::Other("a float"), RawValue::Number)
         }
-        other => Err(format!(
-            "`{key}` expects a number (mm) or a \"self.\" expression string, found {}",
-            other.type_str()
-        )),
-    }
+        DeValue::Boolean(_) => RawValue::Other("a boolean"),
+        DeValue::Datetime(_) => RawValue::Other("a datetime"),
+        DeValue::Array(a) => RawValue::List(a.iter().map(item).collect()),
+        DeValue::Table(_) => RawValue::Other("a table"),
+    };
+    Item { value: v, at: value.span() }
+}
+
+fn diagnostic(source: &str, p: Problem<Range<usize>>) -> Diagnostic {
+    let (line, column) = line_column(source, p.at.start);
+    let notes = p
+        .notes
+        .into_iter()
+        .map(|(at, message)| {
+            let (line, column) = line_column(source, at.start);
+            Diagnostic { line, column, message, notes: Vec::new() }
+        })
+        .collect();
+    Diagnostic { line, column, message: p.message, notes }
 }
 
 /// 1-based line and column (in characters) of byte offset `at`.
 fn line_column(source: &str, at: usize) -> (usize, usize) {
-    let at = at.min(source.len());
+    let mut at = at.min(source.len());
+    while !source.is_char_boundary(at) {
+        at -= 1;
+    }
     let before = &source[..at];
     let line = before.matches('\n').count() + 1;
     let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;

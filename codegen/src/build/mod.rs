@@ -10,19 +10,19 @@
 //! include!(concat!(env!("OUT_DIR"), "/haptic_shift.rs"));
 //! ```
 
-pub mod description;
+mod description;
 
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use proc_macro2::{Ident, Span, TokenStream};
-use quote::quote;
-
-pub use description::parse_description;
+use proc_macro2::{Ident, TokenStream};
+use quote::{quote, ToTokens};
+use syn::ext::IdentExt;
 
 use crate::error::Error;
-use crate::generate::generate_impl;
-use crate::model::{Robot, Value};
+use crate::generate::{functions, generate_impl};
+use crate::lower::OpCounts;
+use crate::model::{Robot, ValidRobot};
 
 /// Compiles `path` with the default [`Builder`] and returns the file written.
 ///
@@ -99,18 +99,32 @@ impl Builder {
         self
     }
 
-    /// Reads and validates the description at `path` into the model.
+    /// Reads and validates the description at `path` into the model (an unstable internal
+    /// type: tests and tools only).
     ///
     /// # Errors
-    /// [`Error::Io`] if the file cannot be read, [`Error::Description`] with line and column for
-    /// a mistake in it.
-    pub fn load(&self, path: impl AsRef<Path>) -> Result<Robot, Error> {
-        let path = path.as_ref();
+    /// As [`Builder::generate_to_string`].
+    #[cfg(feature = "internals")]
+    pub fn load(&self, path: impl AsRef<Path>) -> Result<ValidRobot, Error> {
+        self.load_valid(path.as_ref())
+    }
+
+    fn load_valid(&self, path: &Path) -> Result<ValidRobot, Error> {
         let source = fs::read_to_string(path)
             .map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
-        let mut robot = parse_description(&source, path, &self.runtime_path)?;
+        let mut robot = description::parse_description(&source, path)?;
+        let runtime_path =
+            syn::parse_str::<syn::Path>(&self.runtime_path).map_err(|e| Error::Option {
+                option: "runtime_path",
+                message: format!("`{}` is not a Rust path: {e}", self.runtime_path),
+            })?;
+        robot.set_runtime_path(runtime_path.to_token_stream());
         if let Some(name) = &self.type_name {
-            robot.name = name.clone();
+            let ident = syn::parse_str::<Ident>(name).map_err(|_| Error::Option {
+                option: "type_name",
+                message: format!("`{name}` is not a Rust type name"),
+            })?;
+            robot.rename(ident);
         }
         Ok(robot)
     }
@@ -118,15 +132,34 @@ impl Builder {
     /// The generated code for `path` as a string, starting with an `@generated` header.
     ///
     /// # Errors
-    /// As [`Builder::load`], and [`Error::Generate`] if the runtime path is not a Rust path.
+    /// [`Error::Io`] if the file cannot be read, [`Error::Description`] with every mistake in it
+    /// (each with line and column), [`Error::Option`] for a runtime path or type name that is not
+    /// Rust.
     pub fn generate_to_string(&self, path: impl AsRef<Path>) -> Result<String, Error> {
         self.generate(path.as_ref()).map(|(_, code)| code)
     }
 
-    fn generate(&self, path: &Path) -> Result<(Robot, String), Error> {
-        let robot = self.load(path)?;
-        let tokens = robot_tokens(&robot)
-            .map_err(|message| Error::Generate { path: path.to_path_buf(), message })?;
+    /// The operation counts of every generated method for `path`, as `kinegen generate --stats`
+    /// prints them.
+    ///
+    /// # Errors
+    /// As [`Builder::generate_to_string`].
+    pub fn stats(&self, path: impl AsRef<Path>) -> Result<Stats, Error> {
+        let robot = self.load_valid(path.as_ref())?;
+        Ok(Stats {
+            name: robot.name.unraw().to_string(),
+            task: robot.task.as_str(),
+            chains: robot.chains.len(),
+            methods: functions(&robot)
+                .into_iter()
+                .map(|f| MethodStats { name: f.method.name, counts: f.counts() })
+                .collect(),
+        })
+    }
+
+    fn generate(&self, path: &Path) -> Result<(ValidRobot, String), Error> {
+        let robot = self.load_valid(path)?;
+        let tokens = robot_tokens(&robot);
         let file_name = path
             .file_name()
             .map_or_else(|| path.display().to_string(), |f| f.to_string_lossy().into_owned());
@@ -151,7 +184,7 @@ impl Builder {
             println!("cargo:rerun-if-changed={}", path.display());
         }
         let (robot, code) = self.generate(path)?;
-        let name = robot.name;
+        let name = robot.name.unraw().to_string();
         let dir = match &self.out_dir {
             Some(d) => d.clone(),
             None => std::env::var_os("OUT_DIR").map(PathBuf::from).ok_or(Error::NoOutDir)?,
@@ -174,29 +207,50 @@ impl Builder {
     }
 }
 
+/// What [`Builder::stats`] reports: the robot and the operation counts of each method.
+#[derive(Clone, Debug)]
+#[non_exhaustive]
+pub struct Stats {
+    /// The type name.
+    pub name: String,
+    /// `"point"` or `"pose"`.
+    pub task: &'static str,
+    /// The number of chains.
+    pub chains: usize,
+    /// One entry per generated method, in the order of the runtime trait.
+    pub methods: Vec<MethodStats>,
+}
+
+/// The operation counts of one generated method.
+#[derive(Clone, Debug)]
+#[non_exhaustive]
+pub struct MethodStats {
+    /// The method name, e.g. `jacobian`.
+    pub name: &'static str,
+    /// Its operations per call.
+    pub counts: OpCounts,
+}
+
 /// The items for a robot from a description: a unit struct when every value is a literal (a
 /// robot with runtime parameters declares its own struct with the fields it reads), then the
 /// `impl`.
-pub fn robot_tokens(robot: &Robot) -> Result<TokenStream, String> {
-    let name = Ident::new(&robot.name, Span::call_site());
-    let literal_only = robot.chains.iter().all(|c| {
-        [&c.base[0], &c.base[1], &c.proximal, &c.distal]
-            .iter()
-            .all(|v| matches!(v, Value::Literal(_)))
-    });
-    let n = robot.chains.len();
-    let decl = if literal_only {
-        let doc = format!(" A planar parallel robot with {n} RRR chains, generated by kinegen.");
+fn robot_tokens(robot: &ValidRobot) -> TokenStream {
+    let decl = if robot.has_runtime_values() {
+        TokenStream::new()
+    } else {
+        let name = &robot.name;
+        let doc = format!(
+            " A planar parallel robot with {} RRR chains, generated by kinegen.",
+            robot.chains.len()
+        );
         quote! {
             #[doc = #doc]
             #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
             pub struct #name;
         }
-    } else {
-        TokenStream::new()
     };
-    let imp = generate_impl(robot)?;
-    Ok(quote!(#decl #imp))
+    let imp = generate_impl(robot);
+    quote!(#decl #imp)
 }
 
 /// `HapticShift` → `haptic_shift`.

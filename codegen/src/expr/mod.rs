@@ -103,6 +103,23 @@ impl Node {
         };
         a.into_iter().chain(b)
     }
+
+    /// The same operation on the children `f` maps them to (operand order kept; a commutative
+    /// node built from it may need its operands reordered, which [`ExprPool::make`] does).
+    pub fn map_children(self, mut f: impl FnMut(ExprId) -> ExprId) -> Node {
+        match self {
+            Node::Const(_) | Node::Sym(_) => self,
+            Node::Add(a, b) => Node::Add(f(a), f(b)),
+            Node::Mul(a, b) => Node::Mul(f(a), f(b)),
+            Node::Atan2(y, x) => Node::Atan2(f(y), f(x)),
+            Node::Neg(a) => Node::Neg(f(a)),
+            Node::Recip(a) => Node::Recip(f(a)),
+            Node::Powi(a, n) => Node::Powi(f(a), n),
+            Node::Sqrt(a) => Node::Sqrt(f(a)),
+            Node::Sin(a) => Node::Sin(f(a)),
+            Node::Cos(a) => Node::Cos(f(a)),
+        }
+    }
 }
 
 /// The arena and interner of expression nodes, plus the symbol table.
@@ -182,12 +199,36 @@ impl ExprPool {
         id
     }
 
+    /// How often each node up to the largest root is used by the sub-DAG under `roots` (a root
+    /// counts once per appearance); 0 means unreached. `descend(id)` decides whether the walk
+    /// goes below a reached node. The one traversal of the engine: differentiation, reciprocal
+    /// sharing and lowering all walk through it, downwards by id (children have smaller ids), so
+    /// deep graphs do not recurse.
+    pub fn use_counts(&self, roots: &[ExprId], descend: impl Fn(ExprId) -> bool) -> Vec<usize> {
+        let Some(max) = roots.iter().max() else {
+            return Vec::new();
+        };
+        let mut uses = vec![0usize; max.index() + 1];
+        for r in roots {
+            uses[r.index()] += 1;
+        }
+        for i in (0..=max.index()).rev() {
+            let id = ExprId(i as u32);
+            if uses[i] > 0 && descend(id) {
+                for c in self.node(id).children() {
+                    uses[c.index()] += 1;
+                }
+            }
+        }
+        uses
+    }
+
     /// Evaluates every node up to and including `max` for the given symbol values (indexed by
     /// [`SymId::index`]). The reference interpreter: plain `f64`, one pass in id order.
     ///
     /// # Panics
     /// If `values` is shorter than the number of symbols.
-    pub fn eval_all(&self, values: &[f64], max: ExprId) -> Vec<f64> {
+    pub fn eval_all(&self, max: ExprId, values: &[f64]) -> Vec<f64> {
         assert!(values.len() >= self.symbols.len(), "one value per symbol");
         let mut out: Vec<f64> = Vec::with_capacity(max.index() + 1);
         for node in &self.nodes[..=max.index()] {
@@ -212,7 +253,7 @@ impl ExprPool {
 
     /// Evaluates one node; see [`ExprPool::eval_all`].
     pub fn eval(&self, id: ExprId, values: &[f64]) -> f64 {
-        self.eval_all(values, id)[id.index()]
+        self.eval_all(id, values)[id.index()]
     }
 }
 

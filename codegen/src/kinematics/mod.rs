@@ -1,11 +1,11 @@
-//! The robot's symbolic quantities (SPEC §3, §9) built in one expression graph: `P`, `B`, `s`,
+//! The robot's symbolic quantities (docs/model.md §3, §9) built in one expression graph: `P`, `B`, `s`,
 //! `θ`, `r`, `φ`, `ψ`, `J`, `H` by symbolic differentiation of `J`, `K` and `Ks`.
 //!
 //! Each chain's point-task quantities are built at its end point `P_i`: `C` for the point task,
-//! `C + R(γ)c_i` for the pose task (SPEC §9), where `γ` enters through one shared `sin γ`/`cos γ`.
+//! `C + R(γ)c_i` for the pose task (docs/model.md §9), where `γ` enters through one shared `sin γ`/`cos γ`.
 //!
 //! Everything is trig-free except the three angles, and division-light: one reciprocal per chain
-//! serves `J`. Exact rewrites of SPEC §3, checked by the property tests against central
+//! serves `J`. Exact rewrites of docs/model.md §3, checked by the property tests against central
 //! differences and the interpreter:
 //! - with `g = along·D = (a² − b² + D²)/2` and `H = h·D = sqrt(a²D² − g²)` (polynomials in `C`,
 //!   so `D` itself is never needed): `D²(B − A) = g·d + σH·perp(d)` and
@@ -18,7 +18,7 @@
 use std::collections::HashMap;
 
 use crate::expr::{ExprId, ExprPool};
-use crate::model::{Robot, Task, Value};
+use crate::model::{RuntimeExpr, Task, ValidRobot, Value};
 
 /// The symbolic quantities of one chain.
 #[derive(Clone, Debug)]
@@ -46,6 +46,10 @@ pub struct ChainExprs {
     /// Planar Plücker coordinates of the distal line: `[s_x, s_y, cross(P_i, s_i)]` (moment about
     /// the origin in mm).
     pub line: [ExprId; 3],
+    /// `1/b_i` (1/mm), shared by `s_i` and the screw stiffness.
+    pub inv_distal: ExprId,
+    /// `q_i = R(γ) c_i`, the attachment point relative to `C` (mm); pose task only.
+    pub platform_offset: Option<[ExprId; 2]>,
 }
 
 /// All symbolic quantities of a robot, sharing one [`ExprPool`].
@@ -56,7 +60,7 @@ pub struct Kinematics {
     /// The task coordinates `X`: symbols `__x`, `__y` (mm), and `__gamma` (rad) for the pose task.
     pub input: Vec<ExprId>,
     /// Runtime parameters: symbol and the `self` expression it reads, in first-use order.
-    pub params: Vec<(ExprId, String)>,
+    pub params: Vec<(ExprId, RuntimeExpr)>,
     /// Per chain.
     pub chains: Vec<ChainExprs>,
     /// The actuator torques `τ_i` (N·mm), symbols `__tau{i}`.
@@ -65,16 +69,13 @@ pub struct Kinematics {
     pub stiffnesses: Vec<ExprId>,
     /// `K = Jᵀ diag(k) J + Σ τ_i ∂(J_iᵀ)/∂X`, row-major `M×M`.
     pub stiffness: Vec<Vec<ExprId>>,
-    /// `Ks`, the screw stiffness of SPEC §3 (point) or §9 (pose), row-major `M×M`.
+    /// `Ks`, the screw stiffness of docs/model.md §3 (point) or §9 (pose), row-major `M×M`.
     pub screw_stiffness: Vec<Vec<ExprId>>,
 }
 
-/// The point-task name of [`Kinematics`], kept for readability where only that task is meant.
-pub type PointKinematics = Kinematics;
-
 impl Kinematics {
     /// Builds every quantity of `robot`.
-    pub fn build(robot: &Robot) -> Self {
+    pub fn build(robot: &ValidRobot) -> Self {
         let mut pool = ExprPool::new();
         let mut input = vec![pool.symbol("__x"), pool.symbol("__y")];
         // sin γ and cos γ once, shared by every chain and every derivative.
@@ -86,13 +87,13 @@ impl Kinematics {
                 Some((pool.cos(gamma), pool.sin(gamma)))
             }
         };
-        let mut params: Vec<(ExprId, String)> = Vec::new();
+        let mut params: Vec<(ExprId, RuntimeExpr)> = Vec::new();
         let mut by_source: HashMap<String, ExprId> = HashMap::new();
         let mut value = |pool: &mut ExprPool, v: &Value| match v {
             Value::Literal(c) => pool.constant(*c),
-            Value::Runtime(src) => *by_source.entry(src.clone()).or_insert_with(|| {
+            Value::Runtime(e) => *by_source.entry(e.text().to_string()).or_insert_with(|| {
                 let s = pool.symbol(format!("__p{}", params.len()));
-                params.push((s, src.clone()));
+                params.push((s, e.clone()));
                 s
             }),
         };
@@ -100,7 +101,6 @@ impl Kinematics {
         let torques: Vec<ExprId> = (0..n).map(|i| pool.symbol(format!("__tau{i}"))).collect();
         let stiffnesses: Vec<ExprId> = (0..n).map(|i| pool.symbol(format!("__k{i}"))).collect();
         let mut chains = Vec::with_capacity(n);
-        let mut extra = Vec::with_capacity(n);
         for (i, chain) in robot.chains.iter().enumerate() {
             let ax = value(&mut pool, &chain.base[0]);
             let ay = value(&mut pool, &chain.base[1]);
@@ -137,17 +137,16 @@ impl Kinematics {
                 }
             }
             c.hessian = h;
-            let inv_b = pool.recip(b);
-            extra.push((inv_b, q));
+            c.platform_offset = q;
             chains.push(c);
         }
         let (stiffness, screw_stiffness) =
-            build_stiffness(&mut pool, &chains, &torques, &stiffnesses, &extra);
+            build_stiffness(&mut pool, &chains, &torques, &stiffnesses);
         Kinematics { pool, input, params, chains, torques, stiffnesses, stiffness, screw_stiffness }
     }
 }
 
-/// `K` and `Ks` (SPEC §3, §9), sharing the passive part `Jᵀ diag(k) J`.
+/// `K` and `Ks` (docs/model.md §3, §9), sharing the passive part `Jᵀ diag(k) J`.
 ///
 /// `Ks = Jᵀ diag(k) J + Σ_i (τ_i/r_i) [g_i g_iᵀ / b_i − (q_i·s_i) e_γ e_γᵀ]`, `g_i = [perp(s_i);
 /// q_i·s_i]`; for the point task `g_i = perp(s_i)` and the last term is absent.
@@ -156,7 +155,6 @@ fn build_stiffness(
     chains: &[ChainExprs],
     tau: &[ExprId],
     k: &[ExprId],
-    extra: &[(ExprId, Option<[ExprId; 2]>)],
 ) -> (Vec<Vec<ExprId>>, Vec<Vec<ExprId>>) {
     let m = chains.first().map_or(2, |c| c.jacobian_row.len());
     let zero = p.constant(0.0);
@@ -166,7 +164,7 @@ fn build_stiffness(
     for (i, c) in chains.iter().enumerate() {
         let j = &c.jacobian_row;
         let s = c.distal_direction;
-        let (inv_b, q) = extra[i];
+        let (inv_b, q) = (c.inv_distal, c.platform_offset);
         let mut g = vec![p.neg(s[1]), s[0]];
         let mut qs = None;
         if let Some(q) = q {
@@ -208,7 +206,7 @@ fn build_stiffness(
     (stiffness, screw_stiffness)
 }
 
-/// The point-task quantities of one chain ending at `c` (SPEC §3); the caller adds the `γ`
+/// The point-task quantities of one chain ending at `c` (docs/model.md §3); the caller adds the `γ`
 /// column and the Hessian.
 fn build_chain(
     p: &mut ExprPool,
@@ -289,6 +287,8 @@ fn build_chain(
         line_force,
         line: [s[0], s[1], moment],
         passive,
+        inv_distal: inv_b,
+        platform_offset: None,
         distal_direction: s,
         theta,
         moment_arm: r,

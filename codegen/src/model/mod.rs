@@ -1,22 +1,26 @@
-//! The robot as plain data: [`Robot`], [`Chain`], [`Task`], [`Elbow`], [`Value`]. No syn types:
-//! the attribute parser (`attr`) and the TOML reader both produce this model, and the generator
-//! (`generate`) consumes it. [`validate`] holds the checks that do not depend on where the model
-//! came from.
+//! The robot as plain data: [`Robot`], [`Chain`], [`Task`], [`Elbow`], [`Value`], and
+//! [`ValidRobot`], a robot that passed the front end's checks. No syn types: both front ends (the
+//! derive's attributes and the TOML description) produce this model through one validation
+//! (`front`), and generation consumes only a [`ValidRobot`].
 
-mod validate;
+use std::fmt;
+use std::ops::Deref;
 
-pub use validate::{validate, Field, Problem};
+use proc_macro2::{Ident, TokenStream};
 
 /// What the end-effector is.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub enum Task {
-    /// Every chain's distal link ends at one point `C = (x, y)` (SPEC §2); mobility 2.
+    /// Every chain's distal link ends at one point `C = (x, y)` (docs/model.md §2); mobility 2.
     Point,
-    /// Every distal link ends on one moving platform with pose `X = (x, y, γ)` (SPEC §9).
+    /// Every distal link ends on one moving platform with pose `X = (x, y, γ)` (docs/model.md §9).
     Pose,
 }
 
 impl Task {
+    /// The spellings of the tasks, in the order of [`Task::from_index`].
+    pub const NAMES: &'static [&'static str] = &["point", "pose"];
+
     /// The task-space dimension `M` of `ParallelRobot<N, M>`.
     pub fn dimension(self) -> usize {
         match self {
@@ -27,18 +31,15 @@ impl Task {
 
     /// The spelling used in attributes and TOML files.
     pub fn as_str(self) -> &'static str {
-        match self {
-            Task::Point => "point",
-            Task::Pose => "pose",
-        }
+        Self::NAMES[self as usize]
     }
 
-    /// The task spelled `name`, if there is one.
-    pub fn from_name(name: &str) -> Option<Task> {
-        match name {
-            "point" => Some(Task::Point),
-            "pose" => Some(Task::Pose),
-            _ => None,
+    /// The task at `index` of [`Task::NAMES`].
+    pub fn from_index(index: usize) -> Task {
+        if index == 0 {
+            Task::Point
+        } else {
+            Task::Pose
         }
     }
 
@@ -59,6 +60,9 @@ pub enum Elbow {
 }
 
 impl Elbow {
+    /// The spellings of the elbows, in the order of [`Elbow::from_index`].
+    pub const NAMES: &'static [&'static str] = &["left", "right"];
+
     /// `σ_i`: `+1` for left, `−1` for right.
     pub fn sigma(self) -> f64 {
         match self {
@@ -67,23 +71,65 @@ impl Elbow {
         }
     }
 
-    /// The spelling used in attributes and TOML files.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Elbow::Left => "left",
-            Elbow::Right => "right",
+    /// The elbow at `index` of [`Elbow::NAMES`].
+    pub fn from_index(index: usize) -> Elbow {
+        if index == 0 {
+            Elbow::Left
+        } else {
+            Elbow::Right
         }
+    }
+}
+
+/// A Rust expression on `self` read at run time, as the user wrote it.
+///
+/// The tokens keep the user's spans (for the derive), so rustc's errors about the expression (a
+/// missing field, a wrong type) point at the attribute. Two expressions are one parameter when
+/// their token text is equal.
+#[derive(Clone)]
+pub struct RuntimeExpr {
+    tokens: TokenStream,
+    text: String,
+}
+
+impl RuntimeExpr {
+    /// Wraps the tokens of an expression.
+    pub fn new(tokens: TokenStream) -> Self {
+        let text = tokens.to_string();
+        RuntimeExpr { tokens, text }
+    }
+
+    /// The expression's tokens.
+    pub fn tokens(&self) -> &TokenStream {
+        &self.tokens
+    }
+
+    /// The token text, the identity of the parameter.
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+}
+
+impl PartialEq for RuntimeExpr {
+    fn eq(&self, other: &Self) -> bool {
+        self.text == other.text
+    }
+}
+
+impl fmt::Debug for RuntimeExpr {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "`{}`", self.text)
     }
 }
 
 /// A geometric value: folded into the generated code, or read from the robot value at run time.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Value {
-    /// A literal in mm.
+    /// A literal (mm for lengths and coordinates).
     Literal(f64),
-    /// A Rust expression of type `f64` on `self` (for example `self.a[0]`), as source text; read
-    /// once per call of a generated function.
-    Runtime(String),
+    /// An expression of type `f64` on `self` (for example `self.a[0]`), read once per call of a
+    /// generated function.
+    Runtime(RuntimeExpr),
 }
 
 impl Value {
@@ -96,7 +142,8 @@ impl Value {
     }
 }
 
-/// One RRR chain (SPEC §2): base joint `A_i` (actuated), proximal link `a_i`, distal link `b_i`.
+/// One RRR chain (docs/model.md §2): base joint `A_i` (actuated), proximal link `a_i`, distal
+/// link `b_i`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Chain {
     /// `A_i = (x, y)` in mm.
@@ -111,20 +158,91 @@ pub struct Chain {
     pub platform: Option<[Value; 2]>,
 }
 
+impl Chain {
+    /// Every value of the chain, in declaration order (base x, base y, proximal, distal,
+    /// platform x, platform y).
+    pub fn values(&self) -> impl Iterator<Item = &Value> {
+        self.base.iter().chain([&self.proximal, &self.distal]).chain(self.platform.iter().flatten())
+    }
+}
+
+impl Default for Chain {
+    /// The values a chain starts from before its keys are read; every required key overwrites
+    /// its field, so these never reach generated code.
+    fn default() -> Self {
+        Chain {
+            base: [Value::Literal(0.0), Value::Literal(0.0)],
+            proximal: Value::Literal(1.0),
+            distal: Value::Literal(1.0),
+            elbow: Elbow::Left,
+            platform: None,
+        }
+    }
+}
+
 /// A declared robot.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Robot {
-    /// The type name the code is generated for.
-    pub name: String,
+    /// The type the code is generated for.
+    pub name: Ident,
     /// The task.
     pub task: Task,
     /// The chains, in declaration order (chain `i` drives actuator `i`).
     pub chains: Vec<Chain>,
     /// The path of the runtime crate in generated code, `::kinegen` unless overridden.
-    pub runtime_path: String,
+    pub runtime_path: TokenStream,
 }
 
 impl Robot {
     /// The default runtime path, `::kinegen`.
     pub const DEFAULT_RUNTIME_PATH: &'static str = "::kinegen";
+
+    /// Whether any value is read from `self` at run time (then the user declares the struct).
+    pub fn has_runtime_values(&self) -> bool {
+        self.chains.iter().flat_map(Chain::values).any(|v| matches!(v, Value::Runtime(_)))
+    }
+}
+
+/// Robots compare by the text of their names and runtime paths and by their chains.
+impl PartialEq for Robot {
+    fn eq(&self, other: &Self) -> bool {
+        self.name == other.name
+            && self.task == other.task
+            && self.chains == other.chains
+            && self.runtime_path.to_string() == other.runtime_path.to_string()
+    }
+}
+
+/// A [`Robot`] that passed every check of the front end: the only input generation accepts.
+///
+/// Made only by the front end's validation, so holding one means: enough chains for the task,
+/// every literal length finite and positive, every literal coordinate finite, `platform` exactly
+/// where the task needs it, and no two chains whose literal bases are too far apart to meet.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ValidRobot(Robot);
+
+impl ValidRobot {
+    /// Wraps a robot the front end has checked.
+    pub(crate) fn new_unchecked(robot: Robot) -> Self {
+        ValidRobot(robot)
+    }
+
+    /// Overrides the type name (the build script's `Builder::type_name`).
+    pub(crate) fn rename(&mut self, name: Ident) {
+        self.0.name = name;
+    }
+
+    /// Overrides the runtime path (the build script's `Builder::runtime_path`), a path already
+    /// checked to be Rust.
+    pub(crate) fn set_runtime_path(&mut self, path: TokenStream) {
+        self.0.runtime_path = path;
+    }
+}
+
+impl Deref for ValidRobot {
+    type Target = Robot;
+
+    fn deref(&self) -> &Robot {
+        &self.0
+    }
 }

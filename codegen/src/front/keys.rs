@@ -1,0 +1,103 @@
+//! The keys a robot description accepts, in one table per section: the derive's `#[robot(..)]`
+//! and `#[chain(..)]` and the TOML file's top level and `[[chain]]` tables read the same keys
+//! through these tables. A new key is one line here (and its field in the model).
+
+use proc_macro2::{Ident, TokenStream};
+
+use super::Front;
+use crate::model::{Chain, Elbow, Robot, Task, Value};
+
+/// One key: its spelling, when it is needed, which syntax has it, and what its value is.
+pub(crate) struct Key<T: 'static> {
+    /// The spelling, for example `proximal`.
+    pub name: &'static str,
+    /// When the key must, may or must not appear.
+    pub need: Need,
+    /// The one front end that has the key, or `None` for both.
+    pub front: Option<Front>,
+    /// The value's kind, with where it goes in the model.
+    pub kind: Kind<T>,
+}
+
+/// When a key must, may or must not appear.
+#[derive(Copy, Clone)]
+pub(crate) enum Need {
+    /// Always.
+    Required,
+    /// Never required.
+    Optional,
+    /// Required for one task and refused for the other; `why` says why it does not fit there.
+    Task { task: Task, why: &'static str },
+}
+
+/// What a key's value is, and the setter that stores it once it is checked.
+pub(crate) enum Kind<T> {
+    /// A length in mm: a finite number > 0, or a `self.` expression of type `f64`.
+    Length(fn(&mut T, Value)),
+    /// A point `[x, y]` in mm: two finite numbers or `self.` expressions, or one `self.`
+    /// expression of type `[f64; 2]`.
+    Point(fn(&mut T, [Value; 2])),
+    /// One of a few spellings; the setter gets the index of the one written.
+    Choice(&'static [&'static str], fn(&mut T, usize)),
+    /// A Rust path, such as `::kinegen`.
+    Path(fn(&mut T, TokenStream)),
+    /// A Rust type name.
+    TypeName(fn(&mut T, Ident)),
+}
+
+impl<T> Key<T> {
+    /// Whether the front end `front` has this key.
+    pub fn is_for(&self, front: Front) -> bool {
+        self.front.is_none_or(|f| f == front)
+    }
+}
+
+const fn key<T>(name: &'static str, need: Need, kind: Kind<T>) -> Key<T> {
+    Key { name, need, front: None, kind }
+}
+
+/// The robot-level keys: `#[robot(..)]`, or the top level of a TOML file.
+pub(crate) const ROBOT: &[Key<Robot>] = &[
+    // task = "point" | "pose"
+    Key {
+        name: "task",
+        need: Need::Optional,
+        front: None,
+        kind: Kind::Choice(Task::NAMES, |r, i| r.task = Task::from_index(i)),
+    },
+    // crate = path::to::kinegen (the derive; a build script uses `Builder::runtime_path`)
+    Key {
+        name: "crate",
+        need: Need::Optional,
+        front: Some(Front::Derive),
+        kind: Kind::Path(|r, p| r.runtime_path = p),
+    },
+    // name = "HapticShift" (TOML; the derive takes the struct's name)
+    Key {
+        name: "name",
+        need: Need::Required,
+        front: Some(Front::Toml),
+        kind: Kind::TypeName(|r, n| r.name = n),
+    },
+];
+
+/// The keys of one chain: `#[chain(..)]`, or one `[[chain]]` table.
+pub(crate) const CHAIN: &[Key<Chain>] = &[
+    // base = [x, y]  or  base = self.bases[i]
+    key("base", Need::Required, Kind::Point(|c, v| c.base = v)),
+    // proximal = 200.0  or  proximal = self.a[0]
+    key("proximal", Need::Required, Kind::Length(|c, v| c.proximal = v)),
+    // distal = 200.0  or  distal = self.b[0]
+    key("distal", Need::Required, Kind::Length(|c, v| c.distal = v)),
+    // elbow = "left" | "right"
+    key("elbow", Need::Required, Kind::Choice(Elbow::NAMES, |c, i| c.elbow = Elbow::from_index(i))),
+    // platform = [cx, cy]  or  platform = self.attach[i]  (pose task)
+    key(
+        "platform",
+        Need::Task {
+            task: Task::Pose,
+            why: "a point robot's chains all end at the end-effector point",
+        },
+        Kind::Point(|c, v| c.platform = Some(v)),
+    ),
+];

@@ -1,0 +1,510 @@
+//! The front end shared by the derive and the TOML description, in two layers.
+//!
+//! 1. A reader turns its syntax into a [`Raw`] description: keys and values as written, each with
+//!    where it came from (`L`: a `Span` for the derive, a byte range for TOML). Readers decide
+//!    nothing about robots; they only report what their syntax cannot express (a malformed
+//!    attribute, a TOML syntax error) as [`Problem`]s.
+//! 2. [`validate`] checks a [`Raw`] against the key tables of [`keys`] and the cross-field rules
+//!    (chain count, chains that can meet) and returns a [`ValidRobot`] or every problem at once,
+//!    with the same messages whichever reader produced it. Each reader then renders problems its
+//!    own way (spanned `compile_error!`s, or `file:line:column` lines).
+
+pub(crate) mod keys;
+mod suggest;
+
+use std::collections::HashMap;
+
+use proc_macro2::{Ident, Span, TokenStream};
+use quote::{quote, ToTokens};
+
+use crate::model::{Chain, Robot, RuntimeExpr, Task, ValidRobot, Value};
+use keys::{Key, Kind, Need};
+pub(crate) use suggest::nearest;
+
+/// Which reader produced a [`Raw`]; the few rules that depend on syntax look at it.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Front {
+    /// `#[derive(Robot)]` attributes: a runtime value is a Rust expression on `self`.
+    Derive,
+    /// A TOML description: a runtime value is a string holding a Rust expression on `self`.
+    Toml,
+}
+
+/// A description as its reader saw it, before any robot rule is checked.
+#[derive(Clone)]
+pub struct Raw<L> {
+    /// The reader.
+    pub front: Front,
+    /// Where robot-level problems point (the derive's struct name, the TOML file's chains).
+    pub at: L,
+    /// The type name where the syntax gives it outside the keys (the derive's struct).
+    pub name: Option<Ident>,
+    /// The robot-level entries.
+    pub robot: Vec<Entry<L>>,
+    /// One section per chain, in declaration order.
+    pub chains: Vec<Section<L>>,
+    /// What the reader could not read; reported with the rest.
+    pub problems: Vec<Problem<L>>,
+}
+
+/// The entries of one chain.
+#[derive(Clone)]
+pub struct Section<L> {
+    /// Where the chain is declared (the attribute, the `[[chain]]` table).
+    pub at: L,
+    /// Its entries.
+    pub entries: Vec<Entry<L>>,
+    /// The reader could not read the section (its own problem says why): no further checks.
+    pub unreadable: bool,
+}
+
+/// `key = value`.
+#[derive(Clone)]
+pub struct Entry<L> {
+    /// The key as written.
+    pub key: String,
+    /// Where the key is.
+    pub key_at: L,
+    /// The value.
+    pub value: Item<L>,
+}
+
+/// A value with where it is.
+#[derive(Clone)]
+pub struct Item<L> {
+    /// The value.
+    pub value: RawValue<L>,
+    /// Where it is.
+    pub at: L,
+}
+
+/// A value as written, in terms both syntaxes share.
+#[derive(Clone)]
+pub enum RawValue<L> {
+    /// A number (an integer or float literal, possibly negated).
+    Number(f64),
+    /// A string.
+    Text(String),
+    /// Any other Rust expression (the derive only).
+    Expr(syn::Expr),
+    /// An array.
+    List(Vec<Item<L>>),
+    /// Something else, named for messages (`boolean`, `table`, ...).
+    Other(&'static str),
+}
+
+/// One thing wrong with a description: a lower-case message with keys in backticks, where it
+/// is, and notes pointing elsewhere.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Problem<L> {
+    /// Where the problem is.
+    pub at: L,
+    /// What is wrong and what was expected.
+    pub message: String,
+    /// Related places (a duplicate's first use, the other chain of a pair).
+    pub notes: Vec<(L, String)>,
+}
+
+impl<L> Problem<L> {
+    /// A problem without notes.
+    pub fn new(at: L, message: impl Into<String>) -> Self {
+        Problem { at, message: message.into(), notes: Vec::new() }
+    }
+
+    fn note(mut self, at: L, message: impl Into<String>) -> Self {
+        self.notes.push((at, message.into()));
+        self
+    }
+}
+
+/// What a description says about its shape even when it has mistakes: enough for the derive to
+/// emit a stub `impl` of the right `ParallelRobot<N, M>` beside its errors.
+#[derive(Clone, Debug)]
+pub struct Outline {
+    /// The task, the point task where it is missing or misspelt.
+    pub task: Task,
+    /// The runtime path, the default where it is missing or malformed.
+    pub runtime_path: TokenStream,
+    /// How many chains are declared, well-formed or not.
+    pub chains: usize,
+}
+
+impl<L: Clone> Raw<L> {
+    /// The outline, known whatever else is wrong.
+    pub fn outline(&self) -> Outline {
+        let mut robot = placeholder_robot();
+        for entry in &self.robot {
+            if let Some(key) = keys::ROBOT.iter().find(|k| k.name == entry.key) {
+                if matches!(key.kind, Kind::Choice(..) | Kind::Path(..)) {
+                    let _ = store(key, &entry.value, self.front, &mut robot);
+                }
+            }
+        }
+        Outline { task: robot.task, runtime_path: robot.runtime_path, chains: self.chains.len() }
+    }
+}
+
+fn placeholder_robot() -> Robot {
+    Robot {
+        name: Ident::new("Robot", Span::call_site()),
+        task: Task::Point,
+        chains: Vec::new(),
+        runtime_path: quote!(::kinegen),
+    }
+}
+
+/// Checks a description and builds the robot.
+///
+/// # Errors
+/// Every problem found, the reader's own first: unknown, duplicate and missing keys (with the
+/// nearest known key for a typo), values of the wrong kind, lengths that are not finite and
+/// positive, coordinates that are not finite, a key that does not fit the task, too few chains
+/// for the task, and chains whose literal bases are too far apart to ever meet.
+pub fn validate<L: Clone>(raw: Raw<L>) -> Result<ValidRobot, Vec<Problem<L>>> {
+    let mut problems = raw.problems;
+    let front = raw.front;
+    let mut robot = placeholder_robot();
+    if let Some(name) = raw.name {
+        robot.name = name;
+    }
+    let _ =
+        read_section(&raw.robot, keys::ROBOT, front, None, &raw.at, &mut robot, &mut problems);
+    let task = robot.task;
+    let mut chains = Vec::with_capacity(raw.chains.len());
+    // Per chain: where its `base` was written, for the reach check; `None` for a chain that
+    // already has a problem, so it is not reported again.
+    let mut bases: Vec<Option<L>> = Vec::with_capacity(raw.chains.len());
+    for (i, section) in raw.chains.iter().enumerate() {
+        let mut chain = Chain::default();
+        let base = if section.unreadable {
+            None
+        } else {
+            let chain_of = Some((i, task));
+            let (ok, at) = read_section(
+                &section.entries,
+                keys::CHAIN,
+                front,
+                chain_of,
+                &section.at,
+                &mut chain,
+                &mut problems,
+            );
+            ok.then(|| at.get("base").cloned().unwrap_or_else(|| section.at.clone()))
+        };
+        bases.push(base);
+        chains.push(chain);
+    }
+    let min = task.min_chains();
+    if chains.len() < min {
+        problems.push(Problem::new(
+            raw.at.clone(),
+            format!(
+                "a {} robot needs at least {} chains, found {}",
+                task.as_str(),
+                if min == 2 { "two" } else { "three" },
+                chains.len()
+            ),
+        ));
+    }
+    for (i, j, message) in unreachable_pairs(&chains) {
+        if let (Some(a), Some(b)) = (&bases[i], &bases[j]) {
+            problems.push(
+                Problem::new(a.clone(), message).note(b.clone(), format!("chain {j} is declared here")),
+            );
+        }
+    }
+    if !problems.is_empty() {
+        return Err(problems);
+    }
+    robot.chains = chains;
+    Ok(ValidRobot::new_unchecked(robot))
+}
+
+/// Reads the entries of one section into `target` with the key table `keys`; returns whether
+/// the section was free of problems and where each key's value was written. `chain` is the
+/// chain's index and the task, for chain sections.
+fn read_section<T, L: Clone>(
+    entries: &[Entry<L>],
+    keys: &'static [Key<T>],
+    front: Front,
+    chain: Option<(usize, Task)>,
+    section_at: &L,
+    target: &mut T,
+    problems: &mut Vec<Problem<L>>,
+) -> (bool, HashMap<&'static str, L>) {
+    let before = problems.len();
+    let known: Vec<&'static str> = keys.iter().filter(|k| k.is_for(front)).map(|k| k.name).collect();
+    let mut seen: HashMap<&'static str, (L, L)> = HashMap::new();
+    for entry in entries {
+        let Some(key) = keys.iter().find(|k| k.name == entry.key && k.is_for(front)) else {
+            let list = known.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(", ");
+            let hint = nearest(&entry.key, &known).map_or(String::new(), |k| {
+                format!("; did you mean `{k}`?")
+            });
+            problems.push(Problem::new(
+                entry.key_at.clone(),
+                format!("unknown key `{}` (expected one of {list}){hint}", entry.key),
+            ));
+            continue;
+        };
+        if let Some((first, _)) = seen.get(key.name) {
+            problems.push(
+                Problem::new(entry.key_at.clone(), format!("duplicate key `{}`", key.name))
+                    .note(first.clone(), format!("the first `{}` is here", key.name)),
+            );
+            continue;
+        }
+        seen.insert(key.name, (entry.key_at.clone(), entry.value.at.clone()));
+        if let (Need::Task { task, why }, Some((_, actual))) = (key.need, chain) {
+            if actual != task {
+                problems.push(Problem::new(
+                    entry.value.at.clone(),
+                    format!("`{}` is only for `task = \"{}\"`: {why}", key.name, task.as_str()),
+                ));
+                continue;
+            }
+        }
+        if let Err(problem) = store(key, &entry.value, front, target) {
+            problems.push(problem);
+        }
+    }
+    for key in keys.iter().filter(|k| k.is_for(front)) {
+        let required = match (key.need, chain) {
+            (Need::Required, _) => true,
+            (Need::Task { task, .. }, Some((_, actual))) => task == actual,
+            _ => false,
+        };
+        // A key written with a typo already has a "did you mean" problem; not also "missing".
+        let mentioned = entries
+            .iter()
+            .any(|e| e.key == key.name || nearest(&e.key, &known) == Some(key.name));
+        if required && !mentioned {
+            let message = match (key.need, chain) {
+                (Need::Task { task, .. }, Some((i, _))) => format!(
+                    "chain {i} is missing `{}`, required for `task = \"{}\"`",
+                    key.name,
+                    task.as_str()
+                ),
+                (_, Some((i, _))) => format!("chain {i} is missing `{}`", key.name),
+                (_, None) => format!("the robot is missing `{}`", key.name),
+            };
+            problems.push(Problem::new(section_at.clone(), message));
+        }
+    }
+    let at = seen.into_iter().map(|(k, (_, v))| (k, v)).collect();
+    (problems.len() == before, at)
+}
+
+/// Checks `item` against the kind of `key` and stores it in `target`.
+fn store<T, L: Clone>(
+    key: &Key<T>,
+    item: &Item<L>,
+    front: Front,
+    target: &mut T,
+) -> Result<(), Problem<L>> {
+    let name = key.name;
+    match &key.kind {
+        Kind::Length(set) => {
+            let v = scalar(name, item, front)?;
+            if let Value::Literal(x) = v {
+                if !x.is_finite() || x <= 0.0 {
+                    return Err(Problem::new(
+                        item.at.clone(),
+                        format!("`{name}` must be a finite length > 0 mm, found {x}"),
+                    ));
+                }
+            }
+            set(target, v);
+        }
+        Kind::Point(set) => set(target, point(name, item, front)?),
+        Kind::Choice(names, set) => {
+            let expected =
+                names.iter().map(|n| format!("`\"{n}\"`")).collect::<Vec<_>>().join(" or ");
+            match &item.value {
+                RawValue::Text(t) => match names.iter().position(|n| n == t) {
+                    Some(i) => set(target, i),
+                    None => {
+                        let hint = nearest(t, names)
+                            .map_or(String::new(), |n| format!("; did you mean `\"{n}\"`?"));
+                        return Err(Problem::new(
+                            item.at.clone(),
+                            format!("`{name}` expects {expected}, found `\"{t}\"`{hint}"),
+                        ));
+                    }
+                },
+                _ => return Err(Problem::new(item.at.clone(), format!("`{name}` expects {expected}"))),
+            }
+        }
+        Kind::Path(set) => match &item.value {
+            RawValue::Expr(syn::Expr::Path(p)) if p.qself.is_none() => {
+                set(target, p.path.to_token_stream())
+            }
+            _ => {
+                return Err(Problem::new(
+                    item.at.clone(),
+                    format!("`{name}` expects a path such as `::kinegen`"),
+                ))
+            }
+        },
+        Kind::TypeName(set) => match &item.value {
+            RawValue::Text(t) => match syn::parse_str::<Ident>(t) {
+                Ok(ident) => set(target, ident),
+                Err(_) => {
+                    return Err(Problem::new(
+                        item.at.clone(),
+                        format!("`{name}` must be a Rust type name, found `\"{t}\"`"),
+                    ))
+                }
+            },
+            _ => {
+                return Err(Problem::new(
+                    item.at.clone(),
+                    format!("`{name}` expects a string holding a Rust type name"),
+                ))
+            }
+        },
+    }
+    Ok(())
+}
+
+/// A finite number or a runtime `f64` (the caller checks ranges).
+fn scalar<L: Clone>(key: &str, item: &Item<L>, front: Front) -> Result<Value, Problem<L>> {
+    if let RawValue::Number(x) = item.value {
+        return Ok(Value::Literal(x));
+    }
+    match runtime(&item.value, front) {
+        Some(Ok(e)) => Ok(Value::Runtime(e)),
+        Some(Err(problem)) => Err(Problem::new(item.at.clone(), format!("`{key}`: {problem}"))),
+        None => Err(Problem::new(
+            item.at.clone(),
+            format!(
+                "`{key}` expects a number (mm) or a `self.` expression of type `f64`{}",
+                other_hint(&item.value, front)
+            ),
+        )),
+    }
+}
+
+/// A pair `[x, y]` of finite numbers or runtime values, or one runtime `[f64; 2]`.
+fn point<L: Clone>(key: &str, item: &Item<L>, front: Front) -> Result<[Value; 2], Problem<L>> {
+    match &item.value {
+        RawValue::List(xy) if xy.len() == 2 => {
+            let coordinate = |c: &Item<L>| {
+                let v = scalar(key, c, front)?;
+                match v {
+                    Value::Literal(x) if !x.is_finite() => Err(Problem::new(
+                        c.at.clone(),
+                        format!("`{key}` coordinates must be finite, found {x}"),
+                    )),
+                    v => Ok(v),
+                }
+            };
+            Ok([coordinate(&xy[0])?, coordinate(&xy[1])?])
+        }
+        value => match runtime(value, front) {
+            // `self.b[i]` indexed again needs no parentheses (every accepted expression is a
+            // postfix chain or parenthesised), and then reads exactly like `self.b[i][0]`
+            // written out, so both share one parameter.
+            Some(Ok(e)) => Ok([0usize, 1].map(|i| {
+                let i = proc_macro2::Literal::usize_unsuffixed(i);
+                let tokens = e.tokens();
+                Value::Runtime(RuntimeExpr::new(quote!(#tokens[#i])))
+            })),
+            Some(Err(problem)) => Err(Problem::new(item.at.clone(), format!("`{key}`: {problem}"))),
+            None => Err(Problem::new(
+                item.at.clone(),
+                format!(
+                    "`{key}` expects a pair `[x, y]` of numbers (mm) or a `self.` expression of \
+                     type `[f64; 2]`{}",
+                    other_hint(value, front)
+                ),
+            )),
+        },
+    }
+}
+
+/// The runtime expression a value holds: `Some(Ok)` for an expression on `self` (a Rust
+/// expression in the derive, a string holding one in TOML), `Some(Err)` for a TOML string that
+/// reads from `self` but does not parse, `None` for anything else.
+fn runtime<L>(value: &RawValue<L>, front: Front) -> Option<Result<RuntimeExpr, String>> {
+    match (value, front) {
+        (RawValue::Expr(e), Front::Derive) if is_self_expr(e) => {
+            Some(Ok(RuntimeExpr::new(e.to_token_stream())))
+        }
+        (RawValue::Text(s), Front::Toml) => match syn::parse_str::<syn::Expr>(s) {
+            Ok(e) if is_self_expr(&e) => Some(Ok(RuntimeExpr::new(e.to_token_stream()))),
+            Ok(_) => None,
+            Err(e) if s.trim_start().starts_with("self") => {
+                Some(Err(format!("`{s}` is not a Rust expression: {e}")))
+            }
+            Err(_) => None,
+        },
+        _ => None,
+    }
+}
+
+/// A hint for the likely mistake behind a value of the wrong kind.
+fn other_hint<L>(value: &RawValue<L>, front: Front) -> String {
+    match (value, front) {
+        (RawValue::Text(_), Front::Derive) => "; write the value without quotes".into(),
+        (RawValue::Other(kind), _) => format!(", found {kind}"),
+        (RawValue::List(l), _) if l.len() == 1 => ", found an array of one value".into(),
+        (RawValue::List(l), _) => format!(", found an array of {} values", l.len()),
+        _ => String::new(),
+    }
+}
+
+/// Whether the expression reads from `self`: `self.a`, `self.a[0]`, `self.len()`, `(self.a)`.
+fn is_self_expr(e: &syn::Expr) -> bool {
+    match e {
+        syn::Expr::Path(p) => p.qself.is_none() && p.path.is_ident("self"),
+        syn::Expr::Field(f) => is_self_expr(&f.base),
+        syn::Expr::Index(i) => is_self_expr(&i.expr),
+        syn::Expr::MethodCall(m) => is_self_expr(&m.receiver),
+        syn::Expr::Paren(p) => is_self_expr(&p.expr),
+        _ => false,
+    }
+}
+
+/// Pairs of chains that can never share an end point, where everything involved is a literal:
+/// their bases are farther apart than their reaches (plus, on a platform, the distance between
+/// their attachment points).
+fn unreachable_pairs(chains: &[Chain]) -> Vec<(usize, usize, String)> {
+    let reach = |c: &Chain| {
+        let attach = match &c.platform {
+            Some([x, y]) => (x.literal()?, y.literal()?),
+            None => (0.0, 0.0),
+        };
+        Some((
+            c.base[0].literal()?,
+            c.base[1].literal()?,
+            c.proximal.literal()? + c.distal.literal()?,
+            attach,
+        ))
+    };
+    let mut out = Vec::new();
+    for i in 0..chains.len() {
+        for j in i + 1..chains.len() {
+            let (Some((xi, yi, ri, ci)), Some((xj, yj, rj, cj))) =
+                (reach(&chains[i]), reach(&chains[j]))
+            else {
+                continue;
+            };
+            let d = ((xi - xj).powi(2) + (yi - yj).powi(2)).sqrt();
+            let span = ((ci.0 - cj.0).powi(2) + (ci.1 - cj.1).powi(2)).sqrt();
+            let (ri, rj) = (ri + span / 2.0, rj + span / 2.0);
+            if d.is_finite() && ri.is_finite() && rj.is_finite() && d > ri + rj {
+                out.push((
+                    i,
+                    j,
+                    format!(
+                        "chains {i} and {j} can never meet: their bases are {d} mm apart but \
+                         their combined reach is {} mm",
+                        ri + rj
+                    ),
+                ));
+            }
+        }
+    }
+    out
+}

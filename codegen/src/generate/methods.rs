@@ -1,0 +1,167 @@
+//! The table of generated methods: one entry per `ParallelRobot` method whose body is a lowered
+//! program. The emitted impl, the derive's error stub and the test against the runtime trait all
+//! read this table, so a new method is one entry here (and its declaration in the trait).
+
+use crate::expr::ExprId;
+use crate::kinematics::{ChainExprs, Kinematics};
+
+/// The arguments after `x`.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Args {
+    /// `(&self, x)`.
+    Pose,
+    /// `(&self, x, tau)`.
+    Torques,
+    /// `(&self, x, tau, k)`.
+    TorquesAndStiffnesses,
+}
+
+/// What a method returns, so the emitter can build the value from the program's outputs.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Shape {
+    /// `SVector<T, N>` from one output per chain.
+    Vector,
+    /// `[SVector<T, 2>; N]` from two outputs per chain.
+    Points,
+    /// `SMatrix<T, N, M>` from `N·M` outputs, row-major.
+    Matrix,
+    /// `SMatrix<T, M, M>` from `M·M` outputs, row-major.
+    Square,
+    /// `[SVector<T, 3>; N]` from three outputs per chain.
+    Lines,
+    /// `[SMatrix<T, N, M>; M]`, slice-major then row-major.
+    Slices,
+    /// `(SMatrix<T, N, M>, [SMatrix<T, N, M>; M])`.
+    MatrixAndSlices,
+}
+
+/// One generated method.
+pub struct Method {
+    /// The method name, as in the runtime trait.
+    pub name: &'static str,
+    /// What it computes, with units: the first line of the emitted doc comment.
+    pub doc: &'static str,
+    /// Its arguments after `x`.
+    pub args: Args,
+    /// Its return shape.
+    pub shape: Shape,
+    /// The expressions it returns, in the order of [`Shape`].
+    pub outputs: fn(&Kinematics) -> Vec<ExprId>,
+}
+
+fn per_chain(k: &Kinematics, f: impl Fn(&ChainExprs) -> Vec<ExprId>) -> Vec<ExprId> {
+    k.chains.iter().flat_map(f).collect()
+}
+
+fn jacobian(k: &Kinematics) -> Vec<ExprId> {
+    per_chain(k, |c| c.jacobian_row.clone())
+}
+
+fn hessian(k: &Kinematics) -> Vec<ExprId> {
+    (0..k.input.len()).flat_map(|s| per_chain(k, |c| c.hessian[s].clone())).collect()
+}
+
+/// Every generated method, in the order of the runtime trait.
+pub const METHODS: &[Method] = &[
+    Method {
+        name: "inverse_kinematics",
+        doc: "`θ`: the actuated joint angles (rad) that place the end-effector at `x`.",
+        args: Args::Pose,
+        shape: Shape::Vector,
+        outputs: |k| per_chain(k, |c| vec![c.theta]),
+    },
+    Method {
+        name: "attachment_points",
+        doc: "`P_i`: where each distal link ends (mm).",
+        args: Args::Pose,
+        shape: Shape::Points,
+        outputs: |k| per_chain(k, |c| c.attachment.to_vec()),
+    },
+    Method {
+        name: "passive_joints",
+        doc: "`B_i`: the passive elbow joints (mm).",
+        args: Args::Pose,
+        shape: Shape::Points,
+        outputs: |k| per_chain(k, |c| c.passive.to_vec()),
+    },
+    Method {
+        name: "distal_directions",
+        doc: "`s_i = (P_i − B_i)/b_i`: the unit distal directions.",
+        args: Args::Pose,
+        shape: Shape::Points,
+        outputs: |k| per_chain(k, |c| c.distal_direction.to_vec()),
+    },
+    Method {
+        name: "moment_arms",
+        doc: "`r_i = cross(B_i − A_i, s_i)`: the signed moment arms (mm).",
+        args: Args::Pose,
+        shape: Shape::Vector,
+        outputs: |k| per_chain(k, |c| vec![c.moment_arm]),
+    },
+    Method {
+        name: "deviation_angles",
+        doc: "`φ_i`: the signed deviation of each distal link from its proximal link (rad).",
+        args: Args::Pose,
+        shape: Shape::Vector,
+        outputs: |k| per_chain(k, |c| vec![c.deviation]),
+    },
+    Method {
+        name: "link_angles",
+        doc: "`ψ_i = π − |φ_i|`: the interior angles at the elbows (rad).",
+        args: Args::Pose,
+        shape: Shape::Vector,
+        outputs: |k| per_chain(k, |c| vec![c.link_angle]),
+    },
+    Method {
+        name: "jacobian",
+        doc: "`J`: row `i` is `∇θ_i`, so `θ̇ = J ẋ` and the load balanced is `Jᵀ τ`.",
+        args: Args::Pose,
+        shape: Shape::Matrix,
+        outputs: jacobian,
+    },
+    Method {
+        name: "hessian",
+        doc: "`H_k = ∂J/∂x_k` for each task coordinate `k`.",
+        args: Args::Pose,
+        shape: Shape::Slices,
+        outputs: hessian,
+    },
+    Method {
+        name: "jacobian_and_hessian",
+        doc: "`J` and `H` from one body that shares their common work.",
+        args: Args::Pose,
+        shape: Shape::MatrixAndSlices,
+        outputs: |k| [jacobian(k), hessian(k)].concat(),
+    },
+    Method {
+        name: "distal_lines",
+        doc: "`[s_x, s_y, cross(P_i, s_i)]`: each distal line's direction and moment about the \
+              origin (mm).",
+        args: Args::Pose,
+        shape: Shape::Lines,
+        outputs: |k| per_chain(k, |c| c.line.to_vec()),
+    },
+    Method {
+        name: "line_forces",
+        doc: "`f_i = τ_i / r_i`: the force each distal line carries (N) for torques `tau` (N·mm).",
+        args: Args::Torques,
+        shape: Shape::Vector,
+        outputs: |k| per_chain(k, |c| vec![c.line_force]),
+    },
+    Method {
+        name: "stiffness",
+        doc: "`K = Jᵀ diag(k) J + Σ_i τ_i ∂(J_iᵀ)/∂x`: the exact stiffness for torques `tau` \
+              (N·mm) and actuator stiffnesses `k` (N·mm/rad).",
+        args: Args::TorquesAndStiffnesses,
+        shape: Shape::Square,
+        outputs: |k| k.stiffness.concat(),
+    },
+    Method {
+        name: "screw_stiffness",
+        doc: "`Ks`: the screw-theory stiffness of the paper for torques `tau` (N·mm) and actuator \
+              stiffnesses `k` (N·mm/rad).",
+        args: Args::TorquesAndStiffnesses,
+        shape: Shape::Square,
+        outputs: |k| k.screw_stiffness.concat(),
+    },
+];

@@ -1,0 +1,259 @@
+//! A [`ValidRobot`] to tokens: the `impl ParallelRobot<N, M>` with one lowered [`Program`] per
+//! entry of the method table ([`METHODS`]), all from one expression graph so the programs share
+//! their construction; and the stub `impl` the derive emits beside its errors.
+
+mod methods;
+
+use proc_macro2::{Ident, Literal, Span, TokenStream};
+use quote::{format_ident, quote};
+
+pub use methods::{Args, Method, Shape, METHODS};
+
+use crate::emit::{emit_program, float_literal};
+use crate::kinematics::Kinematics;
+use crate::lower::{lower, OpCounts, Program};
+use crate::model::{Elbow, ValidRobot, Value};
+use crate::share::share_reciprocals;
+
+/// One generated method: its table entry and its program (for operation counts and tests).
+pub struct GeneratedFunction {
+    /// The method's entry in [`METHODS`].
+    pub method: &'static Method,
+    /// The straight-line program of its body.
+    pub program: Program,
+}
+
+impl GeneratedFunction {
+    /// The operation counts of the body.
+    pub fn counts(&self) -> OpCounts {
+        self.program.counts()
+    }
+}
+
+/// Lowers every method of `robot` without emitting tokens: the operation counts and programs.
+pub fn functions(robot: &ValidRobot) -> Vec<GeneratedFunction> {
+    let mut k = Kinematics::build(robot);
+    METHODS.iter().map(|method| GeneratedFunction { method, program: program(&mut k, method) }).collect()
+}
+
+fn program(k: &mut Kinematics, method: &Method) -> Program {
+    let outputs = (method.outputs)(k);
+    let outputs = share_reciprocals(&mut k.pool, &outputs);
+    lower(&k.pool, &outputs)
+}
+
+/// The sizes and paths every emitted signature uses.
+struct Context {
+    rt: TokenStream,
+    /// `N`, the chain count, as an unsuffixed literal (reads better than `3usize`).
+    n: Literal,
+    /// `M`, the task dimension.
+    m: Literal,
+    /// `(N, M)` as numbers.
+    sizes: (usize, usize),
+}
+
+impl Context {
+    fn new(rt: &TokenStream, chains: usize, dimension: usize) -> Self {
+        Context {
+            rt: rt.clone(),
+            n: Literal::usize_unsuffixed(chains),
+            m: Literal::usize_unsuffixed(dimension),
+            sizes: (chains, dimension),
+        }
+    }
+
+    fn vector(&self) -> TokenStream {
+        let rt = &self.rt;
+        quote!(#rt::nalgebra::SVector)
+    }
+
+    fn matrix(&self) -> TokenStream {
+        let rt = &self.rt;
+        quote!(#rt::nalgebra::SMatrix)
+    }
+
+    /// `fn name<T: Real>(&self, x: .., ..) -> ..`; with `used == false` the arguments are
+    /// named `_x`, `_tau`, `_k` (a stub body reads none of them).
+    fn signature(&self, method: &Method, used: bool) -> TokenStream {
+        let (rt, n, m) = (&self.rt, &self.n, &self.m);
+        let (vector, matrix) = (self.vector(), self.matrix());
+        let arg = |name: &str| if used { format_ident!("{name}") } else { format_ident!("_{name}") };
+        let (x, tau, k) = (arg("x"), arg("tau"), arg("k"));
+        let extra = match method.args {
+            Args::Pose => quote!(),
+            Args::Torques => quote!(, #tau: &#vector<T, #n>),
+            Args::TorquesAndStiffnesses => quote!(, #tau: &#vector<T, #n>, #k: &#vector<T, #n>),
+        };
+        let ret = match method.shape {
+            Shape::Vector => quote!(#vector<T, #n>),
+            Shape::Points => quote!([#vector<T, 2>; #n]),
+            Shape::Matrix => quote!(#matrix<T, #n, #m>),
+            Shape::Square => quote!(#matrix<T, #m, #m>),
+            Shape::Lines => quote!([#vector<T, 3>; #n]),
+            Shape::Slices => quote!([#matrix<T, #n, #m>; #m]),
+            Shape::MatrixAndSlices => quote!((#matrix<T, #n, #m>, [#matrix<T, #n, #m>; #m])),
+        };
+        let name = Ident::new(method.name, Span::call_site());
+        quote!(fn #name<T: #rt::Real>(&self, #x: &#vector<T, #m> #extra) -> #ret)
+    }
+
+    /// The return value of `method` built from the emitted outputs.
+    fn value(&self, method: &Method, out: &[TokenStream]) -> TokenStream {
+        let (n, m) = self.sizes;
+        let (vector, matrix) = (self.vector(), self.matrix());
+        let (nl, ml) = (&self.n, &self.m);
+        let matrix_of = |vals: &[TokenStream], rows: usize| {
+            // nalgebra's `From<[[T; R]; C]>` takes columns; outputs are row-major.
+            let cols = (0..m).map(|c| {
+                let col = (0..rows).map(|r| &vals[r * m + c]);
+                quote!([#(#col),*])
+            });
+            let rows = Literal::usize_unsuffixed(rows);
+            quote!(#matrix::<T, #rows, #ml>::from([#(#cols),*]))
+        };
+        let points = |dim: usize| {
+            let d = Literal::usize_unsuffixed(dim);
+            let pts = out.chunks(dim).map(|p| quote!(#vector::<T, #d>::new(#(#p),*)));
+            quote!([#(#pts),*])
+        };
+        match method.shape {
+            Shape::Vector => quote!(#vector::<T, #nl>::from([#(#out),*])),
+            Shape::Points => points(2),
+            Shape::Lines => points(3),
+            Shape::Matrix => matrix_of(out, n),
+            Shape::Square => matrix_of(out, m),
+            Shape::Slices => {
+                let slices = out.chunks(n * m).map(|s| matrix_of(s, n));
+                quote!([#(#slices),*])
+            }
+            Shape::MatrixAndSlices => {
+                let (j, h) = out.split_at(n * m);
+                let j = matrix_of(j, n);
+                let slices = h.chunks(n * m).map(|s| matrix_of(s, n));
+                quote!((#j, [#(#slices),*]))
+            }
+        }
+    }
+}
+
+/// The `impl ParallelRobot<N, M> for Name` block (and nothing else) for `robot`.
+pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
+    let ctx = Context::new(&robot.runtime_path, robot.chains.len(), robot.task.dimension());
+    let (rt, nl, ml) = (&ctx.rt, &ctx.n, &ctx.m);
+    let name = &robot.name;
+    let mut k = Kinematics::build(robot);
+
+    // Where each symbol's value comes from: the arguments `x`, `tau`, `k`, or a runtime
+    // parameter read from `self` (converted to `T` once per call).
+    let mut sources: Vec<(crate::expr::ExprId, TokenStream)> = Vec::new();
+    for (arg, symbols) in [("x", &k.input), ("tau", &k.torques), ("k", &k.stiffnesses)] {
+        let arg = Ident::new(arg, Span::call_site());
+        for (i, id) in symbols.iter().enumerate() {
+            let i = Literal::usize_unsuffixed(i);
+            sources.push((*id, quote!(#arg[#i])));
+        }
+    }
+    for (id, expr) in &k.params {
+        let expr = expr.tokens();
+        sources.push((*id, quote!(__rt::c::<T>(#expr))));
+    }
+
+    let mut fns = TokenStream::new();
+    for method in METHODS {
+        let program = program(&mut k, method);
+        let body = emit_program(&k.pool, &program);
+        // Bind only the symbols this body reads, so no local is unused.
+        let mut bindings = TokenStream::new();
+        for (id, source) in &sources {
+            let Some(sym) = k.pool.as_symbol(*id) else { continue };
+            if program.symbols.contains(&sym) {
+                let local = format_ident!("{}", k.pool.symbol_name(sym));
+                bindings.extend(quote!(let #local: T = #source;));
+            }
+        }
+        let c = program.counts();
+        let doc = format!(" {}", method.doc);
+        let ops = format!(
+            " Operations: {} add, {} mul, {} div, {} neg, {} sqrt, {} trans ({} in all).",
+            c.add,
+            c.mul,
+            c.div,
+            c.neg,
+            c.sqrt,
+            c.transcendental,
+            c.total()
+        );
+        let signature = ctx.signature(method, true);
+        let statements = body.statements;
+        let value = ctx.value(method, &body.outputs);
+        fns.extend(quote! {
+            #[doc = #doc]
+            #[doc = ""]
+            #[doc = #ops]
+            #[inline]
+            #signature {
+                #[allow(unused_imports)]
+                use #rt::__private as __rt;
+                #bindings
+                #statements
+                #value
+            }
+        });
+    }
+
+    let chains = robot.chains.iter().map(|c| {
+        let v = |v: &Value| match v {
+            Value::Literal(c) => float_literal(*c),
+            Value::Runtime(e) => e.tokens().clone(),
+        };
+        let (bx, by, a, b) = (v(&c.base[0]), v(&c.base[1]), v(&c.proximal), v(&c.distal));
+        let elbow = match c.elbow {
+            Elbow::Left => quote!(#rt::Elbow::Left),
+            Elbow::Right => quote!(#rt::Elbow::Right),
+        };
+        let platform = match &c.platform {
+            Some([cx, cy]) => {
+                let (cx, cy) = (v(cx), v(cy));
+                quote!(::core::option::Option::Some([#cx, #cy]))
+            }
+            None => quote!(::core::option::Option::None),
+        };
+        quote!(#rt::ChainGeometry {
+            base: [#bx, #by],
+            proximal: #a,
+            distal: #b,
+            elbow: #elbow,
+            platform: #platform,
+        })
+    });
+
+    quote! {
+        #[automatically_derived]
+        #[allow(clippy::all, clippy::pedantic, clippy::nursery)]
+        impl #rt::ParallelRobot<#nl, #ml> for #name {
+            fn chains(&self) -> [#rt::ChainGeometry; #nl] {
+                [#(#chains),*]
+            }
+            #fns
+        }
+    }
+}
+
+/// `impl ParallelRobot<N, M> for name` with unreachable bodies: what the derive emits beside its
+/// errors so that uses of the type do not pile up follow-on errors.
+pub fn stub_impl(name: &Ident, runtime_path: &TokenStream, chains: usize, dimension: usize) -> TokenStream {
+    let ctx = Context::new(runtime_path, chains, dimension);
+    let (rt, nl, ml) = (&ctx.rt, &ctx.n, &ctx.m);
+    let fns = METHODS.iter().map(|m| {
+        let signature = ctx.signature(m, false);
+        quote!(#signature { ::core::unreachable!() })
+    });
+    quote! {
+        #[automatically_derived]
+        impl #rt::ParallelRobot<#nl, #ml> for #name {
+            fn chains(&self) -> [#rt::ChainGeometry; #nl] { ::core::unreachable!() }
+            #(#fns)*
+        }
+    }
+}
