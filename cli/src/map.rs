@@ -6,8 +6,8 @@
 //! `cond(J)`, `min_i |r_i|` and the worst-case min-max torque, `max` over load directions of
 //! `max_i |τ_i|` with the exact [`min_max`] distribution, for a load of the given magnitude
 //! (a pure force through `C` for a pose robot: `W = (F_x, F_y, 0)`). For a pose robot `cond(J)`
-//! is that of `J · diag(1, 1, 1/L)`, `L = rms |c_i|` (SPEC §9), since raw `J` mixes 1/mm and
-//! 1/1 columns. The grid is evaluated in parallel (rayon), one row per task.
+//! is that of `J · diag(1, 1, 1/L)`, `L = rms |c_i|` (docs/model.md §9), since raw `J` mixes
+//! 1/mm and 1/1 columns. The grid is evaluated in parallel (rayon), one row per task.
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -28,11 +28,11 @@ use crate::robots::{centroid, Reference, R1, R2};
 /// The robots `kinegen map` knows.
 #[derive(clap::ValueEnum, Copy, Clone, Debug, PartialEq, Eq)]
 pub enum RobotName {
-    /// R0 of SPEC §6, the paper's point-task robot.
+    /// R0, the reference robot of the paper's point-task problem (equilateral base, 200 mm links).
     R0,
-    /// R1 of SPEC §9, the classic 3-RRR with a moving platform.
+    /// R1, the classic 3-RRR with a moving platform.
     R1,
-    /// R2 of SPEC §9, a redundant 4-RRR with a moving platform.
+    /// R2, a redundant 4-RRR with a moving platform.
     R2,
 }
 

@@ -1,8 +1,9 @@
 //! `kinegen paper`: the paper's Table I and Figs. 5–6 reproduced on the reference robot R0.
 //!
-//! Both paths of SPEC §6, the four distribution methods of SPEC §5, the per-pose metric
-//! `m(x) = max_i |τ_i|` (N·mm), its peak and mean per path, compared with the paper's published
-//! numbers by ratio. Sampling convention (the one that gives the acceptance values):
+//! Both paths of docs/model.md §6, the four distribution methods of docs/model.md §5, the
+//! per-pose metric `m(x) = max_i |τ_i|` (N·mm), its peak and mean per path, compared with the
+//! paper's published numbers by ratio. Sampling convention (the one docs/model.md §6 states and
+//! the tests' expected peaks assume):
 //! the circle's sample `k` of `n` is at angle `2πk/n` from `+x` about `c`, counter-clockwise,
 //! the end point (= the start) not repeated; each linear pass has its end points included,
 //! `x = 150 + 100·k/(m − 1)` forward and `250 − 100·k/(m − 1)` back.
@@ -43,7 +44,7 @@ const METHODS: [(Method, &str); 4] = [
     (Method::MinMax, "min-max (exact optimum)"),
 ];
 
-/// The paper's Table I (N·mm, its own robot): min-norm, weighted, proposed (SPEC §6).
+/// The paper's Table I (N·mm, its own robot): min-norm, weighted, proposed (docs/model.md §6).
 const PAPER_CIRCLE: [f64; 3] = [316.36, 291.93, 271.94];
 /// The paper's Table I, repeated linear path.
 const PAPER_LINE: [f64; 3] = [440.79, 357.59, 346.97];

@@ -1,5 +1,6 @@
 //! The robots the commands run on: the public reference robots of `kinegen::reference`, R0 of
-//! SPEC §6 and the pose-task robots R1 and R2 of SPEC §9, all declared with the derive.
+//! docs/model.md §6 and the pose-task robots R1 and R2 of docs/model.md §9, all declared with the
+//! derive.
 
 use kinegen::nalgebra::Vector2;
 pub use kinegen::reference::{R0 as Reference, R1, R2};

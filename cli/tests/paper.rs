@@ -7,7 +7,7 @@ use kinegen::distribution::{distribute, max_abs, Method};
 use kinegen::nalgebra::{Vector2, Vector3};
 use kinegen::Robot;
 
-/// R0 of SPEC §6, declared again so the test does not share the CLI's code.
+/// R0 of docs/model.md §6, declared again so the test does not share the CLI's code.
 #[derive(Robot)]
 #[robot(task = "point")]
 #[chain(base = [0.0, 0.0], proximal = 200.0, distal = 200.0, elbow = "left")]
@@ -21,7 +21,7 @@ const METHODS: [Method; 4] =
 /// A sampled path: its name and (pose, load) per sample.
 type Path = (&'static str, Vec<(Vector2<f64>, Vector2<f64>)>);
 
-/// (pose, load) of every sample, by SPEC §6 and the convention the CLI documents.
+/// (pose, load) of every sample, by the paths and sampling convention of docs/model.md §6.
 fn paths() -> [Path; 2] {
     let c = Vector2::new(200.0, 115.47005383792515);
     let mut circle = Vec::new();

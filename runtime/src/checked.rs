@@ -1,4 +1,5 @@
-//! Checked evaluation: typed errors for unreachable, singular and non-finite poses (SPEC §4).
+//! Checked evaluation: typed errors for unreachable, singular and non-finite poses
+//! (docs/model.md §4).
 
 use core::fmt;
 

@@ -1,5 +1,5 @@
-//! The public reference robots: R0 of the paper's problem (SPEC §6) and the pose-task robots R1
-//! and R2 (SPEC §9), declared with `#[derive(Robot)]` like any user robot.
+//! The public reference robots: R0 of the paper's problem (docs/model.md §6) and the pose-task
+//! robots R1 and R2 (docs/model.md §9), declared with `#[derive(Robot)]` like any user robot.
 //!
 //! ```
 //! use kinegen::nalgebra::{Vector2, Vector3};
@@ -17,8 +17,8 @@ use nalgebra::Vector2;
 
 use crate::Robot;
 
-/// R0: the reference robot of the paper's problem (SPEC §6). Equilateral base of side 400 mm,
-/// all links 200 mm, all elbows left. At its base centroid every `ψ_i = 70.53°`,
+/// R0: the reference robot of the paper's problem (docs/model.md §6). Equilateral base of side
+/// 400 mm, all links 200 mm, all elbows left. At its base centroid every `ψ_i = 70.53°`,
 /// `r_i = −188.56` mm and `cond(J) = 1`.
 #[derive(Robot, Debug, Clone, Copy, Default, PartialEq, Eq)]
 #[robot(task = "point")]
@@ -32,9 +32,9 @@ impl R0 {
     pub const CENTROID: Vector2<f64> = Vector2::new(200.0, 115.47005383792515);
 }
 
-/// R1: the classic 3-RRR with a moving platform (SPEC §9, non-redundant). Bases on a circle of
-/// radius 300 mm at 90°, 210°, 330°; links 200 mm; attachments on a circle of radius 60 mm at
-/// the same angles; all elbows left. At `X = 0`: `ψ_i = 73.7398°`, `r_i = −192` mm.
+/// R1: the classic 3-RRR with a moving platform (docs/model.md §9, non-redundant). Bases on a
+/// circle of radius 300 mm at 90°, 210°, 330°; links 200 mm; attachments on a circle of radius
+/// 60 mm at the same angles; all elbows left. At `X = 0`: `ψ_i = 73.7398°`, `r_i = −192` mm.
 #[derive(Robot, Debug, Clone, Copy, Default, PartialEq, Eq)]
 #[robot(task = "pose")]
 #[chain(base = [0.0, 300.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [0.0, 60.0])]
@@ -42,9 +42,9 @@ impl R0 {
 #[chain(base = [259.8076211353316, -150.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [51.96152422706632, -30.0])]
 pub struct R1;
 
-/// R2: a redundantly actuated 4-RRR with a moving platform (SPEC §9, 1-D null space). Square
-/// base of side 600 mm, links 205 mm, square platform of side 100 mm, elbows left, right, left,
-/// right. At `X = 0`: `ψ_i = 119.1574°`, `r_i = ∓179.0234` mm.
+/// R2: a redundantly actuated 4-RRR with a moving platform (docs/model.md §9, 1-D null space).
+/// Square base of side 600 mm, links 205 mm, square platform of side 100 mm, elbows left, right,
+/// left, right. At `X = 0`: `ψ_i = 119.1574°`, `r_i = ∓179.0234` mm.
 #[derive(Robot, Debug, Clone, Copy, Default, PartialEq, Eq)]
 #[robot(task = "pose")]
 #[chain(base = [-300, -300], proximal = 205, distal = 205, elbow = "left", platform = [-50, -50])]

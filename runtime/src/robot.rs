@@ -130,10 +130,10 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
     /// exact stiffness [`stiffness`](Self::stiffness): it drops `∂r_i/∂x` and the motion of
     /// `B_i`. The difference is independent of `k`,
     /// `K − Ks = Σ_i τ_i cot φ_i / (r_i b_i) · [(cot φ_i + b_i / r_i) s_i s_iᵀ − (s_i s_i⊥ᵀ + s_i⊥ s_iᵀ)]`,
-    /// and term `i` vanishes where `ψ_i = 90°`. On the reference robot R0 along its circle with
-    /// the minimum-norm torques for `F = [1, 1]` N the relative gap `‖Ks − K‖/‖K‖` is about
-    /// 5e-4 for `k = 1e5` N·mm/rad and 5e-2 for `k = 1e3`: small for stiff actuators, not for
-    /// compliant ones, where the torque-dependent part of `Ks` is off by about half.
+    /// and term `i` vanishes where `ψ_i = 90°`. The passive part `Jᵀ diag(k) J` grows with `k`
+    /// and the difference does not, so relative to `K` the gap shrinks for stiff actuators and
+    /// grows for compliant ones, where the torque-dependent part that `Ks` models differently
+    /// weighs more (docs/model.md §3; the README quotes the gap measured on R0).
     fn screw_stiffness<T: Real>(
         &self,
         x: &SVector<T, M>,

@@ -2,7 +2,7 @@
 
 use kinegen::Robot;
 
-/// R0 of SPEC §6: equilateral base of side 400 mm, all links 200 mm, all elbows left.
+/// R0 of docs/model.md §6: equilateral base of side 400 mm, all links 200 mm, all elbows left.
 #[derive(Robot, Debug, Clone, Copy, Default)]
 #[robot(task = "point")]
 #[chain(base = [0.0, 0.0], proximal = 200.0, distal = 200.0, elbow = "left")]
@@ -41,7 +41,7 @@ pub struct Param4 {
     pub b: [f64; 4],
 }
 
-/// The pose-task reference robots R1 and R2 of SPEC §9, as the runtime ships them.
+/// The pose-task reference robots R1 and R2 of docs/model.md §9, as the runtime ships them.
 pub use kinegen::reference::{R1, R2};
 
 /// Declares a pose robot whose geometry, attachments included, is read at run time, one chain per

@@ -1,4 +1,4 @@
-//! `kinegen::distribution` (SPEC §5): the acceptance numbers on R0, property tests over random
+//! `kinegen::distribution` (docs/model.md §5): the check values on R0, property tests over random
 //! geometries with 2 to 5 chains, independent brute-force optima, SIMD lanes and checked errors.
 //!
 //! Random cases come in two kinds. Robot cases build a `Param3`/`Param4` around a random pose:
@@ -433,7 +433,7 @@ fn centroid() -> Vector2<f64> {
     Vector2::new(200.0, 115.47005383792515)
 }
 
-/// The published acceptance values: R0 at its centroid, F = [1, 1] N, max|τ_i| in N·mm.
+/// The check values of docs/model.md §6: R0 at its centroid, F = [1, 1] N, max|τ_i| in N·mm.
 #[test]
 fn reference_acceptance_numbers() {
     let f = Vector2::new(1.0, 1.0);
@@ -553,8 +553,8 @@ fn peaks(samples: &[(Vector2<f64>, Vector2<f64>)]) -> [f64; 4] {
     })
 }
 
-/// SPEC §6's paths on R0. These peaks are this implementation's own measurements (regression
-/// values quoted in the docs of `geometric`, not published numbers): the paper's geometric
+/// The paths of docs/model.md §6 on R0. These peaks are this implementation's own measurements
+/// (regression values shown in the README's table, not published numbers): the paper's geometric
 /// method, read as interpretation A, is worse than minimum norm on both paths.
 #[test]
 fn reference_paths() {

@@ -1,5 +1,5 @@
-//! `kinegen::distribution` for the pose task (SPEC §9, M = 3): the published acceptance numbers
-//! on R1 and R2, property tests over random pose robots with 3, 4 and 5 chains, the exact
+//! `kinegen::distribution` for the pose task (docs/model.md §9, M = 3): the check values on R1
+//! and R2, property tests over random pose robots with 3, 4 and 5 chains, the exact
 //! min-max against an independent vertex enumeration (including constructed coplanar rows, the
 //! degenerate case), SIMD lanes, and the checked errors.
 //!
@@ -96,8 +96,8 @@ fn vertex_min_max<const N: usize>(
     best
 }
 
-/// The plain rule of SPEC §9 without the degenerate-case reduction, as an oracle of how often
-/// the reduction matters: `τ_k = z* sign(J_k · y*)` off the arg-max pair, the pair solved.
+/// The plain rule of docs/model.md §9 without the degenerate-case reduction, as an oracle of how
+/// often the reduction matters: `τ_k = z* sign(J_k · y*)` off the arg-max pair, the pair solved.
 fn plain_rule<const N: usize>(j: &SMatrix<f64, N, 3>, w: &Vector3<f64>) -> SVector<f64, N> {
     let mut best = (-1.0, 0, 1, Vector3::zeros());
     for a in 0..N {
@@ -410,8 +410,8 @@ fn check_lanes<const N: usize>(
     Ok(())
 }
 
-/// SPEC §9: the plain rule is wrong in a large share of the degenerate cases, so the test cases
-/// do exercise the reduction, which never is.
+/// docs/model.md §9: the plain rule is wrong in a large share of the degenerate cases, so the
+/// test cases do exercise the reduction, which never is.
 #[test]
 fn the_plain_rule_fails_where_the_reduction_does_not() {
     let mut runner = TestRunner::deterministic();
@@ -431,7 +431,7 @@ fn the_plain_rule_fails_where_the_reduction_does_not() {
     assert!(wrong * 10 >= total, "only {wrong} of {total}: the cases are not degenerate");
 }
 
-/// The published acceptance values at X = 0 for W = (1, 1, 10) (N, N, N·mm).
+/// The check values of docs/model.md §9 at X = 0 for W = (1, 1, 10) (N, N, N·mm).
 #[test]
 fn reference_acceptance_numbers() {
     let (x, w) = (Vector3::zeros(), Vector3::new(1.0, 1.0, 10.0));

@@ -14,8 +14,8 @@ use kinegen::{ParallelRobot, Real};
 use kinegen_tests::robots::{Param3, Reference};
 use simba::simd::{SimdValue, WideF64x4};
 
-/// Every quantity of issue 2 at `x`, flattened: `(name, chain, value)`. Angles are named with a
-/// leading `∠` so they are compared modulo 2π.
+/// Every quantity of docs/model.md §3 at `x`, flattened: `(name, chain, value)`. Angles are
+/// named with a leading `∠` so they are compared modulo 2π.
 fn quantities<T: Real, R: ParallelRobot<N, 2>, const N: usize>(
     robot: &R,
     x: &SVector<T, 2>,
@@ -117,7 +117,7 @@ fn check_wide<R: ParallelRobot<N, 2>, const N: usize>(robot: &R, poses: &[Vector
     }
 }
 
-/// Eight poses on SPEC §6's circle (diameter 100 mm around R0's base centroid).
+/// Eight poses on the circle of docs/model.md §6 (diameter 100 mm around R0's base centroid).
 fn reference_poses() -> Vec<Vector2<f64>> {
     let c = Vector2::new(200.0, 115.47005383792515);
     (0..8)

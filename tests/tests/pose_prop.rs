@@ -1,5 +1,5 @@
-//! The pose task (SPEC §9) against its definitions: J and H against central differences of θ
-//! and J, K against central differences of the restoring wrench, Ks against central
+//! The pose task (docs/model.md §9) against its definitions: J and H against central differences
+//! of θ and J, K against central differences of the restoring wrench, Ks against central
 //! differences of the frozen-B line-spring wrench, K − Ks against the closed form
 //! `Σ G_iᵀ ΔK_i G_i`, and the exact reduction to the point task when every `c_i = 0`.
 //!
@@ -88,7 +88,7 @@ fn check<R: ParallelRobot<N, 3>, const N: usize>(
     let kk = robot.stiffness(&x0, &tau, &k);
     let k_cd = diff(|x| robot.jacobian(&x).transpose() * (tau + k.component_mul(&dtheta(x))), x0);
     close("K", &kk, &k_cd, kk.amax())?;
-    // Ks: d/dX of the frozen-B line-spring wrench of SPEC §9.
+    // Ks: d/dX of the frozen-B line-spring wrench of docs/model.md §9.
     let b0 = robot.passive_joints(&x0);
     let r0 = robot.moment_arms(&x0);
     let chains = robot.chains();

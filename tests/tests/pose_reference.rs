@@ -1,4 +1,4 @@
-//! The public pose-task reference robots of SPEC §9 at X = 0.
+//! The public pose-task reference robots of docs/model.md §9 at X = 0.
 
 use kinegen::nalgebra::{Matrix3, Vector3};
 use kinegen::ParallelRobot;

@@ -1,4 +1,5 @@
-//! Stiffness K (exact, conservative congruence) and Ks (the paper's screw model), SPEC §3.
+//! Stiffness K (exact, conservative congruence) and Ks (the paper's screw model), docs/model.md
+//! §3.
 //!
 //! Oracles: central differences of the restoring load `F(x)` for K and of the frozen-B
 //! line-spring wrench `w(x)` for Ks, both written here from their definitions; and the closed
@@ -67,7 +68,8 @@ fn line_spring_wrench<R: ParallelRobot<N, 2>, const N: usize>(
     }
 }
 
-/// SPEC §3: `K − Ks = Σ τ_i cot φ_i / (r_i b_i) [(cot φ_i + b_i/r_i) s sᵀ − (s s⊥ᵀ + s⊥ sᵀ)]`.
+/// The closed form of docs/model.md §3:
+/// `K − Ks = Σ τ_i cot φ_i / (r_i b_i) [(cot φ_i + b_i/r_i) s sᵀ − (s s⊥ᵀ + s⊥ sᵀ)]`.
 fn closed_form_gap<R: ParallelRobot<N, 2>, const N: usize>(
     robot: &R,
     x: Vector2<f64>,
@@ -182,9 +184,9 @@ fn line_forces_and_lines_are_the_paper_screws() {
     assert!((load - jt_tau).amax() < 1e-12);
 }
 
-/// SPEC §3 and the stiffness issue: ‖Ks − K‖/‖K‖ (Frobenius) along the R0 circle with the
-/// minimum-norm torques of F = [1, 1] N. Printed for the record and checked against the issue's
-/// expected values (mean / max ≈ 5.3e-4 / 7.7e-4 at k = 1e5, 5.2e-2 / 7.4e-2 at k = 1e3).
+/// docs/model.md §3: ‖Ks − K‖/‖K‖ (Frobenius) along the R0 circle with the minimum-norm torques
+/// of F = [1, 1] N. Printed for the record and checked against the expected values the README
+/// quotes (mean / max ≈ 5.3e-4 / 7.7e-4 at k = 1e5, 5.2e-2 / 7.4e-2 at k = 1e3).
 #[test]
 fn screw_stiffness_gap_along_the_reference_circle() {
     let centre = Vector2::new(200.0, 115.47005383792515);

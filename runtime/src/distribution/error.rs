@@ -16,12 +16,13 @@ use crate::KinematicsError;
 /// which form `JᵀJ`, lose more than `ε · c² ≈ 1e-7` of relative accuracy in `Jᵀτ = F`.
 ///
 /// Pose task (`M = 3`): the columns of `J` have different units (1/mm, 1/mm, 1), so the measure
-/// is taken on SPEC §9's scaled Jacobian `J' = J · diag(1, 1, 1/L)`, `L = rms_i |P_i − C|`
-/// (the attachment radius, mm): `κ = 27 det(G') / tr(G')³` with `G' = J'ᵀJ'`, in `[0, 1]`,
-/// independent of the length unit and of the frame's orientation, 1 for an isotropic `J'` and
-/// about `3.4 / c'²` for `c' = cond(J')`, so the same threshold rejects `c' ≳ 2·10⁴`. It
-/// vanishes where the distal lines all meet in one point (no moment about it can be balanced)
-/// or are all parallel, and it is NaN (rejected too) when every `P_i = C`.
+/// is taken on the scaled Jacobian `J' = J · diag(1, 1, 1/L)` of docs/model.md §9, with
+/// `L = rms_i |P_i − C|` (the attachment radius, mm): `κ = 27 det(G') / tr(G')³` with
+/// `G' = J'ᵀJ'`, in `[0, 1]`, independent of the length unit and of the frame's orientation, 1
+/// for an isotropic `J'` and about `3.4 / c'²` for `c' = cond(J')`, so the same threshold
+/// rejects `c' ≳ 2·10⁴`. It vanishes where the distal lines all meet in one point (no moment
+/// about it can be balanced) or are all parallel, and it is NaN (rejected too) when every
+/// `P_i = C`.
 pub const RANK_TOLERANCE: f64 = 1e-8;
 
 /// Why a checked torque distribution failed.
@@ -48,7 +49,8 @@ pub enum DistributionError {
     /// Every check passed but a result still overflowed to a non-finite number.
     NonFiniteResult,
     /// The method is not defined for this task: [`Method::Geometric`], the paper's virtual
-    /// geometry, exists for the point task only (SPEC §9), so a pose robot gets this error.
+    /// geometry, exists for the point task only (docs/model.md §9), so a pose robot gets this
+    /// error.
     Unsupported {
         /// The method asked for.
         method: Method,

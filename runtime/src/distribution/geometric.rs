@@ -1,11 +1,11 @@
-//! The paper's geometric method (Sec. 3.2), as SPEC §5 reads it ("interpretation A").
+//! The paper's geometric method (Sec. 3.2), as docs/model.md §5 reads it ("interpretation A").
 
 use nalgebra::{RealField, SMatrix, SVector};
 
 use super::linear::{min_norm, null_space_projector};
 
-/// The paper's proposed distribution (Sec. 3.2 and Eq. (10) with a geometric `Z`), read as SPEC
-/// §5's "interpretation A".
+/// The paper's proposed distribution (Sec. 3.2 and Eq. (10) with a geometric `Z`), read as
+/// "interpretation A" of docs/model.md §5.
 ///
 /// 1. `ψ_i = π − |φ_i|`; take the chains `h` and `l` with the largest and the smallest `ψ_i`
 ///    (ties: the lowest index) and the virtual interior angle `ψ_v = (ψ_h + ψ_l) / 2` (the
@@ -20,13 +20,12 @@ use super::linear::{min_norm, null_space_projector};
 /// It optimises nothing exactly: the paper's aim is a smaller `max|τ_i|` than minimum norm
 /// (Eq. (17)). Where all `ψ_i` are equal it returns `τ_m` (bit for bit).
 ///
-/// Measured on the reference robot R0 (SPEC §6) it is not better than minimum norm. At the base
-/// centroid with `F = [1, 1]` N both give `max|τ_i| = 175.218` N·mm (the exact
-/// [`min_max`](super::min_max): 144.431). The peak of `max|τ_i|` over the circular path is
-/// 244.69 N·mm against 234.86 (minimum norm), 196.29 ([`paper_weighted`](super::paper_weighted))
-/// and 184.19 (exact min-max); over the repeated line 165.34 against 154.41, 131.69 and 128.34.
-/// The paper reports the opposite ordering for its own geometry; its virtual geometry is not
-/// fully specified, and this is the project's reading of it, kept for comparison.
+/// On the reference robot R0 (docs/model.md §6) it is not better than minimum norm: on both of
+/// the paper's paths its peak `max|τ_i|` is above that of minimum norm, and further above those
+/// of [`paper_weighted`](super::paper_weighted) and the exact [`min_max`](super::min_max) (the
+/// README's table gives the numbers). The paper reports the opposite ordering for its own
+/// geometry; its virtual geometry is not fully specified, and this is the project's reading of
+/// it, kept for comparison.
 ///
 /// Inputs per chain: `phi` the signed deviation angles `φ_i` (rad,
 /// [`deviation_angles`](crate::ParallelRobot::deviation_angles)), `u` the proximal directions

@@ -23,8 +23,8 @@ use crate::Real;
 /// The relative residual of `Jᵀτ = F` is about `ε · cond(J)²` (the Gram matrix is formed). For
 /// `M = 3`, whose mixed column units alone put `cond(J)` near the attachment radius in mm, one
 /// step of iterative refinement (`τ += J (JᵀJ)⁻¹ (F − Jᵀτ)`) follows, which brings the residual
-/// back near rounding level (below `1e-9` relative up to `cond(J) = 10⁴` in the tests, where
-/// the plain Gram solve reaches `3e-8`).
+/// back near rounding level (the tests require a relative residual below `1e-9` up to
+/// `cond(J) = 10⁴`, which the plain Gram solve does not meet).
 ///
 /// # Panics
 /// Never. At a singular pose (all rows of `J` parallel) the result is non-finite; use

@@ -1,4 +1,4 @@
-//! The exact L∞-optimal distribution (SPEC §5, §9): the torques with the smallest
+//! The exact L∞-optimal distribution (docs/model.md §5, §9): the torques with the smallest
 //! `max_i |τ_i|`. This file holds the public entry points and the closed form of the 2-D task
 //! space; [`super::min_max3`] holds the 3-D one, which reduces its degenerate case to this one.
 
@@ -84,7 +84,7 @@ fn select_dual<T: Real, const N: usize>(j: &SMatrix<T, N, 2>, f: &SVector<T, 2>)
 /// `y*` of the dual polytope, where `M − 1` rows of `J` are orthogonal to `y*`. For every optimum
 /// `τ`, complementary slackness gives `τ_k = z* · sign(J_k · y*)` wherever `J_k · y* ≠ 0`.
 ///
-/// # The 2-D task space (SPEC §5), any `N ≥ 2`
+/// # The 2-D task space (docs/model.md §5), any `N ≥ 2`
 /// ```text
 /// z*  = max_i |J_i × F| / Σ_j |J_i × J_j|        (× the 2-D cross product of rows of J)
 /// y*  = sign(J_i* × F) · perp(J_i*)              (i* the arg-max: the optimal dual vertex)
@@ -109,7 +109,7 @@ fn select_dual<T: Real, const N: usize>(j: &SMatrix<T, N, 2>, f: &SVector<T, 2>)
 /// (the one that spreads the load evenly over the parallel actuators), never NaN for a finite,
 /// full-rank input, and when `P = {i*}` the formula is exactly the `τ_i*` above.
 ///
-/// # The 3-D task space (SPEC §9), any `N ≥ 3`
+/// # The 3-D task space (docs/model.md §9), any `N ≥ 3`
 /// The dual vertices are `y ∝ J_i × J_j` (the 3-D cross product) for the pairs `i < j`, so
 /// ```text
 /// z*  = max_{i<j} |det[J_i; J_j; W]| / Σ_k |det[J_i; J_j; J_k]|     (pair S* = {i*, j*})
@@ -119,8 +119,8 @@ fn select_dual<T: Real, const N: usize>(j: &SMatrix<T, N, 2>, f: &SVector<T, 2>)
 /// ```
 /// The degenerate case is another row coplanar with `S*` (`J_k · y* = 0`,
 /// `|det[J_i*; J_j*; J_k]| ≤ 1024 ε |J_i*| |J_j*| |J_k|`). Then the sign of `J_k · y*` is noise
-/// and the plain rule returns an infeasible `|τ_S*| > z*` in about 40 % of such cases (SPEC §9;
-/// 54 % of the constructed coplanar cases of the tests, which include parallel rows). Instead
+/// and the plain rule returns an infeasible `|τ_S*| > z*` in a large share of such cases
+/// (docs/model.md §9; the tests construct coplanar cases, parallel rows included). Instead
 /// every coplanar row joins `S*` in the free set `P`; the forced rows are exact as above, and
 /// what is left, `R = W − Σ_{k∉P} τ_k J_k`, lies in the plane `Π = y*⊥`. The freed rows solve the
 /// same problem one dimension lower: with the orthonormal basis `e_1 = J_i*/|J_i*|`,
@@ -180,8 +180,8 @@ where
     }
 }
 
-/// The 2-D closed form of [`min_max`] (SPEC §5), also the lower-dimensional solve of the 3-D
-/// degenerate case. Rows of zeros are ignored (their ratio is `0/0`, they add nothing to the
+/// The 2-D closed form of [`min_max`] (docs/model.md §5), also the lower-dimensional solve of the
+/// 3-D degenerate case. Rows of zeros are ignored (their ratio is `0/0`, they add nothing to the
 /// sums), and their own entries of the result are meaningless.
 #[inline(always)]
 pub(super) fn min_max2<T: Real, const N: usize>(

@@ -1,5 +1,5 @@
-//! The exact L∞-optimal distribution for the 3-D task space of the pose task (SPEC §9), with the
-//! degenerate (coplanar-row) case reduced to the 2-D closed form of [`super::min_max`].
+//! The exact L∞-optimal distribution for the 3-D task space of the pose task (docs/model.md §9),
+//! with the degenerate (coplanar-row) case reduced to the 2-D closed form of [`super::min_max`].
 
 use nalgebra::{SMatrix, SVector};
 

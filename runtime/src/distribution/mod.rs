@@ -1,5 +1,6 @@
-//! Torque distribution for redundantly actuated robots (SPEC §5, §9): which actuator torques `τ`
-//! balance an end-effector load `F = Jᵀτ` when there are more actuators than task dimensions.
+//! Torque distribution for redundantly actuated robots (docs/model.md §5, §9): which actuator
+//! torques `τ` balance an end-effector load `F = Jᵀτ` when there are more actuators than task
+//! dimensions.
 //!
 //! Every solution is `τ = τ_m + N Z` (the paper's Eq. (10)): the minimum-norm torques plus a
 //! null-space term that changes nothing at the end-effector. The methods differ in `Z`:
@@ -51,7 +52,7 @@ pub use linear::{
 pub use min_max::{min_max, min_max_value};
 pub use task::TaskDim;
 
-/// A distribution method of [`distribute`] (SPEC §8).
+/// A distribution method of [`distribute`] (docs/model.md §8).
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Method {
     /// [`min_norm`]: `τ = J (JᵀJ)⁻¹ F`, the smallest Euclidean norm.
@@ -59,8 +60,8 @@ pub enum Method {
     /// [`paper_weighted`]: the paper's weighted pseudo-inverse with `W = diag|τ_m|`. For other
     /// weights use [`distribute_weighted`].
     WeightedPseudoInverse,
-    /// [`geometric`]: the paper's proposed method (Sec. 3.2, SPEC §5 interpretation A). Point
-    /// task only: [`DistributionError::Unsupported`] on a pose robot.
+    /// [`geometric`]: the paper's proposed method (Sec. 3.2, read as "interpretation A" of
+    /// docs/model.md §5). Point task only: [`DistributionError::Unsupported`] on a pose robot.
     Geometric,
     /// [`min_max`]: the exact minimum of `max_i |τ_i|`.
     MinMax,
@@ -133,8 +134,8 @@ impl core::fmt::Display for Method {
 /// # Ok::<(), kinegen::distribution::DistributionError>(())
 /// ```
 ///
-/// The pose task, with the same function: SPEC §9's R1 (three chains, so every method gives the
-/// unique `J⁻ᵀW`).
+/// The pose task, with the same function: the reference robot R1 of docs/model.md §9 (three
+/// chains, so every method gives the unique `J⁻ᵀW`).
 /// ```
 /// use kinegen::distribution::{distribute, max_abs, DistributionError, Method};
 /// use kinegen::nalgebra::Vector3;
