@@ -167,7 +167,7 @@ impl Default for Inputs {
 }
 
 impl Inputs {
-    /// The circle of SPEC §6 with [`robot::LOAD`], [`robot::TORQUES`] and
+    /// The circle of docs/model.md §6 with [`robot::LOAD`], [`robot::TORQUES`] and
     /// [`robot::STIFFNESSES`].
     pub fn new() -> Inputs {
         let poses = robot::circle_poses();

@@ -18,7 +18,7 @@ pub struct Chain {
     pub sigma: f64,
 }
 
-/// R0's chains (SPEC §6), written out by hand; a test checks them against the derive.
+/// R0's chains (docs/model.md §6), written out by hand; a test checks them against the derive.
 pub const CHAINS: [Chain; 3] = [
     Chain { base: [0.0, 0.0], proximal: 200.0, distal: 200.0, sigma: 1.0 },
     Chain { base: [400.0, 0.0], proximal: 200.0, distal: 200.0, sigma: 1.0 },
@@ -58,8 +58,8 @@ pub fn inverse_kinematics_f64(x: &Vector2<f64>) -> [f64; 3] {
     inverse_kinematics(x.x, x.y)
 }
 
-/// `J` the way a careful person writes it with nalgebra from SPEC §3: `B_i` from `D_i²` only
-/// (`along_i / D_i = (a_i² − b_i² + D_i²) / (2 D_i²)`, `h_i / D_i = sqrt(a_i² / D_i² −
+/// `J` the way a careful person writes it with nalgebra from docs/model.md §3: `B_i` from `D_i²`
+/// only (`along_i / D_i = (a_i² − b_i² + D_i²) / (2 D_i²)`, `h_i / D_i = sqrt(a_i² / D_i² −
 /// (along_i / D_i)²)`), then `s_i = (C − B_i) / b_i`, `r_i = cross(B_i − A_i, s_i)` and the row
 /// `s_iᵀ / r_i`. Per chain one square root and two divisions (`1/D_i²`, `1/r_i`; `1/b_i` folds).
 #[inline]

@@ -1,8 +1,8 @@
 //! # kinegen-bench
 //!
 //! How fast kinegen's generated code is, against what a user would otherwise write: for the
-//! reference robot R0 (SPEC §6) over its 360 circle poses, ns per evaluation of the inverse
-//! kinematics, `J`, `J` with `H`, `K` and `min_max`, each computed by
+//! reference robot R0 (docs/model.md §6) over its 360 circle poses, ns per evaluation of the
+//! inverse kinematics, `J`, `J` with `H`, `K` and `min_max`, each computed by
 //!
 //! 1. the generated code over `f64`;
 //! 2. the same over `simba::simd::WideF64x4` (four poses per call, timed per pose);
@@ -10,12 +10,11 @@
 //! 4. central differences over the same inverse kinematics;
 //! 5. a hand-written closed-form nalgebra `J` (and one with the algebra fused by hand);
 //!
-//! side by side in one run, with each one's ratio to (1), issue 7's targets, and the
-//! generator's operation counts. A second, small table does the same for R1 (SPEC §9, task
-//! "pose"): `J`, `J` with `H` and `K` generated over `f64` and `WideF64x4` over 360 poses
-//! `(20 cos t, 20 sin t, 10° sin 2t)`, with central differences over the generated inverse
-//! kinematics as a reference alternative. The `kinegen bench` command prints [`run`]'s
-//! [`Report`].
+//! side by side in one run, with each one's ratio to (1), and the generator's operation counts.
+//! A second, small table does the same for R1 (docs/model.md §9, task "pose"): `J`, `J` with `H`
+//! and `K` generated over `f64` and `WideF64x4` over 360 poses `(20 cos t, 20 sin t, 10° sin 2t)`,
+//! with central differences over the generated inverse kinematics as a reference alternative.
+//! The `kinegen-bench` binary ([`cli::main`]) prints [`run`]'s [`Report`].
 //!
 //! ```
 //! let report = kinegen_bench::run(&kinegen_bench::Options::quick());
@@ -30,6 +29,7 @@
 //! (see the crate's README).
 
 pub mod cases;
+pub mod cli;
 pub mod counts;
 pub mod diff;
 pub mod dual;
@@ -40,7 +40,7 @@ mod timing;
 
 pub use cases::{Function, Inputs, Method};
 pub use counts::{op_counts, OpCount};
-pub use report::{Build, Cell, Report, Row, Section, Target};
+pub use report::{Build, Cell, Report, Row, Section};
 pub use timing::{measure, Measurement, Options};
 
 /// Times every function by every method over R0's circle, and R1's `J`, `J+H` and `K` over its
@@ -60,7 +60,6 @@ pub fn run(options: &Options) -> Report {
         samples: options.samples,
         sample_ms: options.sample_time.as_secs_f64() * 1e3,
         build: Build::current(),
-        targets: Report::check_targets(&rows),
         rows,
         op_counts: op_counts(),
         r1: Section {

@@ -1,5 +1,5 @@
-//! The report: R0's timing table with ratios, the issue's targets, the generator's operation
-//! counts, then R1's (task "pose") small table and counts ([`Section`]); shown as a text table
+//! The report: R0's timing table with ratios and the generator's operation counts, then R1's
+//! (task "pose") small table and counts ([`Section`]); shown as a text table
 //! ([`Display`](fmt::Display)) or JSON ([`Report::to_json`]).
 
 use std::fmt;
@@ -36,19 +36,6 @@ impl Row {
     pub fn cell(&self, method: Method) -> Option<&Cell> {
         self.cells.iter().find(|c| c.method == method)
     }
-}
-
-/// One of issue 7's speed targets, checked on this run.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Target {
-    /// What is required, in words.
-    pub name: String,
-    /// The measured speed-up of the generated code (a ratio of medians).
-    pub value: f64,
-    /// The least speed-up that meets the target.
-    pub threshold: f64,
-    /// `value >= threshold`.
-    pub met: bool,
 }
 
 /// How the measured code was compiled.
@@ -96,8 +83,8 @@ pub struct Section {
     pub poses: usize,
     /// The timing table (`J`, `J+H`, `K`).
     pub rows: Vec<Row>,
-    /// Methods timed as a reference alternative only (no target): `central-diff`, over the
-    /// generated `inverse_kinematics`.
+    /// Methods timed as a reference alternative only, marked `*` in the table: `central-diff`,
+    /// over the generated `inverse_kinematics` (R0's differentiates the hand-written one).
     pub reference: Vec<Method>,
     /// The generator's operation counts per generated method.
     pub op_counts: Vec<OpCount>,
@@ -126,8 +113,6 @@ pub struct Report {
     pub build: Build,
     /// The timing table.
     pub rows: Vec<Row>,
-    /// Issue 7's speed targets.
-    pub targets: Vec<Target>,
     /// The generator's operation counts per generated method.
     pub op_counts: Vec<OpCount>,
     /// R1's (task "pose") table and operation counts.
@@ -143,33 +128,6 @@ impl Report {
     /// The report as pretty-printed JSON.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("a report always serialises")
-    }
-
-    /// Issue 7's targets from the rows (a target whose cells were not measured is left out).
-    pub fn check_targets(rows: &[Row]) -> Vec<Target> {
-        let ns = |f: Function, m: Method| {
-            rows.iter().find(|r| r.function == f).and_then(|r| r.cell(m)).map(|c| c.ns)
-        };
-        let mut targets = Vec::new();
-        let mut push = |name: &str, value: Option<f64>, threshold: f64| {
-            if let Some(value) = value {
-                let met = value >= threshold;
-                targets.push(Target { name: name.to_string(), value, threshold, met });
-            }
-        };
-        let gen = |f| ns(f, Method::Generated);
-        let over = |f, m| Some(ns(f, m)? / gen(f)?);
-        push("J: hand-written nalgebra / generated", over(Function::J, Method::Hand), 1.0);
-        push("J+H: num-dual / generated", over(Function::Jh, Method::NumDual), 10.0);
-        push("J+H: central differences / generated", over(Function::Jh, Method::CentralDiff), 20.0);
-        push(
-            "J+H: f64x4 throughput / f64 throughput",
-            ns(Function::Jh, Method::Generated)
-                .zip(ns(Function::Jh, Method::GeneratedX4))
-                .map(|(a, b)| a / b),
-            2.5,
-        );
-        targets
     }
 }
 
@@ -209,13 +167,13 @@ fn write_counts(f: &mut fmt::Formatter<'_>, robot: &str, counts: &[OpCount]) -> 
     writeln!(f, "\ngenerator operation counts ({robot})")?;
     writeln!(
         f,
-        "  {:<22}{:>6}{:>6}{:>6}{:>6}{:>6}{:>8}{:>7}",
-        "function", "add", "mul", "div", "neg", "sqrt", "transc", "total"
+        "  {:<22}{:>6}{:>6}{:>6}{:>6}{:>6}{:>6}{:>7}",
+        "function", "add", "mul", "div", "neg", "sqrt", "trans", "total"
     )?;
     for c in counts {
         writeln!(
             f,
-            "  {:<22}{:>6}{:>6}{:>6}{:>6}{:>6}{:>8}{:>7}",
+            "  {:<22}{:>6}{:>6}{:>6}{:>6}{:>6}{:>6}{:>7}",
             c.function, c.add, c.mul, c.div, c.neg, c.sqrt, c.transcendental, c.total
         )?;
     }
@@ -238,7 +196,7 @@ impl fmt::Display for Section {
                 }
                 _ => m.label(),
             };
-            writeln!(f, "* reference alternative, no target: {what}")?;
+            writeln!(f, "* reference alternative: {what}")?;
         }
         write_counts(f, &self.robot, &self.op_counts)
     }
@@ -255,17 +213,6 @@ impl fmt::Display for Report {
         let features = self.build.target_features.join(", ");
         writeln!(f, "build: {}, target features: {}", self.build.profile, features)?;
         write_table(f, &self.rows, &[])?;
-        if !self.targets.is_empty() {
-            writeln!(f, "\ntargets (issue 7): speed-up of the generated code")?;
-            for t in &self.targets {
-                let verdict = if t.met { "met" } else { "MISSED" };
-                writeln!(
-                    f,
-                    "  {:<40} {:>7.2}×  (need ≥ {}×)  {verdict}",
-                    t.name, t.value, t.threshold
-                )?;
-            }
-        }
         write_counts(f, &self.robot, &self.op_counts)?;
         writeln!(f)?;
         write!(f, "{}", self.r1)

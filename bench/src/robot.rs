@@ -4,14 +4,14 @@
 
 use kinegen::nalgebra::{Vector2, Vector3};
 
-/// R0 (SPEC §6) and R1 (SPEC §9), the runtime's public reference robots.
+/// R0 (docs/model.md §6) and R1 (docs/model.md §9), the runtime's public reference robots.
 pub use kinegen::reference::{R0 as Reference, R1};
 
 /// The source of `kinegen::reference`, where [`Reference`] and [`R1`] are declared, so the
 /// operation counts are those of exactly the declarations the benchmarks run.
 pub const REFERENCE_SOURCE: &str = include_str!("../../runtime/src/reference.rs");
 
-/// The number of circle poses (SPEC §6).
+/// The number of circle poses (docs/model.md §6).
 pub const POSES: usize = 360;
 
 /// The centre of the circular path, R0's base centroid (mm).

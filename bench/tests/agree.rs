@@ -157,7 +157,7 @@ fn r1_scale() -> Matrix3<f64> {
 }
 
 #[test]
-fn r1_is_spec_r1() {
+fn r1_moment_arms_and_link_angles_at_the_centre() {
     let x = Vector3::<f64>::zeros();
     for (i, r) in R1.moment_arms(&x).iter().enumerate() {
         assert!((r + 192.0).abs() < 1e-9, "r_{i} = {r}");

@@ -5,7 +5,7 @@ use kinegen_bench::counts::r1_op_counts;
 use kinegen_bench::{op_counts, run, Function, Method, Options};
 
 #[test]
-fn quick_report_has_every_row_cell_and_target() {
+fn quick_report_has_every_row_and_cell() {
     let report = run(&Options::quick());
     assert_eq!(report.poses, 360);
     assert_eq!(report.rows.len(), Function::ALL.len());
@@ -22,15 +22,19 @@ fn quick_report_has_every_row_cell_and_target() {
             assert!(c.ns > 0.0 && c.ns.is_finite() && c.min_ns <= c.ns);
         }
     }
-    assert_eq!(report.targets.len(), 4);
 
     let text = report.to_string();
-    for needle in ["kinegen f64x4", "num-dual", "central diff", "J+H", "targets", "jacobian"] {
+    for needle in ["kinegen f64x4", "num-dual", "central diff", "J+H", "jacobian", " trans "] {
         assert!(text.contains(needle), "table lacks {needle}:\n{text}");
+    }
+    // Measurements only: no verdicts and no citations of internal documents.
+    for needle in ["targets", "MISSED", "issue", "SPEC", "§", "transc"] {
+        assert!(!text.contains(needle), "table has {needle}:\n{text}");
     }
     let json: serde_json::Value = serde_json::from_str(&report.to_json()).expect("valid JSON");
     assert_eq!(json["rows"][2]["function"], "jh");
     assert_eq!(json["rows"][2]["cells"][1]["method"], "generated-x4");
+    assert!(json.get("targets").is_none());
 }
 
 #[test]
@@ -57,7 +61,6 @@ fn quick_report_has_r1_section() {
     }
     // R0's table is untouched by R1's section.
     assert_eq!(report.rows.len(), Function::ALL.len());
-    assert_eq!(report.targets.len(), 4);
 
     let text = report.to_string();
     for needle in ["R1 (task \"pose\")", "central diff*", "reference alternative", "(R1)"] {

@@ -1,21 +1,24 @@
 //! `kinegen`: the command-line front end of kinegen.
 //!
 //! - `kinegen paper` reproduces the paper's Table I and Figs. 5–6 on the reference robot R0
-//!   (SPEC §6) with the four torque-distribution methods, and writes a CSV and SVG figures.
+//!   (docs/model.md §6) with the four torque-distribution methods, and writes a CSV and SVG
+//!   figures.
 //! - `kinegen map` maps R0's workspace: reachability, cond(J), min |r_i| and the worst-case
 //!   min-max torque over load directions, as SVG heatmaps and a CSV.
 //! - `kinegen generate ROBOT.toml` prints the code `build.rs` would generate (`--check FILE`
 //!   fails on a stale copy, `--stats` prints operation counts).
-//! - `kinegen bench [--json]` times the generated code against the alternatives on R0.
 //!
 //! Every command computes everything first and writes its files last, each through a temporary
 //! file; any failure is printed with the path involved and exits with status 1.
+//!
+//! The benchmarks of the generated code against num-dual, central differences and hand-written
+//! code are not part of this binary (they would ship num-dual and serde_json to every user);
+//! run them with `cargo run --release -p kinegen-bench` (see `--help`).
 
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-mod bench;
 mod generate;
 mod heatmap;
 mod map;
@@ -41,8 +44,6 @@ enum Command {
     Map(map::Args),
     /// Print the code generated from a TOML robot description (or check or count it).
     Generate(generate::Args),
-    /// Time the generated code against num-dual, central differences and hand-written code.
-    Bench(bench::Args),
 }
 
 fn main() -> ExitCode {
@@ -51,7 +52,6 @@ fn main() -> ExitCode {
         Command::Paper(args) => paper::run(args),
         Command::Map(args) => map::run(args),
         Command::Generate(args) => generate::run(args),
-        Command::Bench(args) => bench::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

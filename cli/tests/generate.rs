@@ -56,14 +56,3 @@ fn a_bad_description_is_reported_with_its_position() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("bad.toml:2:1: missing field `distal`"), "{err}");
 }
-
-#[test]
-fn bench_quick_prints_a_table_and_json() {
-    let out = kinegen().args(["bench", "--quick"]).output().expect("runs");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let text = String::from_utf8(out.stdout).expect("utf-8");
-    assert!(text.contains("J+H") && text.contains("num-dual"), "{text}");
-    let out = kinegen().args(["bench", "--quick", "--json"]).output().expect("runs");
-    assert!(out.status.success());
-    assert!(String::from_utf8_lossy(&out.stdout).trim_start().starts_with('{'));
-}

@@ -1,0 +1,60 @@
+//! The `kinegen-bench` command line: what the arguments mean, and the binary's output.
+
+use std::process::Command;
+use std::time::Duration;
+
+use clap::Parser;
+use kinegen_bench::cli::Args;
+use kinegen_bench::Options;
+
+fn parse(args: &[&str]) -> Result<Args, clap::Error> {
+    Args::try_parse_from(std::iter::once("kinegen-bench").chain(args.iter().copied()))
+}
+
+fn kinegen_bench() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_kinegen-bench"))
+}
+
+#[test]
+fn options_are_the_defaults_then_quick_then_overrides() {
+    assert_eq!(parse(&[]).unwrap().options(), Options::default());
+    assert_eq!(parse(&["--quick"]).unwrap().options(), Options::quick());
+    let options = parse(&["--samples", "7", "--quick", "--sample-ms", "5"]).unwrap().options();
+    assert_eq!(options, Options { samples: 7, sample_time: Duration::from_millis(5) });
+}
+
+#[test]
+fn bad_arguments_are_rejected() {
+    for args in [
+        &["--samples"][..],
+        &["--samples", "0"],
+        &["--samples", "x"],
+        &["--sample-ms", "-1"],
+        &["--source", "--json"],
+        &["--source", "--source-r1"],
+        &["--frobnicate"],
+    ] {
+        assert!(parse(args).is_err(), "{args:?}");
+    }
+}
+
+#[test]
+fn quick_prints_a_table_and_json() {
+    let out = kinegen_bench().arg("--quick").output().expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).expect("utf-8");
+    assert!(text.contains("J+H") && text.contains("num-dual") && text.contains("R1"), "{text}");
+    let out = kinegen_bench().args(["--quick", "--json"]).output().expect("runs");
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).trim_start().starts_with('{'));
+}
+
+#[test]
+fn source_prints_the_generated_code_and_a_bad_argument_fails() {
+    let out = kinegen_bench().arg("--source-r1").output().expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("ParallelRobot<3, 3> for R1"));
+    let out = kinegen_bench().arg("--frobnicate").output().expect("runs");
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--frobnicate"));
+}
