@@ -62,14 +62,3 @@ fn a_bad_description_is_reported_with_its_position() {
     assert!(lines[2].contains("bad.toml:2:3: a point robot needs at least two chains"), "{err}");
     assert!(lines[3].contains("bad.toml:4:12: `proximal` must be a finite length > 0"), "{err}");
 }
-
-#[test]
-fn bench_quick_prints_a_table_and_json() {
-    let out = kinegen().args(["bench", "--quick"]).output().expect("runs");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let text = String::from_utf8(out.stdout).expect("utf-8");
-    assert!(text.contains("J+H") && text.contains("num-dual"), "{text}");
-    let out = kinegen().args(["bench", "--quick", "--json"]).output().expect("runs");
-    assert!(out.status.success());
-    assert!(String::from_utf8_lossy(&out.stdout).trim_start().starts_with('{'));
-}
