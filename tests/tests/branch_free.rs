@@ -1,4 +1,4 @@
-//! Every generated function body is straight-line code (SPEC §4): no `if`, `match`, `loop`,
+//! Every generated function body is straight-line code (docs/model.md §4): no `if`, `match`, `loop`,
 //! `while`, `for`, `?` or `return`, which is what lets the same body run on SIMD lanes.
 //!
 //! The walk is over the parsed expansion (syn), so it sees exactly what the compiler sees. It
@@ -119,7 +119,7 @@ fn expansion(src: &str) -> syn::File {
     syn::parse2(tokens).expect("expansion parses as a file")
 }
 
-/// The functions every expansion must contain (SPEC §8), so the walk cannot pass on an empty or
+/// The functions every expansion must contain (docs/model.md §8), so the walk cannot pass on an empty or
 /// stubbed-out impl.
 const REQUIRED: &[&str] = &[
     "chains",

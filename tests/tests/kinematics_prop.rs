@@ -17,7 +17,7 @@
 //! Checked per case: `J` against central differences of `inverse_kinematics` and `H` against
 //! central differences of `jacobian`; the generated code against the expression interpreter
 //! (`ExprPool::eval` of `Kinematics::build` of the same declaration, parameters bound to the
-//! same numbers); the geometric identities of SPEC §3; and `kinegen::testing::check_derivatives`.
+//! same numbers); the geometric identities of docs/model.md §3; and `kinegen::testing::check_derivatives`.
 
 use std::f64::consts::PI;
 
@@ -307,7 +307,7 @@ fn matches_interpreter<R: ParallelRobot<N, 2>, const N: usize>(
 }
 
 // ---------------------------------------------------------------------------------------------
-// Geometric identities of SPEC §3.
+// Geometric identities of docs/model.md §3.
 
 fn cross(u: SVector<f64, 2>, v: SVector<f64, 2>) -> f64 {
     u.x * v.y - u.y * v.x

@@ -1,4 +1,4 @@
-//! R0 of SPEC §6 at its base centroid: the numbers the paper's geometry and SPEC state.
+//! R0 (docs/model.md §6) at its base centroid: the numbers docs/model.md states.
 
 use kinegen::nalgebra::Vector2;
 use kinegen::ParallelRobot;
@@ -13,7 +13,7 @@ fn link_angles_and_moment_arms_at_centroid() {
     let psi = Reference.link_angles(&centroid());
     let r = Reference.moment_arms(&centroid());
     for i in 0..3 {
-        // SPEC §6: ψ_i = 70.53°, r_i = −188.56 (elbows left: sign(r) = −σ = −1).
+        // docs/model.md §6: ψ_i = 70.53°, r_i = −188.56 (elbows left: sign(r) = −σ = −1).
         assert!((psi[i].to_degrees() - 70.53).abs() < 0.01, "ψ_{i} = {}", psi[i].to_degrees());
         assert!((r[i] + 188.56).abs() < 0.01, "r_{i} = {}", r[i]);
     }

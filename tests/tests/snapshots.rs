@@ -10,15 +10,15 @@ use std::fmt::Write as _;
 use kinegen_codegen::derive;
 use kinegen_codegen::internals::{attr, generate};
 
-/// R0 of SPEC §6, as declared in `src/robots.rs`.
+/// R0 (docs/model.md §6), as declared in `src/robots.rs`.
 const REFERENCE: &str = include_str!("../fixtures/reference.rs");
 /// `Param3` of `src/robots.rs`: every value a runtime parameter, elbows left, right, left.
 const PARAM3: &str = include_str!("../fixtures/param3.rs");
 /// Literals and runtime values mixed in one chain, integer and negative literals, `crate = ..`.
 const MIXED: &str = include_str!("../fixtures/mixed.rs");
-/// R1 of SPEC §9 as `kinegen::reference` declares it: the classic 3-RRR with a moving platform.
+/// R1 (docs/model.md §9) as `kinegen::reference` declares it: the classic 3-RRR with a moving platform.
 const R1: &str = include_str!("../fixtures/r1.rs");
-/// R2 of SPEC §9 as `kinegen::reference` declares it: a redundant 4-RRR with a moving platform.
+/// R2 (docs/model.md §9) as `kinegen::reference` declares it: a redundant 4-RRR with a moving platform.
 const R2: &str = include_str!("../fixtures/r2.rs");
 
 fn parse(src: &str) -> syn::DeriveInput {

@@ -143,14 +143,15 @@ fn item(e: &Expr) -> Item<Span> {
             Lit::Float(f) => f.base10_parse::<f64>().map_or(RawValue::Other("a float"), RawValue::Number),
             Lit::Int(i) => i.base10_digits().parse::<f64>().map_or(RawValue::Other("an integer"), RawValue::Number),
             Lit::Str(s) => RawValue::Text(s.value()),
-            _ => RawValue::Expr(e.clone()),
+            Lit::Bool(_) => RawValue::Other("a boolean"),
+            _ => RawValue::Expr(Box::new(e.clone())),
         },
         Expr::Unary(u) if matches!(u.op, UnOp::Neg(_)) => match item(&u.expr).value {
             RawValue::Number(v) => RawValue::Number(-v),
-            _ => RawValue::Expr(e.clone()),
+            _ => RawValue::Expr(Box::new(e.clone())),
         },
         Expr::Array(a) => RawValue::List(a.elems.iter().map(item).collect()),
-        _ => RawValue::Expr(e.clone()),
+        _ => RawValue::Expr(Box::new(e.clone())),
     };
     Item { value, at }
 }

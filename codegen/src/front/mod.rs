@@ -85,8 +85,8 @@ pub enum RawValue<L> {
     Number(f64),
     /// A string.
     Text(String),
-    /// Any other Rust expression (the derive only).
-    Expr(syn::Expr),
+    /// Any other Rust expression (the derive only; boxed, it is large).
+    Expr(Box<syn::Expr>),
     /// An array.
     List(Vec<Item<L>>),
     /// Something else, named for messages (`boolean`, `table`, ...).
@@ -336,9 +336,15 @@ fn store<T, L: Clone>(
             }
         }
         Kind::Path(set) => match &item.value {
-            RawValue::Expr(syn::Expr::Path(p)) if p.qself.is_none() => {
-                set(target, p.path.to_token_stream())
-            }
+            RawValue::Expr(e) => match &**e {
+                syn::Expr::Path(p) if p.qself.is_none() => set(target, p.path.to_token_stream()),
+                _ => {
+                    return Err(Problem::new(
+                        item.at.clone(),
+                        format!("`{name}` expects a path such as `::kinegen`"),
+                    ))
+                }
+            },
             _ => {
                 return Err(Problem::new(
                     item.at.clone(),
