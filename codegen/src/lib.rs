@@ -21,7 +21,7 @@
 //! program (common subexpressions fall out there) and `emit` into tokens generic over the scalar.
 //! The conventions and formulas are in the repository's `docs/model.md`.
 //!
-//! Those stages are reachable through [`internals`] with the `internals` feature, for the
+//! Those stages are reachable through `kinegen_codegen::internals` with the `internals` feature, for the
 //! project's own tests, benchmarks and tools. They are not a stable API: any release may change
 //! them.
 #![warn(missing_docs)]
@@ -29,7 +29,7 @@
 #![cfg_attr(not(feature = "internals"), allow(dead_code))]
 
 /// Declares the generator's stages: private, or public (hidden at the root, documented through
-/// [`internals`]) with the `internals` feature.
+/// `internals`) with the `internals` feature.
 macro_rules! stages {
     ($($stage:ident),* $(,)?) => {$(
         #[cfg(feature = "internals")]

@@ -51,7 +51,7 @@ pub enum Instr {
     Cos(Operand),
 }
 
-/// Operation counts of a [`Program`], per kind. Divisions include reciprocals; transcendental
+/// Operation counts of a generated method's straight-line body, per kind. Divisions include reciprocals; transcendental
 /// calls are `atan2`, `sin` and `cos`.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
 pub struct OpCounts {

@@ -1,23 +1,5 @@
-//! The TOML robot description: the same model and keys as the attributes, read into the shared
-//! front end's [`Raw`] description and rendered back as `file:line:column` messages.
-//!
-//! ```toml
-//! name = "HapticShift"      # the Rust type the code is generated for
-//! task = "point"            # optional; "point" (default) or "pose" (a moving platform)
-//!
-//! [[chain]]                 # one table per chain, in actuator order
-//! base = [0.0, 0.0]         # A_i in mm
-//! proximal = 200.0          # a_i in mm
-//! distal = 200.0            # b_i in mm
-//! elbow = "left"            # or "right"
-//! # platform = [cx, cy]     # pose task only: the attachment point in the platform frame, mm
-//! ```
-//!
-//! Any number may instead be a string holding an `f64` expression on `self`, a runtime
-//! parameter read from the robot value once per call: `proximal = "self.a[0]"`,
-//! `base = "self.bases[1]"` (an `[f64; 2]`) or `base = ["self.x0", 0.0]`. A robot with runtime
-//! parameters declares its own struct, with the fields its expressions read; for an all-literal
-//! robot the generated file declares a unit struct.
+//! The TOML reader: a description becomes the shared front end's [`Raw`] description, and its
+//! problems `file:line:column` diagnostics. The format is documented on [`crate::build`].
 
 use std::ops::Range;
 use std::path::Path;

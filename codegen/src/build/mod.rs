@@ -1,5 +1,5 @@
-//! The build-script API: compile a TOML robot description (see [`description`]) into Rust in
-//! `OUT_DIR`, the way `prost-build` does for protobuf files.
+//! The build-script API: compile a TOML robot description into Rust in `OUT_DIR`, the way
+//! `prost-build` does for protobuf files.
 //!
 //! ```no_run
 //! // build.rs: `fn main` calls
@@ -9,6 +9,31 @@
 //! ```ignore
 //! include!(concat!(env!("OUT_DIR"), "/haptic_shift.rs"));
 //! ```
+//!
+//! # The description
+//! The same keys as the derive's attributes (the repository's `docs/model.md` §7), checked by
+//! the same validation, so a mistake gets the same message in either syntax:
+//!
+//! ```toml
+//! name = "HapticShift"      # the Rust type the code is generated for
+//! task = "point"            # optional; "point" (default) or "pose" (a moving platform)
+//!
+//! [[chain]]                 # one table per chain, in actuator order
+//! base = [0.0, 0.0]         # A_i in mm
+//! proximal = 200.0          # a_i in mm
+//! distal = 200.0            # b_i in mm
+//! elbow = "left"            # or "right"
+//! # platform = [cx, cy]     # pose task only: the attachment point in the platform frame, mm
+//! ```
+//!
+//! Any number may instead be a string holding an `f64` expression on `self`, a runtime
+//! parameter read from the robot value once per call: `proximal = "self.a[0]"`,
+//! `base = "self.bases[1]"` (an `[f64; 2]`) or `base = ["self.x0", 0.0]`. A robot with runtime
+//! parameters declares its own struct, with the fields its expressions read, next to the
+//! `include!`; for an all-literal robot the generated file declares a unit struct.
+//!
+//! Mistakes come back as [`crate::Error::Description`], every one at once,
+//! each with its line and column.
 
 mod description;
 

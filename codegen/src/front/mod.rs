@@ -4,22 +4,24 @@
 //!    where it came from (`L`: a `Span` for the derive, a byte range for TOML). Readers decide
 //!    nothing about robots; they only report what their syntax cannot express (a malformed
 //!    attribute, a TOML syntax error) as [`Problem`]s.
-//! 2. [`validate`] checks a [`Raw`] against the key tables of [`keys`] and the cross-field rules
+//! 2. [`validate`] checks a [`Raw`] against the key tables of `keys` and the cross-field rules
 //!    (chain count, chains that can meet) and returns a [`ValidRobot`] or every problem at once,
 //!    with the same messages whichever reader produced it. Each reader then renders problems its
 //!    own way (spanned `compile_error!`s, or `file:line:column` lines).
 
 pub(crate) mod keys;
 mod suggest;
+mod values;
 
 use std::collections::HashMap;
 
 use proc_macro2::{Ident, Span, TokenStream};
-use quote::{quote, ToTokens};
+use quote::quote;
 
-use crate::model::{Chain, Robot, RuntimeExpr, Task, ValidRobot, Value};
+use crate::model::{Chain, Robot, Task, ValidRobot};
 use keys::{Key, Kind, Need};
 pub(crate) use suggest::nearest;
+use values::store;
 
 /// Which reader produced a [`Raw`]; the few rules that depend on syntax look at it.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -293,183 +295,6 @@ fn read_section<T, L: Clone>(
     }
     let at = seen.into_iter().map(|(k, (_, v))| (k, v)).collect();
     (problems.len() == before, at)
-}
-
-/// Checks `item` against the kind of `key` and stores it in `target`.
-fn store<T, L: Clone>(
-    key: &Key<T>,
-    item: &Item<L>,
-    front: Front,
-    target: &mut T,
-) -> Result<(), Problem<L>> {
-    let name = key.name;
-    match &key.kind {
-        Kind::Length(set) => {
-            let v = scalar(name, item, front)?;
-            if let Value::Literal(x) = v {
-                if !x.is_finite() || x <= 0.0 {
-                    return Err(Problem::new(
-                        item.at.clone(),
-                        format!("`{name}` must be a finite length > 0 mm, found {x}"),
-                    ));
-                }
-            }
-            set(target, v);
-        }
-        Kind::Point(set) => set(target, point(name, item, front)?),
-        Kind::Choice(names, set) => {
-            let expected =
-                names.iter().map(|n| format!("`\"{n}\"`")).collect::<Vec<_>>().join(" or ");
-            match &item.value {
-                RawValue::Text(t) => match names.iter().position(|n| n == t) {
-                    Some(i) => set(target, i),
-                    None => {
-                        let hint = nearest(t, names)
-                            .map_or(String::new(), |n| format!("; did you mean `\"{n}\"`?"));
-                        return Err(Problem::new(
-                            item.at.clone(),
-                            format!("`{name}` expects {expected}, found `\"{t}\"`{hint}"),
-                        ));
-                    }
-                },
-                _ => return Err(Problem::new(item.at.clone(), format!("`{name}` expects {expected}"))),
-            }
-        }
-        Kind::Path(set) => match &item.value {
-            RawValue::Expr(e) => match &**e {
-                syn::Expr::Path(p) if p.qself.is_none() => set(target, p.path.to_token_stream()),
-                _ => {
-                    return Err(Problem::new(
-                        item.at.clone(),
-                        format!("`{name}` expects a path such as `::kinegen`"),
-                    ))
-                }
-            },
-            _ => {
-                return Err(Problem::new(
-                    item.at.clone(),
-                    format!("`{name}` expects a path such as `::kinegen`"),
-                ))
-            }
-        },
-        Kind::TypeName(set) => match &item.value {
-            RawValue::Text(t) => match syn::parse_str::<Ident>(t) {
-                Ok(ident) => set(target, ident),
-                Err(_) => {
-                    return Err(Problem::new(
-                        item.at.clone(),
-                        format!("`{name}` must be a Rust type name, found `\"{t}\"`"),
-                    ))
-                }
-            },
-            _ => {
-                return Err(Problem::new(
-                    item.at.clone(),
-                    format!("`{name}` expects a string holding a Rust type name"),
-                ))
-            }
-        },
-    }
-    Ok(())
-}
-
-/// A finite number or a runtime `f64` (the caller checks ranges).
-fn scalar<L: Clone>(key: &str, item: &Item<L>, front: Front) -> Result<Value, Problem<L>> {
-    if let RawValue::Number(x) = item.value {
-        return Ok(Value::Literal(x));
-    }
-    match runtime(&item.value, front) {
-        Some(Ok(e)) => Ok(Value::Runtime(e)),
-        Some(Err(problem)) => Err(Problem::new(item.at.clone(), format!("`{key}`: {problem}"))),
-        None => Err(Problem::new(
-            item.at.clone(),
-            format!(
-                "`{key}` expects a number (mm) or a `self.` expression of type `f64`{}",
-                other_hint(&item.value, front)
-            ),
-        )),
-    }
-}
-
-/// A pair `[x, y]` of finite numbers or runtime values, or one runtime `[f64; 2]`.
-fn point<L: Clone>(key: &str, item: &Item<L>, front: Front) -> Result<[Value; 2], Problem<L>> {
-    match &item.value {
-        RawValue::List(xy) if xy.len() == 2 => {
-            let coordinate = |c: &Item<L>| {
-                let v = scalar(key, c, front)?;
-                match v {
-                    Value::Literal(x) if !x.is_finite() => Err(Problem::new(
-                        c.at.clone(),
-                        format!("`{key}` coordinates must be finite, found {x}"),
-                    )),
-                    v => Ok(v),
-                }
-            };
-            Ok([coordinate(&xy[0])?, coordinate(&xy[1])?])
-        }
-        value => match runtime(value, front) {
-            // `self.b[i]` indexed again needs no parentheses (every accepted expression is a
-            // postfix chain or parenthesised), and then reads exactly like `self.b[i][0]`
-            // written out, so both share one parameter.
-            Some(Ok(e)) => Ok([0usize, 1].map(|i| {
-                let i = proc_macro2::Literal::usize_unsuffixed(i);
-                let tokens = e.tokens();
-                Value::Runtime(RuntimeExpr::new(quote!(#tokens[#i])))
-            })),
-            Some(Err(problem)) => Err(Problem::new(item.at.clone(), format!("`{key}`: {problem}"))),
-            None => Err(Problem::new(
-                item.at.clone(),
-                format!(
-                    "`{key}` expects a pair `[x, y]` of numbers (mm) or a `self.` expression of \
-                     type `[f64; 2]`{}",
-                    other_hint(value, front)
-                ),
-            )),
-        },
-    }
-}
-
-/// The runtime expression a value holds: `Some(Ok)` for an expression on `self` (a Rust
-/// expression in the derive, a string holding one in TOML), `Some(Err)` for a TOML string that
-/// reads from `self` but does not parse, `None` for anything else.
-fn runtime<L>(value: &RawValue<L>, front: Front) -> Option<Result<RuntimeExpr, String>> {
-    match (value, front) {
-        (RawValue::Expr(e), Front::Derive) if is_self_expr(e) => {
-            Some(Ok(RuntimeExpr::new(e.to_token_stream())))
-        }
-        (RawValue::Text(s), Front::Toml) => match syn::parse_str::<syn::Expr>(s) {
-            Ok(e) if is_self_expr(&e) => Some(Ok(RuntimeExpr::new(e.to_token_stream()))),
-            Ok(_) => None,
-            Err(e) if s.trim_start().starts_with("self") => {
-                Some(Err(format!("`{s}` is not a Rust expression: {e}")))
-            }
-            Err(_) => None,
-        },
-        _ => None,
-    }
-}
-
-/// A hint for the likely mistake behind a value of the wrong kind.
-fn other_hint<L>(value: &RawValue<L>, front: Front) -> String {
-    match (value, front) {
-        (RawValue::Text(_), Front::Derive) => "; write the value without quotes".into(),
-        (RawValue::Other(kind), _) => format!(", found {kind}"),
-        (RawValue::List(l), _) if l.len() == 1 => ", found an array of one value".into(),
-        (RawValue::List(l), _) => format!(", found an array of {} values", l.len()),
-        _ => String::new(),
-    }
-}
-
-/// Whether the expression reads from `self`: `self.a`, `self.a[0]`, `self.len()`, `(self.a)`.
-fn is_self_expr(e: &syn::Expr) -> bool {
-    match e {
-        syn::Expr::Path(p) => p.qself.is_none() && p.path.is_ident("self"),
-        syn::Expr::Field(f) => is_self_expr(&f.base),
-        syn::Expr::Index(i) => is_self_expr(&i.expr),
-        syn::Expr::MethodCall(m) => is_self_expr(&m.receiver),
-        syn::Expr::Paren(p) => is_self_expr(&p.expr),
-        _ => false,
-    }
 }
 
 /// Pairs of chains that can never share an end point, where everything involved is a literal:
