@@ -16,7 +16,8 @@ fn check_passes_on_a_fresh_file_and_fails_on_a_stale_one() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let code = String::from_utf8(out.stdout).expect("utf-8");
     assert!(code.starts_with("// @generated"));
-    assert!(code.contains("impl ::kinegen::ParallelRobot<3, 2> for HapticShift"));
+    assert!(code.contains("use ::kinegen as __kinegen;"));
+    assert!(code.contains("impl __kinegen::ParallelRobot<3, 2> for HapticShift"));
 
     let dir = tempfile::tempdir().expect("tempdir");
     let fresh = dir.path().join("fresh.rs");

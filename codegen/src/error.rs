@@ -31,6 +31,26 @@ pub enum Error {
         /// What is wrong with its value.
         message: String,
     },
+    /// Two robots of one build script map to one output file (their type names have one
+    /// snake-case form), so the second would overwrite the first.
+    #[error(
+        "{} and {} both generate {} (types `{first_name}` and `{second_name}`): rename one",
+        first.display(),
+        second.display(),
+        out.display()
+    )]
+    OutputClash {
+        /// The output file.
+        out: PathBuf,
+        /// The description written there first.
+        first: PathBuf,
+        /// Its type name.
+        first_name: String,
+        /// The description that would overwrite it.
+        second: PathBuf,
+        /// Its type name.
+        second_name: String,
+    },
     /// `OUT_DIR` is not set and no output directory was given (not running under a build script).
     #[error("OUT_DIR is not set: call this from a build script or set `Builder::out_dir`")]
     NoOutDir,

@@ -5,6 +5,7 @@
 
 #![deny(warnings)]
 
+pub mod expansion;
 pub mod robots;
 pub mod sample;
 

@@ -95,18 +95,16 @@ impl<'ast> Visit<'ast> for Branches {
     }
 }
 
-/// The constructs found in every function of every `impl` in `file`, and the number of
-/// functions walked.
+/// The constructs found in every function of every `impl` in `file` (at top level or in
+/// the derive's `const _` block), and the number of functions walked.
 fn branches(file: &syn::File) -> (Vec<String>, usize) {
     let mut v = Branches::default();
     let mut functions = 0;
-    for item in &file.items {
-        if let syn::Item::Impl(imp) = item {
-            for item in &imp.items {
-                if let syn::ImplItem::Fn(f) = item {
-                    functions += 1;
-                    v.visit_impl_item_fn(f);
-                }
+    for imp in kinegen_tests::expansion::impls(file) {
+        for item in &imp.items {
+            if let syn::ImplItem::Fn(f) = item {
+                functions += 1;
+                v.visit_impl_item_fn(f);
             }
         }
     }
@@ -138,13 +136,8 @@ fn assert_branch_free(name: &str, src: &str) {
     let file = expansion(src);
     let (found, functions) = branches(&file);
     assert!(found.is_empty(), "{name}: generated code branches: {found:#?}");
-    let names: Vec<String> = file
-        .items
-        .iter()
-        .filter_map(|i| match i {
-            syn::Item::Impl(imp) => Some(imp),
-            _ => None,
-        })
+    let names: Vec<String> = kinegen_tests::expansion::impls(&file)
+        .into_iter()
         .flat_map(|imp| &imp.items)
         .filter_map(|i| match i {
             syn::ImplItem::Fn(f) => Some(f.sig.ident.to_string()),

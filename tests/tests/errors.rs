@@ -56,7 +56,7 @@ fn errors(name: &str, src: &str) -> String {
 /// errors.
 fn has_stub(name: &str, src: &str) -> bool {
     let file: syn::File = syn::parse2(expand(name, src)).expect("output parses");
-    file.items.iter().any(|item| matches!(item, syn::Item::Impl(i) if i.trait_.is_some()))
+    kinegen_tests::expansion::impls(&file).iter().any(|i| i.trait_.is_some())
 }
 
 macro_rules! fixture {
@@ -156,5 +156,27 @@ fn the_stub_follows_the_declared_task_and_runtime_path() {
     "#;
     let out = expand("inline pose robot", src).to_string();
     assert!(out.contains("compile_error"), "{out}");
-    assert!(out.contains("impl :: my_kinegen :: ParallelRobot < 3 , 3 > for Platform"), "{out}");
+    assert!(out.contains("use :: my_kinegen as __kinegen"), "{out}");
+    assert!(out.contains("impl __kinegen :: ParallelRobot < 3 , 3 > for Platform"), "{out}");
+}
+
+/// A robot of more chains than kinegen supports is one clear error (rustc's debug builds run out
+/// of stack on the code of a few hundred chains); the largest supported one is accepted.
+#[test]
+fn too_many_chains() {
+    let robot = |n: usize| {
+        let mut src = String::new();
+        for i in 0..n {
+            let angle = i as f64 * std::f64::consts::TAU / n as f64;
+            let (x, y) = (300.0 * angle.cos(), 300.0 * angle.sin());
+            src += &format!(
+                "#[chain(base = [{x}, {y}], proximal = 200.0, distal = 200.0, elbow = \"left\")]\n"
+            );
+        }
+        src + "struct Many;"
+    };
+    let max = kinegen_codegen::internals::front::MAX_CHAINS;
+    insta::assert_snapshot!(errors("too many", &robot(max + 1)), @"kinegen supports robots of up to 32 chains, found 33");
+    let input: syn::DeriveInput = syn::parse_str(&robot(max)).expect("parses");
+    assert!(kinegen_codegen::internals::attr::parse_robot(&input).is_ok());
 }

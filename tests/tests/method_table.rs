@@ -79,14 +79,9 @@ fn impl_methods(src: &str, n: usize, m: usize) -> BTreeMap<String, String> {
     let input: syn::DeriveInput = syn::parse_str(src).expect("fixture");
     let out = derive::expand(quote::ToTokens::into_token_stream(input));
     let file: syn::File = syn::parse2(out).expect("the expansion parses");
-    let imp = file
-        .items
-        .iter()
-        .find_map(|i| match i {
-            syn::Item::Impl(imp) if imp.trait_.is_some() => Some(imp),
-            _ => None,
-        })
-        .expect("a trait impl");
+    let mut impls = kinegen_tests::expansion::impls(&file);
+    impls.retain(|i| i.trait_.is_some());
+    let [imp] = impls[..] else { panic!("one trait impl, found {}", impls.len()) };
     let fns = imp.items.iter().filter_map(|i| match i {
         syn::ImplItem::Fn(f) => Some(&f.sig),
         _ => None,

@@ -129,3 +129,28 @@ fn compile_writes_only_when_the_content_changes() {
     assert_eq!(stamp, again, "an unchanged file is not rewritten");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Two robots whose names have one snake-case form would write one file: the second is an
+/// error that names both, and the first file is kept.
+#[test]
+fn two_robots_with_one_file_name_are_an_error() {
+    let dir = std::env::temp_dir().join(format!("kinegen-clash-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let a = dir.join("a.toml");
+    let b = dir.join("b.toml");
+    let body = std::fs::read_to_string(fixture("reference.toml")).expect("fixture");
+    let body = body.lines().filter(|l| !l.starts_with("name")).collect::<Vec<_>>().join("\n");
+    std::fs::write(&a, format!("name = \"HapticShift\"\n{body}\n")).expect("write");
+    std::fs::write(&b, format!("name = \"hapticShift\"\n{body}\n")).expect("write");
+    let mut builder = Builder::new();
+    builder.emit_rerun_if_changed(false).out_dir(dir.join("out"));
+    let out = builder.compile(&a).expect("the first compiles");
+    assert!(out.ends_with("haptic_shift.rs"));
+    let e = builder.compile(&b).expect_err("the second clashes");
+    assert!(matches!(e, Error::OutputClash { .. }), "{e}");
+    let text = e.to_string();
+    assert!(text.contains("a.toml") && text.contains("b.toml") && text.contains("hapticShift"));
+    // Compiling the first again is fine (a build script may run twice in one process).
+    builder.compile(&a).expect("the same robot again");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -37,10 +37,12 @@
 
 mod description;
 
+use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
-use proc_macro2::{Ident, TokenStream};
+use proc_macro2::TokenStream;
 use quote::{quote, ToTokens};
 use syn::ext::IdentExt;
 
@@ -145,7 +147,7 @@ impl Builder {
             })?;
         robot.set_runtime_path(runtime_path.to_token_stream());
         if let Some(name) = &self.type_name {
-            let ident = syn::parse_str::<Ident>(name).map_err(|_| Error::Option {
+            let ident = crate::front::type_name(name).ok_or_else(|| Error::Option {
                 option: "type_name",
                 message: format!("`{name}` is not a Rust type name"),
             })?;
@@ -202,7 +204,8 @@ impl Builder {
     ///
     /// # Errors
     /// As [`Builder::generate_to_string`], [`Error::NoOutDir`] outside a build script without
-    /// [`out_dir`](Builder::out_dir), and [`Error::Io`] if the file cannot be written.
+    /// [`out_dir`](Builder::out_dir), [`Error::OutputClash`] when another robot of this build
+    /// script already wrote the same file, and [`Error::Io`] if the file cannot be written.
     pub fn compile(&self, path: impl AsRef<Path>) -> Result<PathBuf, Error> {
         let path = path.as_ref();
         if self.emit_rerun {
@@ -215,6 +218,7 @@ impl Builder {
             None => std::env::var_os("OUT_DIR").map(PathBuf::from).ok_or(Error::NoOutDir)?,
         };
         let out = dir.join(format!("{}.rs", snake_case(&name)));
+        claim(&out, path, &name)?;
         let unchanged = fs::read_to_string(&out).is_ok_and(|old| old == code);
         if !unchanged {
             fs::create_dir_all(&dir).map_err(|source| Error::Io { path: dir.clone(), source })?;
@@ -270,12 +274,48 @@ fn robot_tokens(robot: &ValidRobot) -> TokenStream {
         );
         quote! {
             #[doc = #doc]
-            #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+            #[derive(
+                ::core::clone::Clone,
+                ::core::marker::Copy,
+                ::core::fmt::Debug,
+                ::core::default::Default,
+                ::core::cmp::PartialEq,
+                ::core::cmp::Eq,
+            )]
             pub struct #name;
         }
     };
     let imp = generate_impl(robot);
     quote!(#decl #imp)
+}
+
+/// The output files this process has written, with the description and type behind each.
+static WRITTEN: Mutex<BTreeMap<PathBuf, (PathBuf, String)>> = Mutex::new(BTreeMap::new());
+
+/// Records that `out` holds the code of type `name` from `input`.
+///
+/// # Errors
+/// [`Error::OutputClash`] when another description or type already wrote `out` in this build
+/// script: two names with one snake-case form (`HapticShift`, `hapticShift`) would otherwise
+/// overwrite each other without a word.
+fn claim(out: &Path, input: &Path, name: &str) -> Result<(), Error> {
+    // A poisoned lock only means another compile panicked; the map itself is still sound.
+    let mut written = WRITTEN.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    match written.get(out) {
+        Some((first, first_name)) if first != input || first_name != name => {
+            Err(Error::OutputClash {
+                out: out.to_path_buf(),
+                first: first.clone(),
+                first_name: first_name.clone(),
+                second: input.to_path_buf(),
+                second_name: name.to_string(),
+            })
+        }
+        _ => {
+            written.insert(out.to_path_buf(), (input.to_path_buf(), name.to_string()));
+            Ok(())
+        }
+    }
 }
 
 /// `HapticShift` → `haptic_shift`.

@@ -21,6 +21,7 @@ use quote::quote;
 use crate::model::{Chain, Robot, Task, ValidRobot};
 use keys::{Key, Kind, Need};
 pub(crate) use suggest::nearest;
+pub(crate) use values::type_name;
 use values::store;
 
 /// Which reader produced a [`Raw`]; the few rules that depend on syntax look at it.
@@ -155,6 +156,11 @@ fn placeholder_robot() -> Robot {
     }
 }
 
+/// The most chains a robot may have. Real planar parallel robots have a handful; far beyond
+/// this the straight-line bodies grow so long that rustc's debug builds run out of stack (seen
+/// from about 150 chains), so the limit is a clear error instead of a compiler crash.
+pub const MAX_CHAINS: usize = 32;
+
 /// Checks a description and builds the robot.
 ///
 /// # Errors
@@ -206,6 +212,12 @@ pub fn validate<L: Clone>(raw: Raw<L>) -> Result<ValidRobot, Vec<Problem<L>>> {
                 if min == 2 { "two" } else { "three" },
                 chains.len()
             ),
+        ));
+    }
+    if chains.len() > MAX_CHAINS {
+        problems.push(Problem::new(
+            raw.at.clone(),
+            format!("kinegen supports robots of up to {MAX_CHAINS} chains, found {}", chains.len()),
         ));
     }
     for (i, j, message) in unreachable_pairs(&chains) {
@@ -297,9 +309,10 @@ fn read_section<T, L: Clone>(
     (problems.len() == before, at)
 }
 
-/// Pairs of chains that can never share an end point, where everything involved is a literal:
-/// their bases are farther apart than their reaches (plus, on a platform, the distance between
-/// their attachment points).
+/// Pairs of chains that can never share an end point, where everything involved is a literal.
+/// With `P_i − P_j = R(γ)(c_i − c_j)` of fixed length `s` (0 for the point task) and each
+/// `|P_i − A_i| ≤ a_i + b_i = r_i`, the triangle inequality needs both
+/// `|A_i − A_j| ≤ r_i + r_j + s` and `s ≤ |A_i − A_j| + r_i + r_j`.
 fn unreachable_pairs(chains: &[Chain]) -> Vec<(usize, usize, String)> {
     let reach = |c: &Chain| {
         let attach = match &c.platform {
@@ -321,17 +334,37 @@ fn unreachable_pairs(chains: &[Chain]) -> Vec<(usize, usize, String)> {
             else {
                 continue;
             };
+            // Finite coordinates can still be so far apart that the distance overflows: then
+            // it is infinite, and larger than any finite reach.
             let d = ((xi - xj).powi(2) + (yi - yj).powi(2)).sqrt();
-            let span = ((ci.0 - cj.0).powi(2) + (ci.1 - cj.1).powi(2)).sqrt();
-            let (ri, rj) = (ri + span / 2.0, rj + span / 2.0);
-            if d.is_finite() && ri.is_finite() && rj.is_finite() && d > ri + rj {
+            let s = ((ci.0 - cj.0).powi(2) + (ci.1 - cj.1).powi(2)).sqrt();
+            let reach = ri + rj;
+            if !reach.is_finite() || d.is_nan() || s.is_nan() {
+                continue;
+            }
+            if d > reach + s {
+                let message = if s > 0.0 {
+                    format!(
+                        "chains {i} and {j} can never meet: their bases are {d} mm apart but \
+                         their combined reach plus the distance of their attachment points is {} \
+                         mm",
+                        reach + s
+                    )
+                } else {
+                    format!(
+                        "chains {i} and {j} can never meet: their bases are {d} mm apart but \
+                         their combined reach is {reach} mm"
+                    )
+                };
+                out.push((i, j, message));
+            } else if s > d + reach {
                 out.push((
                     i,
                     j,
                     format!(
-                        "chains {i} and {j} can never meet: their bases are {d} mm apart but \
-                         their combined reach is {} mm",
-                        ri + rj
+                        "chains {i} and {j} can never meet: their attachment points are {s} mm \
+                         apart but their bases are {d} mm apart and their combined reach is \
+                         {reach} mm"
                     ),
                 ));
             }

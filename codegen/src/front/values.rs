@@ -2,7 +2,7 @@
 //! counts as a runtime expression (a Rust expression on `self`; in TOML, a string holding one).
 
 use proc_macro2::Ident;
-use quote::{quote, ToTokens};
+use quote::ToTokens;
 
 use super::keys::{Key, Kind};
 use super::{nearest, Front, Item, Problem, RawValue};
@@ -50,7 +50,12 @@ pub(super) fn store<T, L: Clone>(
         }
         Kind::Path(set) => match &item.value {
             RawValue::Expr(e) => match &**e {
-                syn::Expr::Path(p) if p.qself.is_none() => set(target, p.path.to_token_stream()),
+                // A module path: generic arguments (`a::<T>`) name no crate.
+                syn::Expr::Path(p)
+                    if p.qself.is_none() && p.path.segments.iter().all(|s| s.arguments.is_none()) =>
+                {
+                    set(target, p.path.to_token_stream())
+                }
                 _ => {
                     return Err(Problem::new(
                         item.at.clone(),
@@ -66,9 +71,9 @@ pub(super) fn store<T, L: Clone>(
             }
         },
         Kind::TypeName(set) => match &item.value {
-            RawValue::Text(t) => match syn::parse_str::<Ident>(t) {
-                Ok(ident) => set(target, ident),
-                Err(_) => {
+            RawValue::Text(t) => match type_name(t) {
+                Some(ident) => set(target, ident),
+                None => {
                     return Err(Problem::new(
                         item.at.clone(),
                         format!("`{name}` must be a Rust type name, found `\"{t}\"`"),
@@ -124,11 +129,7 @@ fn point<L: Clone>(key: &str, item: &Item<L>, front: Front) -> Result<[Value; 2]
             // `self.b[i]` indexed again needs no parentheses (every accepted expression is a
             // postfix chain or parenthesised), and then reads exactly like `self.b[i][0]`
             // written out, so both share one parameter.
-            Some(Ok(e)) => Ok([0usize, 1].map(|i| {
-                let i = proc_macro2::Literal::usize_unsuffixed(i);
-                let tokens = e.tokens();
-                Value::Runtime(RuntimeExpr::new(quote!(#tokens[#i])))
-            })),
+            Some(Ok(e)) => Ok([0, 1].map(|i| Value::Runtime(RuntimeExpr::coordinate(e.tokens(), i)))),
             Some(Err(problem)) => Err(Problem::new(item.at.clone(), format!("`{key}`: {problem}"))),
             None => Err(Problem::new(
                 item.at.clone(),
@@ -185,3 +186,9 @@ fn is_self_expr(e: &syn::Expr) -> bool {
     }
 }
 
+
+/// `s` as a type name, if it is exactly one identifier (raw ones such as `r#Type` included; no
+/// surrounding whitespace, comments or other tokens).
+pub(crate) fn type_name(s: &str) -> Option<Ident> {
+    syn::parse_str::<Ident>(s).ok().filter(|ident| *ident == s)
+}

@@ -98,19 +98,19 @@ impl Context {
         quote!(fn #name<T: #rt::Real>(&self, #x: &#vector<T, #m> #extra) -> #ret)
     }
 
-    /// The return value of `method` built from the emitted outputs.
+    /// The return value of `method` built from the emitted outputs. Matrices and vectors are
+    /// built with `From` by its full path (the target type comes from the signature), so the
+    /// code also compiles under `#![no_implicit_prelude]`.
     fn value(&self, method: &Method, out: &[TokenStream]) -> TokenStream {
         let (n, m) = self.sizes;
-        let (vector, matrix) = (self.vector(), self.matrix());
-        let (nl, ml) = (&self.n, &self.m);
+        let vector = self.vector();
         let matrix_of = |vals: &[TokenStream], rows: usize| {
             // nalgebra's `From<[[T; R]; C]>` takes columns; outputs are row-major.
             let cols = (0..m).map(|c| {
                 let col = (0..rows).map(|r| &vals[r * m + c]);
                 quote!([#(#col),*])
             });
-            let rows = Literal::usize_unsuffixed(rows);
-            quote!(#matrix::<T, #rows, #ml>::from([#(#cols),*]))
+            quote!(::core::convert::From::from([#(#cols),*]))
         };
         let points = |dim: usize| {
             let d = Literal::usize_unsuffixed(dim);
@@ -118,7 +118,7 @@ impl Context {
             quote!([#(#pts),*])
         };
         match method.shape {
-            Shape::Vector => quote!(#vector::<T, #nl>::from([#(#out),*])),
+            Shape::Vector => quote!(::core::convert::From::from([#(#out),*])),
             Shape::Points => points(2),
             Shape::Lines => points(3),
             Shape::Matrix => matrix_of(out, n),
@@ -139,7 +139,7 @@ impl Context {
 
 /// The `impl ParallelRobot<N, M> for Name` block (and nothing else) for `robot`.
 pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
-    let ctx = Context::new(&robot.runtime_path, robot.chains.len(), robot.task.dimension());
+    let ctx = Context::new(&quote!(__kinegen), robot.chains.len(), robot.task.dimension());
     let (rt, nl, ml) = (&ctx.rt, &ctx.n, &ctx.m);
     let name = &robot.name;
     let mut k = Kinematics::build(robot);
@@ -202,25 +202,40 @@ pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
         });
     }
 
+    let value = |v: &Value| match v {
+        Value::Literal(c) => float_literal(*c),
+        Value::Runtime(e) => e.tokens().clone(),
+    };
+    // A point written whole (`base = self.b[0]`) is reported whole, so rustc checks that it is
+    // an `[f64; 2]` and points at it when it is not (an index past its end would panic instead).
+    let point = |p: &[Value; 2]| match p {
+        [Value::Runtime(x), Value::Runtime(y)] => match (x.whole(), y.whole()) {
+            (Some((wx, 0)), Some((wy, 1))) if wx.to_string() == wy.to_string() => wx.clone(),
+            _ => {
+                let (x, y) = (value(&p[0]), value(&p[1]));
+                quote!([#x, #y])
+            }
+        },
+        _ => {
+            let (x, y) = (value(&p[0]), value(&p[1]));
+            quote!([#x, #y])
+        }
+    };
     let chains = robot.chains.iter().map(|c| {
-        let v = |v: &Value| match v {
-            Value::Literal(c) => float_literal(*c),
-            Value::Runtime(e) => e.tokens().clone(),
-        };
-        let (bx, by, a, b) = (v(&c.base[0]), v(&c.base[1]), v(&c.proximal), v(&c.distal));
+        let (base, a, b) = (point(&c.base), value(&c.proximal), value(&c.distal));
         let elbow = match c.elbow {
             Elbow::Left => quote!(#rt::Elbow::Left),
             Elbow::Right => quote!(#rt::Elbow::Right),
         };
         let platform = match &c.platform {
-            Some([cx, cy]) => {
-                let (cx, cy) = (v(cx), v(cy));
-                quote!(::core::option::Option::Some([#cx, #cy]))
+            Some(p) => {
+                let p = point(p);
+                quote!(::core::option::Option::Some(#p))
             }
             None => quote!(::core::option::Option::None),
         };
         quote!(#rt::ChainGeometry {
-            base: [#bx, #by],
+            base: #base,
             proximal: #a,
             distal: #b,
             elbow: #elbow,
@@ -228,32 +243,55 @@ pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
         })
     });
 
-    quote! {
-        #[automatically_derived]
-        #[allow(clippy::all, clippy::pedantic, clippy::nursery)]
-        impl #rt::ParallelRobot<#nl, #ml> for #name {
-            fn chains(&self) -> [#rt::ChainGeometry; #nl] {
-                [#(#chains),*]
+    within_runtime(
+        &robot.runtime_path,
+        quote! {
+            #[automatically_derived]
+            #[allow(clippy::all, clippy::pedantic, clippy::nursery)]
+            impl #rt::ParallelRobot<#nl, #ml> for #name {
+                fn chains(&self) -> [#rt::ChainGeometry; #nl] {
+                    [#(#chains),*]
+                }
+                #fns
             }
-            #fns
-        }
+        },
+    )
+}
+
+/// `items` inside an anonymous `const` with the runtime imported once as `__kinegen`: the runtime
+/// path is resolved in one place, so a wrong `crate = ..` path is one error, not one per use, and
+/// the alias cannot clash with the user's names.
+fn within_runtime(runtime_path: &TokenStream, items: TokenStream) -> TokenStream {
+    quote! {
+        const _: () = {
+            use #runtime_path as __kinegen;
+            #items
+        };
     }
 }
 
 /// `impl ParallelRobot<N, M> for name` with unreachable bodies: what the derive emits beside its
 /// errors so that uses of the type do not pile up follow-on errors.
-pub fn stub_impl(name: &Ident, runtime_path: &TokenStream, chains: usize, dimension: usize) -> TokenStream {
-    let ctx = Context::new(runtime_path, chains, dimension);
+pub fn stub_impl(
+    name: &Ident,
+    runtime_path: &TokenStream,
+    chains: usize,
+    dimension: usize,
+) -> TokenStream {
+    let ctx = Context::new(&quote!(__kinegen), chains, dimension);
     let (rt, nl, ml) = (&ctx.rt, &ctx.n, &ctx.m);
     let fns = METHODS.iter().map(|m| {
         let signature = ctx.signature(m, false);
         quote!(#signature { ::core::unreachable!() })
     });
-    quote! {
-        #[automatically_derived]
-        impl #rt::ParallelRobot<#nl, #ml> for #name {
-            fn chains(&self) -> [#rt::ChainGeometry; #nl] { ::core::unreachable!() }
-            #(#fns)*
-        }
-    }
+    within_runtime(
+        runtime_path,
+        quote! {
+            #[automatically_derived]
+            impl #rt::ParallelRobot<#nl, #ml> for #name {
+                fn chains(&self) -> [#rt::ChainGeometry; #nl] { ::core::unreachable!() }
+                #(#fns)*
+            }
+        },
+    )
 }

@@ -90,13 +90,30 @@ impl Elbow {
 pub struct RuntimeExpr {
     tokens: TokenStream,
     text: String,
+    /// For one coordinate of a point written whole (`base = self.b[0]`): the whole expression
+    /// and the coordinate's index.
+    whole: Option<(TokenStream, usize)>,
 }
 
 impl RuntimeExpr {
     /// Wraps the tokens of an expression.
     pub fn new(tokens: TokenStream) -> Self {
         let text = tokens.to_string();
-        RuntimeExpr { tokens, text }
+        RuntimeExpr { tokens, text, whole: None }
+    }
+
+    /// Coordinate `index` of `whole`, an expression of type `[f64; 2]`: the expression
+    /// `whole[index]`, remembering that it came from a point written whole.
+    pub fn coordinate(whole: &TokenStream, index: usize) -> Self {
+        let i = proc_macro2::Literal::usize_unsuffixed(index);
+        let mut e = RuntimeExpr::new(quote::quote!(#whole[#i]));
+        e.whole = Some((whole.clone(), index));
+        e
+    }
+
+    /// The whole point this is a coordinate of, with the coordinate's index.
+    pub fn whole(&self) -> Option<(&TokenStream, usize)> {
+        self.whole.as_ref().map(|(w, i)| (w, *i))
     }
 
     /// The expression's tokens.
