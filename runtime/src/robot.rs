@@ -141,6 +141,18 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
         k: &SVector<T, N>,
     ) -> SMatrix<T, M, M>;
 
+    /// One Gauss–Newton step of forward kinematics (docs/model.md §10): from the pose `x`
+    /// towards the pose whose inverse kinematics is the measured `theta` (rad, any real value;
+    /// each difference is wrapped to `(−π, π]`),
+    /// `x + (JᵀJ)⁻¹ Jᵀ wrap(θ − θ(x))`.
+    ///
+    /// This is what a controller calls once or twice per tick from the last pose: the step
+    /// shares its work with `θ(x)` and `J` in one straight-line body, and from a nearby pose it
+    /// converges quadratically. For a redundant robot (`N > M`) its fixed point is the
+    /// least-squares pose. Like every generated method it never branches: where `JᵀJ` is
+    /// singular or `x` is unreachable the result is non-finite. The orientation is not wrapped.
+    fn forward_step<T: Real>(&self, theta: &SVector<T, N>, x: &SVector<T, M>) -> SVector<T, M>;
+
     /// Checks that every chain can reach `x` and none is singular there.
     ///
     /// # Errors

@@ -130,6 +130,7 @@ const REQUIRED: &[&str] = &[
     "jacobian",
     "hessian",
     "jacobian_and_hessian",
+    "forward_step",
 ];
 
 fn assert_branch_free(name: &str, src: &str) {

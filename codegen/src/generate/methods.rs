@@ -14,6 +14,8 @@ pub enum Args {
     Torques,
     /// `(&self, x, tau, k)`.
     TorquesAndStiffnesses,
+    /// `(&self, theta, x)`: measured actuator angles, then the pose to start from.
+    AnglesThenPose,
 }
 
 /// What a method returns, so the emitter can build the value from the program's outputs.
@@ -33,6 +35,8 @@ pub enum Shape {
     Slices,
     /// `(SMatrix<T, N, M>, [SMatrix<T, N, M>; M])`.
     MatrixAndSlices,
+    /// `SVector<T, M>`, a pose.
+    Pose,
 }
 
 /// One generated method.
@@ -163,5 +167,13 @@ pub const METHODS: &[Method] = &[
         args: Args::TorquesAndStiffnesses,
         shape: Shape::Square,
         outputs: |k| k.screw_stiffness.concat(),
+    },
+    Method {
+        name: "forward_step",
+        doc: "One Gauss–Newton step of forward kinematics: `x + (JᵀJ)⁻¹ Jᵀ wrap(θ − θ(x))` for \
+              measured angles `theta` (rad, any real value) from the pose `x`.",
+        args: Args::AnglesThenPose,
+        shape: Shape::Pose,
+        outputs: |k| k.forward_step.clone(),
     },
 ];

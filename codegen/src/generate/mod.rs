@@ -79,11 +79,15 @@ impl Context {
         let (rt, n, m) = (&self.rt, &self.n, &self.m);
         let (vector, matrix) = (self.vector(), self.matrix());
         let arg = |name: &str| if used { format_ident!("{name}") } else { format_ident!("_{name}") };
-        let (x, tau, k) = (arg("x"), arg("tau"), arg("k"));
-        let extra = match method.args {
-            Args::Pose => quote!(),
-            Args::Torques => quote!(, #tau: &#vector<T, #n>),
-            Args::TorquesAndStiffnesses => quote!(, #tau: &#vector<T, #n>, #k: &#vector<T, #n>),
+        let (x, tau, k, theta) = (arg("x"), arg("tau"), arg("k"), arg("theta"));
+        let pose = quote!(#x: &#vector<T, #m>);
+        let args = match method.args {
+            Args::Pose => pose,
+            Args::Torques => quote!(#pose, #tau: &#vector<T, #n>),
+            Args::TorquesAndStiffnesses => {
+                quote!(#pose, #tau: &#vector<T, #n>, #k: &#vector<T, #n>)
+            }
+            Args::AnglesThenPose => quote!(#theta: &#vector<T, #n>, #pose),
         };
         let ret = match method.shape {
             Shape::Vector => quote!(#vector<T, #n>),
@@ -93,9 +97,10 @@ impl Context {
             Shape::Lines => quote!([#vector<T, 3>; #n]),
             Shape::Slices => quote!([#matrix<T, #n, #m>; #m]),
             Shape::MatrixAndSlices => quote!((#matrix<T, #n, #m>, [#matrix<T, #n, #m>; #m])),
+            Shape::Pose => quote!(#vector<T, #m>),
         };
         let name = Ident::new(method.name, Span::call_site());
-        quote!(fn #name<T: #rt::Real>(&self, #x: &#vector<T, #m> #extra) -> #ret)
+        quote!(fn #name<T: #rt::Real>(&self, #args) -> #ret)
     }
 
     /// The return value of `method` built from the emitted outputs. Matrices and vectors are
@@ -118,7 +123,7 @@ impl Context {
             quote!([#(#pts),*])
         };
         match method.shape {
-            Shape::Vector => quote!(::core::convert::From::from([#(#out),*])),
+            Shape::Vector | Shape::Pose => quote!(::core::convert::From::from([#(#out),*])),
             Shape::Points => points(2),
             Shape::Lines => points(3),
             Shape::Matrix => matrix_of(out, n),
@@ -147,7 +152,8 @@ pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
     // Where each symbol's value comes from: the arguments `x`, `tau`, `k`, or a runtime
     // parameter read from `self` (converted to `T` once per call).
     let mut sources: Vec<(crate::expr::ExprId, TokenStream)> = Vec::new();
-    for (arg, symbols) in [("x", &k.input), ("tau", &k.torques), ("k", &k.stiffnesses)] {
+    let args = [("x", &k.input), ("tau", &k.torques), ("k", &k.stiffnesses), ("theta", &k.angles)];
+    for (arg, symbols) in args {
         let arg = Ident::new(arg, Span::call_site());
         for (i, id) in symbols.iter().enumerate() {
             let i = Literal::usize_unsuffixed(i);

@@ -15,6 +15,8 @@
 //!   `J_i = (H·perp(d) − σ(D² − g)·d)/(D²H)`, and the angles are `atan2`s of those (positive
 //!   common factors cancel in `atan2`).
 
+mod forward;
+
 use std::collections::HashMap;
 
 use crate::expr::{ExprId, ExprPool};
@@ -31,6 +33,9 @@ pub struct ChainExprs {
     pub distal_direction: [ExprId; 2],
     /// `θ_i`, the actuated joint angle (rad).
     pub theta: ExprId,
+    /// `D_i²(B_i − A_i)`: the proximal direction scaled by a positive factor (`θ_i` is its
+    /// angle).
+    pub proximal_scaled: [ExprId; 2],
     /// `r_i`, the signed moment arm (mm).
     pub moment_arm: ExprId,
     /// `φ_i`, the signed deviation angle (rad).
@@ -71,6 +76,10 @@ pub struct Kinematics {
     pub stiffness: Vec<Vec<ExprId>>,
     /// `Ks`, the screw stiffness of docs/model.md §3 (point) or §9 (pose), row-major `M×M`.
     pub screw_stiffness: Vec<Vec<ExprId>>,
+    /// Measured actuator angles `θ_i` (rad), symbols `__theta{i}`, the input of the forward step.
+    pub angles: Vec<ExprId>,
+    /// One Gauss–Newton step of forward kinematics from `X` towards `angles` (docs/model.md §10).
+    pub forward_step: Vec<ExprId>,
 }
 
 impl Kinematics {
@@ -142,7 +151,22 @@ impl Kinematics {
         }
         let (stiffness, screw_stiffness) =
             build_stiffness(&mut pool, &chains, &torques, &stiffnesses);
-        Kinematics { pool, input, params, chains, torques, stiffnesses, stiffness, screw_stiffness }
+        // Built last, so the ids (and the canonical operand order) of everything above do not
+        // depend on it.
+        let angles: Vec<ExprId> = (0..n).map(|i| pool.symbol(format!("__theta{i}"))).collect();
+        let forward_step = forward::forward_step(&mut pool, &chains, &input, &angles);
+        Kinematics {
+            pool,
+            input,
+            params,
+            chains,
+            torques,
+            stiffnesses,
+            stiffness,
+            screw_stiffness,
+            angles,
+            forward_step,
+        }
     }
 }
 
@@ -291,6 +315,7 @@ fn build_chain(
         platform_offset: None,
         distal_direction: s,
         theta,
+        proximal_scaled: ba_d2,
         moment_arm: r,
         deviation,
         link_angle,
