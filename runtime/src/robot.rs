@@ -153,6 +153,32 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
     /// singular or `x` is unreachable the result is non-finite. The orientation is not wrapped.
     fn forward_step<T: Real>(&self, theta: &SVector<T, N>, x: &SVector<T, M>) -> SVector<T, M>;
 
+    /// `M(x)`, the task-space mass matrix (docs/model.md §12): kg for the position block, kg·mm
+    /// between position and orientation, kg·mm² for the orientation, such that the kinetic
+    /// energy of every declared body is `T = ½ ẋᵀ M ẋ` (kg·mm²/s²). Symmetric, and positive
+    /// definite when every moving body has mass; zero for a massless robot.
+    fn mass_matrix<T: Real>(&self, x: &SVector<T, M>) -> SMatrix<T, M, M>;
+
+    /// `W_dyn = 1e-3 · (M ẍ + c(x, ẋ) + ∂V/∂x)`: the load (N, and N·mm about `C` for the pose
+    /// task) the actuators must add to the static load `F` so the robot follows `x(t)` with
+    /// velocity `xd` (mm/s, rad/s) and acceleration `xdd` (mm/s², rad/s²); `c` holds the
+    /// Coriolis and centrifugal loads, `∂V/∂x` the weights. Distribute `W_dyn + F` with any
+    /// method of [`distribution`](crate::distribution). Derived symbolically from the kinetic and
+    /// potential energy (docs/model.md §12).
+    fn inverse_dynamics<T: Real>(
+        &self,
+        x: &SVector<T, M>,
+        xd: &SVector<T, M>,
+        xdd: &SVector<T, M>,
+    ) -> SVector<T, M>;
+
+    /// `1e-3 · T`: the kinetic energy (N·mm) of every declared body at velocity `xd`.
+    fn kinetic_energy<T: Real>(&self, x: &SVector<T, M>, xd: &SVector<T, M>) -> T;
+
+    /// `1e-3 · V = −1e-3 Σ m g·centre`: the potential energy (N·mm) of every weight, measured
+    /// from the origin, so `ẋᵀ W_dyn = d(T + V)/dt`.
+    fn potential_energy<T: Real>(&self, x: &SVector<T, M>) -> T;
+
     /// Checks that every chain can reach `x` and none is singular there.
     ///
     /// # Errors

@@ -531,7 +531,7 @@ fn every_problem_is_reported_at_once() {
     `proximal` must be a finite length > 0 mm, found 0
     a pose robot needs at least three chains, found 2
     chain 0 is missing `platform`, required for `task = "pose"`
-    unknown key `distl` (expected one of `base`, `proximal`, `distal`, `elbow`, `platform`); did you mean `distal`?
+    unknown key `distl`; did you mean `distal`?
     "#);
 }
 
@@ -541,16 +541,13 @@ fn robot_keys_are_listed_per_syntax() {
     let case = CASES.iter().find(|c| c.name == "unknown_robot_key").expect("case");
     let derive = derive_problems(case.derive);
     assert_eq!(derive.len(), 1);
-    assert_eq!(derive[0].0, "unknown key `speed` (expected one of `task`, `crate`)");
+    assert_eq!(derive[0].0, "unknown key `speed` (expected one of `task`, `crate`, `gravity`, `payload_mass`, `platform_mass`, `platform_com`, `platform_inertia`)");
     let toml = toml_problems(
         "robot_key",
         "name = \"Bad\"\nnaem = 1\n[[chain]]\nbase = [0, 0]\nproximal = 1\ndistal = 1\nelbow = \"left\"\n[[chain]]\nbase = [1, 0]\nproximal = 1\ndistal = 1\nelbow = \"left\"\n",
     );
     assert_eq!(
         toml,
-        [(
-            "unknown key `naem` (expected one of `task`, `name`); did you mean `name`?".to_string(),
-            "naem".to_string()
-        )]
+        [("unknown key `naem`; did you mean `name`?".to_string(), "naem".to_string())]
     );
 }

@@ -28,7 +28,7 @@ fn error_of(name: &str) -> (usize, usize, String) {
 fn bad_descriptions_point_at_the_mistake() {
     // Lines and columns are 1-based; each points at the key or value at fault.
     let cases: &[(&str, usize, usize, &str)] = &[
-        ("unknown_key.toml", 5, 1, "unknown key `proximl` (expected one of `base`, `proximal`, `distal`, `elbow`, `platform`); did you mean `proximal`?"),
+        ("unknown_key.toml", 5, 1, "unknown key `proximl`; did you mean `proximal`?"),
         ("missing_key.toml", 3, 1, "chain 0 is missing `distal`"),
         (
             "wrong_type.toml",

@@ -153,6 +153,7 @@ fn placeholder_robot() -> Robot {
         task: Task::Point,
         chains: Vec::new(),
         runtime_path: quote!(::kinegen),
+        bodies: Default::default(),
     }
 }
 
@@ -169,15 +170,23 @@ pub const MAX_CHAINS: usize = 32;
 /// positive, coordinates that are not finite, a key that does not fit the task, too few chains
 /// for the task, and chains whose literal bases are too far apart to ever meet.
 pub fn validate<L: Clone>(raw: Raw<L>) -> Result<ValidRobot, Vec<Problem<L>>> {
+    // The task decides which keys fit, robot-level ones included, wherever `task` is written.
+    let task = raw.outline().task;
     let mut problems = raw.problems;
     let front = raw.front;
     let mut robot = placeholder_robot();
     if let Some(name) = raw.name {
         robot.name = name;
     }
-    let _ =
-        read_section(&raw.robot, keys::ROBOT, front, None, &raw.at, &mut robot, &mut problems);
-    let task = robot.task;
+    let _ = read_section(
+        &raw.robot,
+        keys::ROBOT,
+        front,
+        (task, None),
+        &raw.at,
+        &mut robot,
+        &mut problems,
+    );
     let mut chains = Vec::with_capacity(raw.chains.len());
     // Per chain: where its `base` was written, for the reach check; `None` for a chain that
     // already has a problem, so it is not reported again.
@@ -187,7 +196,7 @@ pub fn validate<L: Clone>(raw: Raw<L>) -> Result<ValidRobot, Vec<Problem<L>>> {
         let base = if section.unreadable {
             None
         } else {
-            let chain_of = Some((i, task));
+            let chain_of = (task, Some(i));
             let (ok, at) = read_section(
                 &section.entries,
                 keys::CHAIN,
@@ -235,13 +244,13 @@ pub fn validate<L: Clone>(raw: Raw<L>) -> Result<ValidRobot, Vec<Problem<L>>> {
 }
 
 /// Reads the entries of one section into `target` with the key table `keys`; returns whether
-/// the section was free of problems and where each key's value was written. `chain` is the
-/// chain's index and the task, for chain sections.
+/// the section was free of problems and where each key's value was written. `at` is the task
+/// and, for a chain section, the chain's index.
 fn read_section<T, L: Clone>(
     entries: &[Entry<L>],
     keys: &'static [Key<T>],
     front: Front,
-    chain: Option<(usize, Task)>,
+    (actual, chain): (Task, Option<usize>),
     section_at: &L,
     target: &mut T,
     problems: &mut Vec<Problem<L>>,
@@ -251,14 +260,15 @@ fn read_section<T, L: Clone>(
     let mut seen: HashMap<&'static str, (L, L)> = HashMap::new();
     for entry in entries {
         let Some(key) = keys.iter().find(|k| k.name == entry.key && k.is_for(front)) else {
-            let list = known.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(", ");
-            let hint = nearest(&entry.key, &known).map_or(String::new(), |k| {
-                format!("; did you mean `{k}`?")
-            });
-            problems.push(Problem::new(
-                entry.key_at.clone(),
-                format!("unknown key `{}` (expected one of {list}){hint}", entry.key),
-            ));
+            // A likely typo gets its correction; anything else the list of keys.
+            let message = match nearest(&entry.key, &known) {
+                Some(k) => format!("unknown key `{}`; did you mean `{k}`?", entry.key),
+                None => {
+                    let list = known.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>();
+                    format!("unknown key `{}` (expected one of {})", entry.key, list.join(", "))
+                }
+            };
+            problems.push(Problem::new(entry.key_at.clone(), message));
             continue;
         };
         if let Some((first, _)) = seen.get(key.name) {
@@ -269,7 +279,7 @@ fn read_section<T, L: Clone>(
             continue;
         }
         seen.insert(key.name, (entry.key_at.clone(), entry.value.at.clone()));
-        if let (Need::Task { task, why }, Some((_, actual))) = (key.need, chain) {
+        if let Need::Task { task, why } | Need::OnlyFor { task, why } = key.need {
             if actual != task {
                 problems.push(Problem::new(
                     entry.value.at.clone(),
@@ -283,10 +293,10 @@ fn read_section<T, L: Clone>(
         }
     }
     for key in keys.iter().filter(|k| k.is_for(front)) {
-        let required = match (key.need, chain) {
-            (Need::Required, _) => true,
-            (Need::Task { task, .. }, Some((_, actual))) => task == actual,
-            _ => false,
+        let required = match key.need {
+            Need::Required => true,
+            Need::Task { task, .. } => task == actual,
+            Need::Optional | Need::OnlyFor { .. } => false,
         };
         // A key written with a typo already has a "did you mean" problem; not also "missing".
         let mentioned = entries
@@ -294,12 +304,12 @@ fn read_section<T, L: Clone>(
             .any(|e| e.key == key.name || nearest(&e.key, &known) == Some(key.name));
         if required && !mentioned {
             let message = match (key.need, chain) {
-                (Need::Task { task, .. }, Some((i, _))) => format!(
+                (Need::Task { task, .. }, Some(i)) => format!(
                     "chain {i} is missing `{}`, required for `task = \"{}\"`",
                     key.name,
                     task.as_str()
                 ),
-                (_, Some((i, _))) => format!("chain {i} is missing `{}`", key.name),
+                (_, Some(i)) => format!("chain {i} is missing `{}`", key.name),
                 (_, None) => format!("the robot is missing `{}`", key.name),
             };
             problems.push(Problem::new(section_at.clone(), message));

@@ -18,7 +18,7 @@ pub(super) fn store<T, L: Clone>(
     let name = key.name;
     match &key.kind {
         Kind::Length(set) => {
-            let v = scalar(name, item, front)?;
+            let v = scalar(name, key.unit, item, front)?;
             if let Value::Literal(x) = v {
                 if !x.is_finite() || x <= 0.0 {
                     return Err(Problem::new(
@@ -29,7 +29,31 @@ pub(super) fn store<T, L: Clone>(
             }
             set(target, v);
         }
-        Kind::Point(set) => set(target, point(name, item, front)?),
+        Kind::NonNegative(set) => {
+            let v = scalar(name, key.unit, item, front)?;
+            if let Value::Literal(x) = v {
+                if !x.is_finite() || x < 0.0 {
+                    return Err(Problem::new(
+                        item.at.clone(),
+                        format!("`{name}` must be finite and ≥ 0, found {x}"),
+                    ));
+                }
+            }
+            set(target, v);
+        }
+        Kind::Offset(set) => {
+            let v = scalar(name, key.unit, item, front)?;
+            if let Value::Literal(x) = v {
+                if !x.is_finite() {
+                    return Err(Problem::new(
+                        item.at.clone(),
+                        format!("`{name}` must be finite, found {x}"),
+                    ));
+                }
+            }
+            set(target, v);
+        }
+        Kind::Point(set) => set(target, point(name, key.unit, item, front)?),
         Kind::Choice(names, set) => {
             let expected =
                 names.iter().map(|n| format!("`\"{n}\"`")).collect::<Vec<_>>().join(" or ");
@@ -92,7 +116,12 @@ pub(super) fn store<T, L: Clone>(
 }
 
 /// A finite number or a runtime `f64` (the caller checks ranges).
-fn scalar<L: Clone>(key: &str, item: &Item<L>, front: Front) -> Result<Value, Problem<L>> {
+fn scalar<L: Clone>(
+    key: &str,
+    unit: &str,
+    item: &Item<L>,
+    front: Front,
+) -> Result<Value, Problem<L>> {
     if let RawValue::Number(x) = item.value {
         return Ok(Value::Literal(x));
     }
@@ -102,7 +131,8 @@ fn scalar<L: Clone>(key: &str, item: &Item<L>, front: Front) -> Result<Value, Pr
         None => Err(Problem::new(
             item.at.clone(),
             format!(
-                "`{key}` expects a number (mm) or a `self.` expression of type `f64`{}",
+                "`{key}` expects a number{} or a `self.` expression of type `f64`{}",
+                in_unit(unit),
                 other_hint(&item.value, front)
             ),
         )),
@@ -110,11 +140,16 @@ fn scalar<L: Clone>(key: &str, item: &Item<L>, front: Front) -> Result<Value, Pr
 }
 
 /// A pair `[x, y]` of finite numbers or runtime values, or one runtime `[f64; 2]`.
-fn point<L: Clone>(key: &str, item: &Item<L>, front: Front) -> Result<[Value; 2], Problem<L>> {
+fn point<L: Clone>(
+    key: &str,
+    unit: &str,
+    item: &Item<L>,
+    front: Front,
+) -> Result<[Value; 2], Problem<L>> {
     match &item.value {
         RawValue::List(xy) if xy.len() == 2 => {
             let coordinate = |c: &Item<L>| {
-                let v = scalar(key, c, front)?;
+                let v = scalar(key, unit, c, front)?;
                 match v {
                     Value::Literal(x) if !x.is_finite() => Err(Problem::new(
                         c.at.clone(),
@@ -134,8 +169,9 @@ fn point<L: Clone>(key: &str, item: &Item<L>, front: Front) -> Result<[Value; 2]
             None => Err(Problem::new(
                 item.at.clone(),
                 format!(
-                    "`{key}` expects a pair `[x, y]` of numbers (mm) or a `self.` expression of \
+                    "`{key}` expects a pair `[x, y]` of numbers{} or a `self.` expression of \
                      type `[f64; 2]`{}",
+                    in_unit(unit),
                     other_hint(value, front)
                 ),
             )),
@@ -191,4 +227,13 @@ fn is_self_expr(e: &syn::Expr) -> bool {
 /// surrounding whitespace, comments or other tokens).
 pub(crate) fn type_name(s: &str) -> Option<Ident> {
     syn::parse_str::<Ident>(s).ok().filter(|ident| *ident == s)
+}
+
+/// ` (mm)` for a unit, nothing without one.
+fn in_unit(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" ({unit})")
+    }
 }

@@ -16,6 +16,10 @@ pub enum Args {
     TorquesAndStiffnesses,
     /// `(&self, theta, x)`: measured actuator angles, then the pose to start from.
     AnglesThenPose,
+    /// `(&self, x, xd)`: the pose and its velocity.
+    PoseVelocity,
+    /// `(&self, x, xd, xdd)`: the pose, its velocity and its acceleration.
+    PoseVelocityAcceleration,
 }
 
 /// What a method returns, so the emitter can build the value from the program's outputs.
@@ -35,8 +39,10 @@ pub enum Shape {
     Slices,
     /// `(SMatrix<T, N, M>, [SMatrix<T, N, M>; M])`.
     MatrixAndSlices,
-    /// `SVector<T, M>`, a pose.
+    /// `SVector<T, M>`, a pose or a wrench.
     Pose,
+    /// `T`, one number.
+    Scalar,
 }
 
 /// One generated method.
@@ -175,5 +181,34 @@ pub const METHODS: &[Method] = &[
         args: Args::AnglesThenPose,
         shape: Shape::Pose,
         outputs: |k| k.forward_step.clone(),
+    },
+    Method {
+        name: "mass_matrix",
+        doc: "`M(x)`: the task-space mass matrix (kg, kg·mm, kg·mm²), with `T = ½ ẋᵀ M ẋ`.",
+        args: Args::Pose,
+        shape: Shape::Square,
+        outputs: |k| k.mass_matrix.concat(),
+    },
+    Method {
+        name: "inverse_dynamics",
+        doc: "`W_dyn = 1e-3 (M ẍ + c(x, ẋ) + ∂V/∂x)`: the load of motion and weight (N, N·mm) for \
+              velocity `xd` and acceleration `xdd` (mm/s, mm/s²; rad/s, rad/s² for `γ`).",
+        args: Args::PoseVelocityAcceleration,
+        shape: Shape::Pose,
+        outputs: |k| k.inverse_dynamics.clone(),
+    },
+    Method {
+        name: "kinetic_energy",
+        doc: "`1e-3 · T`: the kinetic energy (N·mm) at velocity `xd`.",
+        args: Args::PoseVelocity,
+        shape: Shape::Scalar,
+        outputs: |k| vec![k.kinetic_energy],
+    },
+    Method {
+        name: "potential_energy",
+        doc: "`1e-3 · V`: the potential energy of every weight (N·mm), measured from the origin.",
+        args: Args::Pose,
+        shape: Shape::Scalar,
+        outputs: |k| vec![k.potential_energy],
     },
 ];

@@ -80,6 +80,7 @@ impl Context {
         let (vector, matrix) = (self.vector(), self.matrix());
         let arg = |name: &str| if used { format_ident!("{name}") } else { format_ident!("_{name}") };
         let (x, tau, k, theta) = (arg("x"), arg("tau"), arg("k"), arg("theta"));
+        let (xd, xdd) = (arg("xd"), arg("xdd"));
         let pose = quote!(#x: &#vector<T, #m>);
         let args = match method.args {
             Args::Pose => pose,
@@ -88,6 +89,10 @@ impl Context {
                 quote!(#pose, #tau: &#vector<T, #n>, #k: &#vector<T, #n>)
             }
             Args::AnglesThenPose => quote!(#theta: &#vector<T, #n>, #pose),
+            Args::PoseVelocity => quote!(#pose, #xd: &#vector<T, #m>),
+            Args::PoseVelocityAcceleration => {
+                quote!(#pose, #xd: &#vector<T, #m>, #xdd: &#vector<T, #m>)
+            }
         };
         let ret = match method.shape {
             Shape::Vector => quote!(#vector<T, #n>),
@@ -98,6 +103,7 @@ impl Context {
             Shape::Slices => quote!([#matrix<T, #n, #m>; #m]),
             Shape::MatrixAndSlices => quote!((#matrix<T, #n, #m>, [#matrix<T, #n, #m>; #m])),
             Shape::Pose => quote!(#vector<T, #m>),
+            Shape::Scalar => quote!(T),
         };
         let name = Ident::new(method.name, Span::call_site());
         quote!(fn #name<T: #rt::Real>(&self, #args) -> #ret)
@@ -124,6 +130,7 @@ impl Context {
         };
         match method.shape {
             Shape::Vector | Shape::Pose => quote!(::core::convert::From::from([#(#out),*])),
+            Shape::Scalar => out[0].clone(),
             Shape::Points => points(2),
             Shape::Lines => points(3),
             Shape::Matrix => matrix_of(out, n),
@@ -152,7 +159,14 @@ pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
     // Where each symbol's value comes from: the arguments `x`, `tau`, `k`, or a runtime
     // parameter read from `self` (converted to `T` once per call).
     let mut sources: Vec<(crate::expr::ExprId, TokenStream)> = Vec::new();
-    let args = [("x", &k.input), ("tau", &k.torques), ("k", &k.stiffnesses), ("theta", &k.angles)];
+    let args = [
+        ("x", &k.input),
+        ("tau", &k.torques),
+        ("k", &k.stiffnesses),
+        ("theta", &k.angles),
+        ("xd", &k.velocities),
+        ("xdd", &k.accelerations),
+    ];
     for (arg, symbols) in args {
         let arg = Ident::new(arg, Span::call_site());
         for (i, id) in symbols.iter().enumerate() {

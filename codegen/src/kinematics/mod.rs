@@ -15,6 +15,7 @@
 //!   `J_i = (H·perp(d) − σ(D² − g)·d)/(D²H)`, and the angles are `atan2`s of those (positive
 //!   common factors cancel in `atan2`).
 
+mod dynamics;
 mod forward;
 
 use std::collections::HashMap;
@@ -55,6 +56,10 @@ pub struct ChainExprs {
     pub inv_distal: ExprId,
     /// `q_i = R(γ) c_i`, the attachment point relative to `C` (mm); pose task only.
     pub platform_offset: Option<[ExprId; 2]>,
+    /// `A_i` (mm).
+    pub base: [ExprId; 2],
+    /// `[a_i, b_i]` (mm).
+    pub lengths: [ExprId; 2],
 }
 
 /// All symbolic quantities of a robot, sharing one [`ExprPool`].
@@ -80,6 +85,18 @@ pub struct Kinematics {
     pub angles: Vec<ExprId>,
     /// One Gauss–Newton step of forward kinematics from `X` towards `angles` (docs/model.md §10).
     pub forward_step: Vec<ExprId>,
+    /// Task velocities `Ẋ`, symbols `__xd{k}` (mm/s, rad/s).
+    pub velocities: Vec<ExprId>,
+    /// Task accelerations `Ẍ`, symbols `__xdd{k}` (mm/s², rad/s²).
+    pub accelerations: Vec<ExprId>,
+    /// `M(X)`, row-major `M×M` (kg, kg·mm, kg·mm²; docs/model.md §12).
+    pub mass_matrix: Vec<Vec<ExprId>>,
+    /// `W_dyn = 1e-3 (M Ẍ + c + ∂V/∂X)` (N, N·mm).
+    pub inverse_dynamics: Vec<ExprId>,
+    /// `1e-3 · T` (N·mm).
+    pub kinetic_energy: ExprId,
+    /// `1e-3 · V` (N·mm).
+    pub potential_energy: ExprId,
 }
 
 impl Kinematics {
@@ -147,6 +164,8 @@ impl Kinematics {
             }
             c.hessian = h;
             c.platform_offset = q;
+            c.base = [ax, ay];
+            c.lengths = [a, b];
             chains.push(c);
         }
         let (stiffness, screw_stiffness) =
@@ -155,6 +174,45 @@ impl Kinematics {
         // depend on it.
         let angles: Vec<ExprId> = (0..n).map(|i| pool.symbol(format!("__theta{i}"))).collect();
         let forward_step = forward::forward_step(&mut pool, &chains, &input, &angles);
+        let half = pool.constant(0.5);
+        let mut bodies = Vec::with_capacity(n);
+        for (chain, c) in robot.chains.iter().zip(&chains) {
+            let b = &chain.bodies;
+            // In key order, so runtime parameters are numbered as declared. A centre of mass
+            // not given sits at the middle of its link.
+            let proximal_mass = value(&mut pool, &b.proximal_mass);
+            let proximal_com = match &b.proximal_com {
+                Some(v) => value(&mut pool, v),
+                None => pool.mul(half, c.lengths[0]),
+            };
+            let proximal_inertia = value(&mut pool, &b.proximal_inertia);
+            let rotor_inertia = value(&mut pool, &b.rotor_inertia);
+            let distal_mass = value(&mut pool, &b.distal_mass);
+            let distal_com = match &b.distal_com {
+                Some(v) => value(&mut pool, v),
+                None => pool.mul(half, c.lengths[1]),
+            };
+            let distal_inertia = value(&mut pool, &b.distal_inertia);
+            bodies.push(dynamics::ChainBodyExprs {
+                proximal_mass,
+                proximal_com,
+                proximal_inertia,
+                rotor_inertia,
+                distal_mass,
+                distal_com,
+                distal_inertia,
+            });
+        }
+        let rb = &robot.bodies;
+        let robot_bodies = dynamics::RobotBodyExprs {
+            payload_mass: value(&mut pool, &rb.payload_mass),
+            platform_mass: value(&mut pool, &rb.platform_mass),
+            platform_com: [value(&mut pool, &rb.platform_com[0]), value(&mut pool, &rb.platform_com[1])],
+            platform_inertia: value(&mut pool, &rb.platform_inertia),
+            gravity: [value(&mut pool, &rb.gravity[0]), value(&mut pool, &rb.gravity[1])],
+        };
+        let dynamics =
+            dynamics::build(&mut pool, &input, rotation, &chains, &bodies, &robot_bodies);
         Kinematics {
             pool,
             input,
@@ -166,6 +224,12 @@ impl Kinematics {
             screw_stiffness,
             angles,
             forward_step,
+            velocities: dynamics.velocities,
+            accelerations: dynamics.accelerations,
+            mass_matrix: dynamics.mass_matrix,
+            inverse_dynamics: dynamics.inverse_dynamics,
+            kinetic_energy: dynamics.kinetic_energy,
+            potential_energy: dynamics.potential_energy,
         }
     }
 }
@@ -313,6 +377,8 @@ fn build_chain(
         passive,
         inv_distal: inv_b,
         platform_offset: None,
+        base,
+        lengths: [a, b],
         distal_direction: s,
         theta,
         proximal_scaled: ba_d2,

@@ -173,13 +173,105 @@ pub struct Chain {
     pub elbow: Elbow,
     /// `c_i`, where the distal link attaches in the platform frame (mm); pose task only.
     pub platform: Option<[Value; 2]>,
+    /// The chain's moving bodies, for dynamics (all massless unless declared).
+    pub bodies: ChainBodies,
 }
 
 impl Chain {
-    /// Every value of the chain, in declaration order (base x, base y, proximal, distal,
-    /// platform x, platform y).
+    /// Every value of the chain: the geometry in declaration order (base x, base y, proximal,
+    /// distal, platform x, platform y), then the bodies.
     pub fn values(&self) -> impl Iterator<Item = &Value> {
-        self.base.iter().chain([&self.proximal, &self.distal]).chain(self.platform.iter().flatten())
+        self.base
+            .iter()
+            .chain([&self.proximal, &self.distal])
+            .chain(self.platform.iter().flatten())
+            .chain(self.bodies.values())
+    }
+}
+
+/// The two links of a chain as bodies (docs/model.md §12): masses in kg, distances in mm,
+/// inertias in kg·mm². Every value defaults to zero except the centres of mass, which default
+/// to the middle of their link.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ChainBodies {
+    /// The proximal link's mass.
+    pub proximal_mass: Value,
+    /// Its centre of mass, from `A_i` along the link; `None` for `a_i/2`.
+    pub proximal_com: Option<Value>,
+    /// Its inertia about its centre of mass.
+    pub proximal_inertia: Value,
+    /// Motor and gear inertia reflected to the joint, about `A_i`.
+    pub rotor_inertia: Value,
+    /// The distal link's mass.
+    pub distal_mass: Value,
+    /// Its centre of mass, from `B_i` along the link; `None` for `b_i/2`.
+    pub distal_com: Option<Value>,
+    /// Its inertia about its centre of mass.
+    pub distal_inertia: Value,
+}
+
+impl Default for ChainBodies {
+    fn default() -> Self {
+        let zero = Value::Literal(0.0);
+        ChainBodies {
+            proximal_mass: zero.clone(),
+            proximal_com: None,
+            proximal_inertia: zero.clone(),
+            rotor_inertia: zero.clone(),
+            distal_mass: zero.clone(),
+            distal_com: None,
+            distal_inertia: zero,
+        }
+    }
+}
+
+impl ChainBodies {
+    /// Every value, in key order.
+    pub fn values(&self) -> impl Iterator<Item = &Value> {
+        [&self.proximal_mass]
+            .into_iter()
+            .chain(&self.proximal_com)
+            .chain([&self.proximal_inertia, &self.rotor_inertia, &self.distal_mass])
+            .chain(&self.distal_com)
+            .chain([&self.distal_inertia])
+    }
+}
+
+/// The robot-level bodies and gravity (docs/model.md §12); units as in [`ChainBodies`], gravity
+/// in mm/s².
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobotBodies {
+    /// The point task's payload at `C`.
+    pub payload_mass: Value,
+    /// The pose task's platform mass.
+    pub platform_mass: Value,
+    /// The platform's centre of mass in the platform frame.
+    pub platform_com: [Value; 2],
+    /// The platform's inertia about its centre of mass.
+    pub platform_inertia: Value,
+    /// Gravity, `[0, 0]` unless declared.
+    pub gravity: [Value; 2],
+}
+
+impl Default for RobotBodies {
+    fn default() -> Self {
+        let zero = || Value::Literal(0.0);
+        RobotBodies {
+            payload_mass: zero(),
+            platform_mass: zero(),
+            platform_com: [zero(), zero()],
+            platform_inertia: zero(),
+            gravity: [zero(), zero()],
+        }
+    }
+}
+
+impl RobotBodies {
+    /// Every value, in key order.
+    pub fn values(&self) -> impl Iterator<Item = &Value> {
+        self.gravity.iter().chain([&self.payload_mass, &self.platform_mass]).chain(
+            self.platform_com.iter().chain([&self.platform_inertia]),
+        )
     }
 }
 
@@ -193,6 +285,7 @@ impl Default for Chain {
             distal: Value::Literal(1.0),
             elbow: Elbow::Left,
             platform: None,
+            bodies: ChainBodies::default(),
         }
     }
 }
@@ -208,6 +301,8 @@ pub struct Robot {
     pub chains: Vec<Chain>,
     /// The path of the runtime crate in generated code, `::kinegen` unless overridden.
     pub runtime_path: TokenStream,
+    /// The payload or platform, and gravity.
+    pub bodies: RobotBodies,
 }
 
 impl Robot {
@@ -216,7 +311,11 @@ impl Robot {
 
     /// Whether any value is read from `self` at run time (then the user declares the struct).
     pub fn has_runtime_values(&self) -> bool {
-        self.chains.iter().flat_map(Chain::values).any(|v| matches!(v, Value::Runtime(_)))
+        self.chains
+            .iter()
+            .flat_map(Chain::values)
+            .chain(self.bodies.values())
+            .any(|v| matches!(v, Value::Runtime(_)))
     }
 }
 
@@ -227,6 +326,7 @@ impl PartialEq for Robot {
             && self.task == other.task
             && self.chains == other.chains
             && self.runtime_path.to_string() == other.runtime_path.to_string()
+            && self.bodies == other.bodies
     }
 }
 
