@@ -32,6 +32,17 @@ impl R0 {
     pub const CENTROID: Vector2<f64> = Vector2::new(200.0, 115.47005383792515);
 }
 
+/// R0 with moving masses, for dynamics (docs/model.md §12): aluminium links of 200 mm and
+/// 0.15 kg each, with a uniform rod's inertia about its centre `m L²/12 = 500` kg·mm², centres of
+/// mass at mid-link, and a 0.5 kg payload at the end-effector. Horizontal (no gravity), no rotor
+/// inertia. The geometry is [`R0`]'s.
+#[derive(Robot, Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[robot(task = "point", payload_mass = 0.5)]
+#[chain(base = [0.0, 0.0], proximal = 200.0, distal = 200.0, elbow = "left", proximal_mass = 0.15, proximal_inertia = 500.0, distal_mass = 0.15, distal_inertia = 500.0)]
+#[chain(base = [400.0, 0.0], proximal = 200.0, distal = 200.0, elbow = "left", proximal_mass = 0.15, proximal_inertia = 500.0, distal_mass = 0.15, distal_inertia = 500.0)]
+#[chain(base = [200.0, 346.41016151377545], proximal = 200.0, distal = 200.0, elbow = "left", proximal_mass = 0.15, proximal_inertia = 500.0, distal_mass = 0.15, distal_inertia = 500.0)]
+pub struct LoadedR0;
+
 /// R1: the classic 3-RRR with a moving platform (docs/model.md §9, non-redundant). Bases on a
 /// circle of radius 300 mm at 90°, 210°, 330°; links 200 mm; attachments on a circle of radius
 /// 60 mm at the same angles; all elbows left. At `X = 0`: `ψ_i = 73.7398°`, `r_i = −192` mm.

@@ -18,6 +18,8 @@ const PARAM3: &str = include_str!("../fixtures/param3.rs");
 const MIXED: &str = include_str!("../fixtures/mixed.rs");
 /// R1 (docs/model.md §9) as `kinegen::reference` declares it: the classic 3-RRR with a moving platform.
 const R1: &str = include_str!("../fixtures/r1.rs");
+/// R0 with moving masses (docs/model.md §12), as `kinegen::reference` declares it.
+const LOADED_R0: &str = include_str!("../fixtures/loaded_r0.rs");
 /// R2 (docs/model.md §9) as `kinegen::reference` declares it: a redundant 4-RRR with a moving platform.
 const R2: &str = include_str!("../fixtures/r2.rs");
 
@@ -84,6 +86,16 @@ fn op_counts_r1() {
 }
 
 #[test]
+fn expansion_loaded_r0() {
+    insta::assert_snapshot!(expand(LOADED_R0));
+}
+
+#[test]
+fn op_counts_loaded_r0() {
+    insta::assert_snapshot!(op_counts(LOADED_R0));
+}
+
+#[test]
 fn op_counts_r2() {
     insta::assert_snapshot!(op_counts(R2));
 }
@@ -95,7 +107,7 @@ fn fixtures_match_the_compiled_robots() {
     let robots = syn::parse_file(include_str!("../src/robots.rs")).expect("robots.rs parses");
     let shipped = syn::parse_file(include_str!("../../runtime/src/reference.rs"))
         .expect("reference.rs parses");
-    for fixture in [REFERENCE, PARAM3, R1, R2] {
+    for fixture in [REFERENCE, PARAM3, R1, R2, LOADED_R0] {
         let fixture = parse(fixture);
         let compiled = robots
             .items
