@@ -42,7 +42,9 @@
 //! [`ParallelRobot`] check the pose first and return a [`KinematicsError`] instead; an `Ok` from
 //! them holds only finite numbers.
 //!
-//! [`distribution`] splits a load over redundant actuators: min-norm, weighted, exact min-max.
+//! [`distribution`] splits a load over redundant actuators: min-norm, weighted, exact min-max;
+//! [`motion`] adds the loads of motion (mass matrix, Coriolis and weights, generated from the
+//! declared bodies' energy) for a robot that moves.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 
@@ -51,6 +53,7 @@ extern crate self as kinegen;
 
 mod checked;
 pub mod distribution;
+pub mod motion;
 #[cfg(feature = "derive")]
 pub mod reference;
 mod robot;

@@ -240,6 +240,29 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
         checked::statics(self, x, tau, k, || self.screw_stiffness(x, tau, k))
     }
 
+    /// [`mass_matrix`](Self::mass_matrix) after [`check_pose`](Self::check_pose).
+    ///
+    /// # Errors
+    /// As [`try_inverse_kinematics`](Self::try_inverse_kinematics).
+    fn try_mass_matrix(&self, x: &SVector<f64, M>) -> Result<SMatrix<f64, M, M>, KinematicsError> {
+        self.check_pose(x)?;
+        checked::finite(self.mass_matrix(x))
+    }
+
+    /// [`inverse_dynamics`](Self::inverse_dynamics) after [`check_pose`](Self::check_pose).
+    ///
+    /// # Errors
+    /// As [`try_inverse_kinematics`](Self::try_inverse_kinematics), and
+    /// [`KinematicsError::NonFiniteInput`] for a non-finite velocity or acceleration.
+    fn try_inverse_dynamics(
+        &self,
+        x: &SVector<f64, M>,
+        xd: &SVector<f64, M>,
+        xdd: &SVector<f64, M>,
+    ) -> Result<SVector<f64, M>, KinematicsError> {
+        crate::motion::motion_load(self, x, xd, xdd, &SVector::zeros())
+    }
+
     /// [`hessian`](Self::hessian) after [`check_pose`](Self::check_pose).
     ///
     /// # Errors

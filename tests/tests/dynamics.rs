@@ -169,9 +169,12 @@ fn pose3(
 struct Body<'a, const M: usize> {
     mass: f64,
     inertia: f64,
-    centre: Box<dyn Fn(&SVector<f64, M>) -> Vector2<f64> + 'a>,
-    angle: Box<dyn Fn(&SVector<f64, M>) -> f64 + 'a>,
+    centre: Of<'a, M, Vector2<f64>>,
+    angle: Of<'a, M, f64>,
 }
+
+/// A function of the pose.
+type Of<'a, const M: usize, V> = Box<dyn Fn(&SVector<f64, M>) -> V + 'a>;
 
 /// Every body of a robot from its geometry: the proximal link (with the rotor's inertia, which
 /// turns with it about `A_i`), the distal link, and the payload or platform.
@@ -186,9 +189,8 @@ fn bodies<'a, R: ParallelRobot<3, M>, const M: usize>(
         let l = links[i];
         let g = geometry[i];
         let a = Vector2::from(g.base);
-        // Rotating about A_i with θ_i: the rotor about its axis at A_i, the link about its
-        // centre; both are rigid with θ_i, so one body of mass m_p at the centre and inertia
-        // I_p + I_r + m(0)… the rotor's mass is not modelled, only its inertia about A_i.
+        // The proximal link turns with θ_i about A_i; the rotor too, as a body of inertia I_r
+        // centred on A_i (its mass never moves, so it is not modelled).
         out.push(Body {
             mass: l.mp,
             inertia: l.ip,

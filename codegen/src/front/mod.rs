@@ -21,6 +21,7 @@ use quote::quote;
 use crate::model::{Chain, Robot, Task, ValidRobot};
 use keys::{Key, Kind, Need};
 pub(crate) use suggest::nearest;
+#[cfg(feature = "build")]
 pub(crate) use values::type_name;
 use values::store;
 
