@@ -21,6 +21,7 @@ use crate::output::{self, File};
 use crate::robots::{centroid, Reference};
 
 mod figures;
+pub mod speed;
 
 /// Arguments of `kinegen paper`.
 #[derive(clap::Args, Debug)]
@@ -34,6 +35,10 @@ pub struct Args {
     /// Samples per pass of the repeated linear path, end points included (default: 100).
     #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u32).range(2..=1_000_000))]
     pub line_samples: u32,
+    /// Also run the circle in motion: R0 with moving masses at rest and at lap periods of 4, 2,
+    /// 1, 0.5 and 0.25 s, the load of motion added to the paper's (speed.csv, speed_*.svg).
+    #[arg(long)]
+    pub speed: bool,
 }
 
 /// The methods in table order, with the labels the figures use.
@@ -249,6 +254,18 @@ pub fn run(args: &Args) -> Result<()> {
         files.extend(figures::path_figures(path, solved)?);
     }
     files.push(File::text("stiffness_circle.svg", figures::stiffness(&paths[0], &stiff)?));
+    let mut table = table;
+    if args.speed {
+        let laps = speed::PERIODS
+            .iter()
+            .map(|&period| speed::lap(&paths[0], period))
+            .collect::<Result<Vec<_>>>()?;
+        let speed_table = speed::table(&laps);
+        files.push(File::text("speed.csv", speed::csv(&paths[0], &laps)));
+        files.push(File::text("speed.txt", speed_table.clone()));
+        files.extend(speed::figures(&paths[0], &laps)?);
+        table = format!("{table}\n{speed_table}");
+    }
     let computed = start.elapsed();
 
     print!("{table}");

@@ -192,3 +192,74 @@ fn paper_prints_the_library_numbers_and_writes_csv_and_svgs() {
         assert!(stdout.contains(name), "{name} not reported");
     }
 }
+
+/// `--speed`: the circle in motion. The printed peaks against an independent recomputation
+/// (the test's own circle kinematics and `kinegen::motion`), growing with speed; the at-rest row
+/// is the static circle's.
+#[test]
+fn speed_runs_the_circle_in_motion() {
+    use kinegen::motion::distribute_in_motion;
+    use kinegen::reference::LoadedR0;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = Command::new(env!("CARGO_BIN_EXE_kinegen"))
+        .args(["paper", "--speed", "--samples", "72", "--line-samples", "10", "--out"])
+        .arg(dir.path())
+        .output()
+        .expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(dir.path().join("speed.txt")).expect("speed.txt");
+    for svg in ["speed_peaks.svg", "speed_fast_lap.svg"] {
+        let s = std::fs::read_to_string(dir.path().join(svg)).expect("svg");
+        roxmltree::Document::parse(&s).expect("valid svg");
+    }
+    let c = Vector2::new(200.0, 115.47005383792515);
+    let mut last = [0.0; 4];
+    for (row, period) in [f64::INFINITY, 4.0, 2.0, 1.0, 0.5, 0.25].into_iter().enumerate() {
+        let omega = std::f64::consts::TAU / period;
+        let mut peak = [0.0f64; 4];
+        for k in 0..72 {
+            let a = std::f64::consts::TAU * k as f64 / 72.0;
+            let x = c + 50.0 * Vector2::new(a.cos(), a.sin());
+            let xd = 50.0 * omega * Vector2::new(-a.sin(), a.cos());
+            let xdd = -50.0 * omega * omega * Vector2::new(a.cos(), a.sin());
+            for (m, method) in METHODS.iter().enumerate() {
+                let tau = distribute_in_motion(
+                    &LoadedR0,
+                    &x,
+                    &xd,
+                    &xdd,
+                    &Vector2::new(1.0, 1.0),
+                    *method,
+                )
+                .expect("distributes");
+                peak[m] = peak[m].max(max_abs(&tau));
+            }
+        }
+        let line = text.lines().filter(|l| l.contains("mm/s")).nth(row).expect("a row per period");
+        for (m, p) in peak.iter().enumerate() {
+            assert!(line.contains(&format!("{p:.2}")), "period {period}: {p:.2} not in {line}");
+            if m != 2 && row > 0 {
+                // Faster laps need more torque (the geometric method's virtual chains may not).
+                assert!(*p > last[m], "period {period}: {p} after {}", last[m]);
+            }
+        }
+        if row == 0 {
+            let stat: Vec<f64> = METHODS
+                .iter()
+                .map(|&method| {
+                    (0..72)
+                        .map(|k| {
+                            let a = std::f64::consts::TAU * k as f64 / 72.0;
+                            let x = c + 50.0 * Vector2::new(a.cos(), a.sin());
+                            max_abs(&distribute(&R0, &x, &Vector2::new(1.0, 1.0), method).unwrap())
+                        })
+                        .fold(0.0, f64::max)
+                })
+                .collect();
+            for (p, s) in peak.iter().zip(&stat) {
+                assert!((p - s).abs() <= 1e-9 * s, "at rest {p} vs static {s}");
+            }
+        }
+        last = peak;
+    }
+}
