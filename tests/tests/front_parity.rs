@@ -482,6 +482,80 @@ elbow = "rihgt"
 platform = [1.0, 2.0]
 "#,
     },
+    Case {
+        name: "negative_mass",
+        derive: r#"
+#[chain(base = [0.0, 0.0], proximal = 200.0, distal = 200.0, elbow = "left", proximal_mass = -0.1)]
+#[chain(base = [400.0, 0.0], proximal = 200.0, distal = 200.0, elbow = "left")]
+struct Bad;"#,
+        toml: r#"name = "Bad"
+[[chain]]
+base = [0.0, 0.0]
+proximal = 200.0
+distal = 200.0
+elbow = "left"
+proximal_mass = -0.1
+[[chain]]
+base = [400.0, 0.0]
+proximal = 200.0
+distal = 200.0
+elbow = "left"
+"#,
+    },
+    Case {
+        name: "platform_mass_on_a_point_robot",
+        derive: r#"
+#[robot(platform_mass = 1.0, gravity = [0.0, 1e999])]
+#[chain(base = [0.0, 0.0], proximal = 200.0, distal = 200.0, elbow = "left", distal_com = 1e999)]
+#[chain(base = [400.0, 0.0], proximal = 200.0, distal = 200.0, elbow = "left")]
+struct Bad;"#,
+        toml: r#"name = "Bad"
+platform_mass = 1.0
+gravity = [0.0, 1e999]
+[[chain]]
+base = [0.0, 0.0]
+proximal = 200.0
+distal = 200.0
+elbow = "left"
+distal_com = 1e999
+[[chain]]
+base = [400.0, 0.0]
+proximal = 200.0
+distal = 200.0
+elbow = "left"
+"#,
+    },
+    Case {
+        name: "payload_on_a_pose_robot",
+        derive: r#"
+#[robot(task = "pose", payload_mass = 0.5)]
+#[chain(base = [0.0, 300.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [0.0, 60.0])]
+#[chain(base = [-259.8, -150.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [-52.0, -30.0])]
+#[chain(base = [259.8, -150.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [52.0, -30.0])]
+struct Bad;"#,
+        toml: r#"name = "Bad"
+task = "pose"
+payload_mass = 0.5
+[[chain]]
+base = [0.0, 300.0]
+proximal = 200.0
+distal = 200.0
+elbow = "left"
+platform = [0.0, 60.0]
+[[chain]]
+base = [-259.8, -150.0]
+proximal = 200.0
+distal = 200.0
+elbow = "left"
+platform = [-52.0, -30.0]
+[[chain]]
+base = [259.8, -150.0]
+proximal = 200.0
+distal = 200.0
+elbow = "left"
+platform = [52.0, -30.0]
+"#,
+    },
 ];
 
 #[test]

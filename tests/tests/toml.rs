@@ -154,3 +154,26 @@ fn two_robots_with_one_file_name_are_an_error() {
     builder.compile(&a).expect("the same robot again");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The dynamics keys read the same from TOML as from the derive: one model, one impl.
+#[test]
+fn a_robot_with_masses_from_toml_matches_its_derive() {
+    let from_toml =
+        Builder::new().emit_rerun_if_changed(false).load(fixture("loaded_r0.toml")).expect("valid");
+    let file = syn::parse_file(include_str!("../../runtime/src/reference.rs")).expect("parses");
+    let item = file
+        .items
+        .iter()
+        .find_map(|i| match i {
+            syn::Item::Struct(s) if s.ident == "LoadedR0" => Some(s.clone()),
+            _ => None,
+        })
+        .expect("LoadedR0 is declared");
+    let input: syn::DeriveInput = syn::parse_quote!(#item);
+    let from_derive = kinegen_codegen::internals::attr::parse_robot(&input).expect("valid");
+    assert_eq!(from_toml, from_derive);
+    let a = kinegen_codegen::internals::generate::generate_impl(&from_toml).to_string();
+    let b = kinegen_codegen::internals::generate::generate_impl(&from_derive).to_string();
+    assert_eq!(a, b);
+    assert!(a.contains("fn mass_matrix"));
+}
