@@ -3,6 +3,8 @@
 //! (a derivative of `1/b` reuses the node `1/b`, a derivative of `sqrt(a)` reuses `sqrt(a)`), and
 //! results are memoized per `(node, symbol)`.
 
+use std::collections::HashMap;
+
 use crate::expr::{ExprId, ExprPool, Node, SymId};
 
 impl ExprPool {
@@ -37,11 +39,46 @@ impl ExprPool {
 
     /// One rule per node kind; the children's derivatives are already memoized.
     fn diff_node(&mut self, id: ExprId, sym: SymId) -> ExprId {
-        let d = |p: &Self, c: ExprId| p.diff_memo[&(c, sym)];
+        // ∂s/∂s = 1, ∂t/∂s = 0 for another symbol t.
+        let of_symbol = |p: &mut Self, s: SymId| p.constant(if s == sym { 1.0 } else { 0.0 });
+        self.chain_rule(id, &|p: &Self, c: ExprId| p.diff_memo[&(c, sym)], &of_symbol)
+    }
+
+    /// The directional derivatives `Σ_i ∂e/∂s_i · v_i` of every root `e`, for the seeds
+    /// `(s_i, v_i)` (a symbol and an expression each), in one forward sweep shared by all
+    /// roots: one pass instead of one partial derivative per seed. Memoized for this call only.
+    pub fn directional(&mut self, roots: &[ExprId], seeds: &[(SymId, ExprId)]) -> Vec<ExprId> {
+        let reached = self.use_counts(roots, |_| true);
+        let mut memo: HashMap<ExprId, ExprId> = HashMap::new();
+        for (i, &uses) in reached.iter().enumerate() {
+            if uses == 0 {
+                continue;
+            }
+            let id = ExprId(i as u32);
+            // A seeded symbol moves by its seed, any other not at all.
+            let of_symbol = |p: &mut Self, s: SymId| match seeds.iter().find(|(t, _)| *t == s) {
+                Some(&(_, v)) => v,
+                None => p.constant(0.0),
+            };
+            let d = self.chain_rule(id, &|_: &Self, c: ExprId| memo[&c], &of_symbol);
+            memo.insert(id, d);
+        }
+        roots.iter().map(|r| memo[r]).collect()
+    }
+
+    /// The derivative of node `id` from its children's derivatives `d(child)` and the
+    /// derivative of a symbol `of_symbol(s)`: one rule per node kind, shared by
+    /// [`ExprPool::diff_sym`] and [`ExprPool::directional`].
+    fn chain_rule(
+        &mut self,
+        id: ExprId,
+        d: &dyn Fn(&Self, ExprId) -> ExprId,
+        of_symbol: &dyn Fn(&mut Self, SymId) -> ExprId,
+    ) -> ExprId {
         match self.node(id) {
-            // ∂c = 0; ∂s/∂s = 1, ∂t/∂s = 0 for another symbol t.
+            // ∂c = 0
             Node::Const(_) => self.constant(0.0),
-            Node::Sym(s) => self.constant(if s == sym { 1.0 } else { 0.0 }),
+            Node::Sym(s) => of_symbol(self, s),
             // ∂(a + b) = ∂a + ∂b
             Node::Add(a, b) => {
                 let (da, db) = (d(self, a), d(self, b));

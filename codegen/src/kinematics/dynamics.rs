@@ -1,6 +1,7 @@
 //! The robot's dynamics (docs/model.md §12), derived in the graph from its kinetic and potential
 //! energy rather than written out: `M = ∂²T/∂ẋ²`, `c = (∂²T/∂ẋ∂x) ẋ − ∂T/∂x` (the Christoffel
-//! form of the Coriolis and centrifugal loads, for `T = ½ ẋᵀ M ẋ`) and `∂V/∂x`, then
+//! form of the Coriolis and centrifugal loads, for `T = ½ ẋᵀ M ẋ`; its first term is the rate of
+//! the momenta `∂T/∂ẋ` along `ẋ`, one directional derivative) and `∂V/∂x`, then
 //! `W_dyn = 1e-3 · (M ẍ + c + ∂V/∂x)` in N and N·mm (kg·mm/s² = 1e-3 N).
 //!
 //! Every body velocity is linear in `ẋ` through quantities the kinematics already has, so the
@@ -159,15 +160,16 @@ pub(super) fn build(
             mass[j][k] = mass[k][j];
         }
     }
+    // c = (∂p/∂x) ẋ − ∂T/∂x, the first term one directional derivative along ẋ for all k.
+    let seeds: Vec<_> =
+        input.iter().zip(&velocities).filter_map(|(&x, &v)| Some((p.as_symbol(x)?, v))).collect();
+    let momenta_rate = p.directional(&momenta, &seeds);
     let milli = p.constant(1e-3);
     let inverse_dynamics = (0..m)
         .map(|k| {
-            let mut terms = Vec::new();
-            for j in 0..m {
-                terms.push(p.mul(mass[k][j], accelerations[j]));
-                let dp = p.diff(momenta[k], input[j]);
-                terms.push(p.mul(dp, velocities[j]));
-            }
+            let mut terms: Vec<ExprId> =
+                (0..m).map(|j| p.mul(mass[k][j], accelerations[j])).collect();
+            terms.push(momenta_rate[k]);
             let dt = p.diff(t, input[k]);
             terms.push(p.neg(dt));
             terms.push(p.diff(v, input[k]));
