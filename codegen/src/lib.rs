@@ -19,7 +19,8 @@
 //! hash-consed expression graph of `expr` (simplified as it is built, differentiated
 //! symbolically); `lower` turns each method of the `generate` table into a straight-line
 //! program (common subexpressions fall out there) and `emit` into tokens generic over the scalar.
-//! The conventions and formulas are in the repository's `docs/model.md`.
+//! The conventions and formulas are in the repository's `docs/model.md`; `docs/architecture.md`
+//! walks through the stages and how to add an attribute key or a generated method.
 //!
 //! Those stages are reachable through `kinegen_codegen::internals` with the `internals` feature, for the
 //! project's own tests, benchmarks and tools. They are not a stable API: any release may change
