@@ -77,39 +77,33 @@ fn a_missing_file_is_an_io_error() {
 fn toml_and_derive_generate_the_same_impl() {
     let from_toml =
         Builder::new().emit_rerun_if_changed(false).load(fixture("reference.toml")).expect("valid");
-    let derive_src = include_str!("../src/robots.rs");
-    let file = syn::parse_file(derive_src).expect("robots.rs parses");
-    let item = file
-        .items
-        .iter()
-        .find_map(|i| match i {
-            syn::Item::Struct(s) if s.ident == "Reference" => Some(s.clone()),
-            _ => None,
-        })
-        .expect("Reference is declared");
-    let input: syn::DeriveInput = syn::parse_quote!(#item);
-    let from_derive = kinegen_codegen::internals::attr::parse_robot(&input).expect("valid");
+    let from_derive = derive_model(include_str!("../src/robots.rs"), "Reference");
     assert_eq!(from_toml, from_derive);
     let a = kinegen_codegen::internals::generate::generate_impl(&from_toml).to_string();
     let b = kinegen_codegen::internals::generate::generate_impl(&from_derive).to_string();
     assert_eq!(a, b);
 }
 
-#[test]
-fn a_pose_robot_from_toml_matches_its_derive() {
-    let from_toml =
-        Builder::new().emit_rerun_if_changed(false).load(fixture("r1.toml")).expect("valid");
-    let file = syn::parse_file(include_str!("../../runtime/src/reference.rs")).expect("parses");
+/// The model of the struct `name` declared with the derive in the Rust source `src`.
+fn derive_model(src: &str, name: &str) -> kinegen_codegen::internals::model::ValidRobot {
+    let file = syn::parse_file(src).expect("parses");
     let item = file
         .items
         .iter()
         .find_map(|i| match i {
-            syn::Item::Struct(s) if s.ident == "R1" => Some(s.clone()),
+            syn::Item::Struct(s) if s.ident == name => Some(s.clone()),
             _ => None,
         })
-        .expect("R1 is declared");
+        .unwrap_or_else(|| panic!("{name} is declared"));
     let input: syn::DeriveInput = syn::parse_quote!(#item);
-    let from_derive = kinegen_codegen::internals::attr::parse_robot(&input).expect("valid");
+    kinegen_codegen::internals::attr::parse_robot(&input).expect("valid")
+}
+
+#[test]
+fn a_pose_robot_from_toml_matches_its_derive() {
+    let from_toml =
+        Builder::new().emit_rerun_if_changed(false).load(fixture("r1.toml")).expect("valid");
+    let from_derive = derive_model(include_str!("../../runtime/src/reference.rs"), "R1");
     assert_eq!(from_toml, from_derive);
 }
 
@@ -160,17 +154,7 @@ fn two_robots_with_one_file_name_are_an_error() {
 fn a_robot_with_masses_from_toml_matches_its_derive() {
     let from_toml =
         Builder::new().emit_rerun_if_changed(false).load(fixture("loaded_r0.toml")).expect("valid");
-    let file = syn::parse_file(include_str!("../../runtime/src/reference.rs")).expect("parses");
-    let item = file
-        .items
-        .iter()
-        .find_map(|i| match i {
-            syn::Item::Struct(s) if s.ident == "LoadedR0" => Some(s.clone()),
-            _ => None,
-        })
-        .expect("LoadedR0 is declared");
-    let input: syn::DeriveInput = syn::parse_quote!(#item);
-    let from_derive = kinegen_codegen::internals::attr::parse_robot(&input).expect("valid");
+    let from_derive = derive_model(include_str!("../../runtime/src/reference.rs"), "LoadedR0");
     assert_eq!(from_toml, from_derive);
     let a = kinegen_codegen::internals::generate::generate_impl(&from_toml).to_string();
     let b = kinegen_codegen::internals::generate::generate_impl(&from_derive).to_string();

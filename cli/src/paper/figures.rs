@@ -37,16 +37,7 @@ pub(super) fn path_figures(path: &PathDef, solved: &Solved) -> Result<Vec<File>>
         &poses,
     )?;
     let series = |f: &dyn Fn(usize, usize) -> f64| -> Vec<Series> {
-        METHODS
-            .iter()
-            .enumerate()
-            .map(|(m, (_, label))| Series {
-                label: (*label).to_string(),
-                color: PALETTE[m],
-                dashed: false,
-                points: (0..along.len()).map(|s| (along[s], f(s, m))).collect(),
-            })
-            .collect()
+        per_method(&|m| (0..along.len()).map(|s| (along[s], f(s, m))).collect())
     };
     let torque_panels: Vec<Panel> = (0..3)
         .map(|i| Panel {
@@ -131,4 +122,18 @@ pub(super) fn stiffness(path: &PathDef, stiff: &[Stiffness]) -> Result<String> {
         markers: Vec::new(),
     });
     plot::line_chart("Stiffness along the circle: exact K vs the paper's Ks", &panels, 900, 300)
+}
+
+/// One series per distribution method, in table order and colours, with the points `f(m)`.
+pub(super) fn per_method(f: &dyn Fn(usize) -> Vec<(f64, f64)>) -> Vec<Series> {
+    METHODS
+        .iter()
+        .enumerate()
+        .map(|(m, (_, label))| Series {
+            label: (*label).to_string(),
+            color: PALETTE[m],
+            dashed: false,
+            points: f(m),
+        })
+        .collect()
 }

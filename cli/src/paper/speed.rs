@@ -13,7 +13,7 @@ use kinegen::reference::LoadedR0;
 
 use super::{PathDef, METHODS};
 use crate::output::File;
-use crate::plot::{self, Panel, Series, PALETTE};
+use crate::plot::{self, Panel};
 
 /// Lap periods (s), from at rest (an infinite period: the static problem) to fast.
 pub const PERIODS: [f64; 6] = [f64::INFINITY, 4.0, 2.0, 1.0, 0.5, 0.25];
@@ -119,18 +119,7 @@ pub fn csv(path: &PathDef, laps: &[Lap]) -> String {
 
 /// The peaks against speed, and `max_i |τ_i|` along the fastest lap.
 pub fn figures(path: &PathDef, laps: &[Lap]) -> Result<Vec<File>> {
-    let series = |f: &dyn Fn(usize) -> Vec<(f64, f64)>| -> Vec<Series> {
-        METHODS
-            .iter()
-            .enumerate()
-            .map(|(m, (_, label))| Series {
-                label: (*label).to_string(),
-                color: PALETTE[m],
-                dashed: false,
-                points: f(m),
-            })
-            .collect()
-    };
+    let series = super::figures::per_method;
     let peaks = Panel {
         title: "peak of max_i |τ_i| along the circle".to_string(),
         x_desc: "end-effector speed (mm/s)".to_string(),

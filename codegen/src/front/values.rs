@@ -17,41 +17,16 @@ pub(super) fn store<T, L: Clone>(
 ) -> Result<(), Problem<L>> {
     let name = key.name;
     match &key.kind {
-        Kind::Length(set) => {
-            let v = scalar(name, key.unit, item, front)?;
-            if let Value::Literal(x) = v {
-                if !x.is_finite() || x <= 0.0 {
-                    return Err(Problem::new(
-                        item.at.clone(),
-                        format!("`{name}` must be a finite length > 0 mm, found {x}"),
-                    ));
-                }
-            }
-            set(target, v);
-        }
+        // A literal is checked against the kind's range; a runtime value at run time.
+        Kind::Length(set) => set(
+            target,
+            ranged(name, key.unit, item, front, |x| x > 0.0, "must be a finite length > 0 mm")?,
+        ),
         Kind::NonNegative(set) => {
-            let v = scalar(name, key.unit, item, front)?;
-            if let Value::Literal(x) = v {
-                if !x.is_finite() || x < 0.0 {
-                    return Err(Problem::new(
-                        item.at.clone(),
-                        format!("`{name}` must be finite and ≥ 0, found {x}"),
-                    ));
-                }
-            }
-            set(target, v);
+            set(target, ranged(name, key.unit, item, front, |x| x >= 0.0, "must be finite and ≥ 0")?)
         }
         Kind::Offset(set) => {
-            let v = scalar(name, key.unit, item, front)?;
-            if let Value::Literal(x) = v {
-                if !x.is_finite() {
-                    return Err(Problem::new(
-                        item.at.clone(),
-                        format!("`{name}` must be finite, found {x}"),
-                    ));
-                }
-            }
-            set(target, v);
+            set(target, ranged(name, key.unit, item, front, |_| true, "must be finite")?)
         }
         Kind::Point(set) => set(target, point(name, key.unit, item, front)?),
         Kind::Choice(names, set) => {
@@ -113,6 +88,25 @@ pub(super) fn store<T, L: Clone>(
         },
     }
     Ok(())
+}
+
+/// A number or a runtime `f64`; a literal must be finite and satisfy `ok`, else "`key` `rule`,
+/// found x".
+fn ranged<L: Clone>(
+    key: &str,
+    unit: &str,
+    item: &Item<L>,
+    front: Front,
+    ok: fn(f64) -> bool,
+    rule: &str,
+) -> Result<Value, Problem<L>> {
+    let v = scalar(key, unit, item, front)?;
+    match v {
+        Value::Literal(x) if !x.is_finite() || !ok(x) => {
+            Err(Problem::new(item.at.clone(), format!("`{key}` {rule}, found {x}")))
+        }
+        v => Ok(v),
+    }
 }
 
 /// A finite number or a runtime `f64` (the caller checks ranges).
