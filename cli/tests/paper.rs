@@ -263,3 +263,29 @@ fn speed_runs_the_circle_in_motion() {
         last = peak;
     }
 }
+
+/// The figures in `docs/` are what `kinegen paper --speed` writes today, byte for byte: refresh
+/// them with `cargo run --release -p kinegen-cli -- paper --speed --out docs`.
+#[test]
+fn docs_figures_are_current() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = Command::new(env!("CARGO_BIN_EXE_kinegen"))
+        .args(["paper", "--speed", "--out"])
+        .arg(dir.path())
+        .output()
+        .expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let docs = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs");
+    let mut compared = 0;
+    for entry in std::fs::read_dir(dir.path()).expect("output") {
+        let path = entry.expect("entry").path();
+        let Some(name) = path.file_name() else { continue };
+        let committed = docs.join(name);
+        if committed.exists() {
+            let (new, old) = (std::fs::read(&path).unwrap(), std::fs::read(&committed).unwrap());
+            assert!(new == old, "docs/{} is stale", name.to_string_lossy());
+            compared += 1;
+        }
+    }
+    assert!(compared >= 6, "only {compared} figures compared");
+}
