@@ -2,7 +2,7 @@
 
 use core::fmt;
 
-use nalgebra::SMatrix;
+use nalgebra::{ComplexField, SMatrix, SVector};
 
 use super::Method;
 use crate::KinematicsError;
@@ -24,6 +24,30 @@ use crate::KinematicsError;
 /// about it can be balanced) or are all parallel, and it is NaN (rejected too) when every
 /// `P_i = C`.
 pub const RANK_TOLERANCE: f64 = 1e-8;
+
+/// Every `Ok` of [`distribute`](super::distribute) and
+/// [`distribute_weighted`](super::distribute_weighted) balances the load to this relative
+/// tolerance: `‖Jᵀτ − F‖₂ ≤ BALANCE_TOLERANCE · ‖F‖₂`, with `J` the robot's
+/// [`jacobian`](crate::ParallelRobot::jacobian) at the pose and `Jᵀτ − F` evaluated **exactly**
+/// (docs/model.md §5). For the pose task the norm is taken on `W = (F_x, F_y, M_z)` as given (N,
+/// N, N·mm).
+///
+/// The check evaluates the residual with compensated dot products (`TwoProduct`/`TwoSum`, the
+/// `Dot2` of Ogita, Rump and Oishi), whose error is at most `u |r_p| + γ_{N+1}² a_p` with
+/// `a_p = |F_p| + Σ_i |J_ip| |τ_i|` (`u = ε/2`), and adds that bound, so the guarantee holds for the
+/// exact residual, not for one rounded evaluation of it. Evaluated once in plain `f64` (any
+/// order), the residual can read up to `γ_{N+1} ‖a‖` more, the rounding of `Jᵀτ` itself.
+///
+/// Why `1e-10` and not a bound tied to `cond(J)`: the solvers work on QR factors and refine once,
+/// which leaves a residual of a few `ε · ‖a‖` (the rounding of `τ` itself), and `‖a‖ / ‖F‖`, the
+/// amount by which the torques cancel, is at most about `√(2N) · cond(J)` for minimum norm and
+/// exact min-max in the point task; below the rank threshold (`cond(J) ≲ 2·10⁴`) that is
+/// `≲ 10⁻¹¹ · ‖F‖`, a hundred times inside the tolerance. A fixed tolerance is then a promise a
+/// caller can use; what does not meet it (torques that cancel by more than about `10⁵`, which the
+/// weighted and geometric methods can produce, and the pose task near its rank threshold, where
+/// the moment column adds the attachment radius to the cancellation) is reported as
+/// [`DistributionError::IllConditioned`] instead of returned.
+pub const BALANCE_TOLERANCE: f64 = 1e-10;
 
 /// Why a checked torque distribution failed.
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -48,6 +72,18 @@ pub enum DistributionError {
     },
     /// Every check passed but a result still overflowed to a non-finite number.
     NonFiniteResult,
+    /// The torques do not balance the load to [`BALANCE_TOLERANCE`]: they cancel each other so
+    /// much (`Σ_i |τ_i| |J_i|` far above `|F|`) that rounding in `f64` leaves a visible residual
+    /// in `Jᵀτ = F` (docs/model.md §5). Happens near the rank threshold and, for the weighted and
+    /// geometric methods, where their weights or virtual geometry ask for large opposing torques.
+    IllConditioned {
+        /// The certified relative residual `‖Jᵀτ − F‖ / ‖F‖` (above [`BALANCE_TOLERANCE`], or
+        /// NaN if it could not be evaluated).
+        residual: f64,
+        /// The cancellation `‖a‖ / ‖F‖`, `a_p = |F_p| + Σ_i |J_ip| |τ_i|`: how many times larger
+        /// than the load the terms of `Jᵀτ` are (at least 1).
+        cancellation: f64,
+    },
     /// The method is not defined for this task: [`Method::Geometric`], the paper's virtual
     /// geometry, exists for the point task only (docs/model.md §9), so a pose robot gets this
     /// error.
@@ -74,6 +110,11 @@ impl fmt::Display for DistributionError {
                 write!(f, "the weight of chain {chain} is not a finite positive number")
             }
             DistributionError::NonFiniteResult => write!(f, "a torque is not finite"),
+            DistributionError::IllConditioned { residual, cancellation } => write!(
+                f,
+                "the torques balance the load only to a relative {residual:e} (the torques \
+                 cancel by a factor {cancellation:e}): the pose is too ill-conditioned"
+            ),
             DistributionError::Unsupported { method, task_dim } => write!(
                 f,
                 "the {method} method is defined for the point task only, not for a task of \
@@ -136,4 +177,71 @@ pub(super) fn finite<const R: usize, const C: usize>(
     } else {
         Err(DistributionError::NonFiniteResult)
     }
+}
+
+/// `Ok(tau)` if `tau` balances `f` on `j` to [`BALANCE_TOLERANCE`], the exact residual certified as
+/// documented there; otherwise [`DistributionError::IllConditioned`].
+pub(super) fn balanced<const N: usize, const M: usize>(
+    j: &SMatrix<f64, N, M>,
+    f: &SVector<f64, M>,
+    tau: SVector<f64, N>,
+) -> Result<SVector<f64, N>, DistributionError> {
+    let u = f64::EPSILON / 2.0;
+    let terms = (N + 1) as f64;
+    let gamma = terms * u / (1.0 - terms * u);
+    let (mut residual, mut amplitude, mut load) = (0.0, 0.0, 0.0);
+    for p in 0..M {
+        // r_p = F_p − Σ_i J_ip τ_i, compensated (Dot2): the sum s, its error c.
+        let (mut s, mut c) = (f[p], 0.0);
+        let mut a = ComplexField::abs(f[p]);
+        for i in 0..N {
+            let (prod, err) = two_product(-j[(i, p)], tau[i]);
+            let (sum, carry) = two_sum(s, prod);
+            s = sum;
+            c += carry + err;
+            a += ComplexField::abs(prod);
+        }
+        let r = s + c;
+        residual += r * r;
+        amplitude += a * a;
+        load += f[p] * f[p];
+    }
+    let (residual, amplitude, load) =
+        (ComplexField::sqrt(residual), ComplexField::sqrt(amplitude), ComplexField::sqrt(load));
+    // |r_p| ≤ (|r̂_p| + γ² a_p) / (1 − u); the factor 1 + 1e-12 covers that and the rounding of
+    // the norms here (each a relative few ε).
+    let certified = (residual + gamma * gamma * amplitude) * (1.0 + 1e-12);
+    // Written so that NaN fails.
+    if certified <= BALANCE_TOLERANCE * load {
+        Ok(tau)
+    } else {
+        Err(DistributionError::IllConditioned {
+            residual: certified / load,
+            cancellation: amplitude / load,
+        })
+    }
+}
+
+/// `a · b = p + e` exactly (Dekker's product with Veltkamp's split; no FMA needed, so it is the
+/// same with and without `std`). Exact unless `|a|` or `|b|` exceeds about `1e300`.
+fn two_product(a: f64, b: f64) -> (f64, f64) {
+    let p = a * b;
+    let (ah, al) = split(a);
+    let (bh, bl) = split(b);
+    let e = al * bl - (((p - ah * bh) - al * bh) - ah * bl);
+    (p, e)
+}
+
+/// `a = h + l` with `h` holding the upper 26 bits of the significand.
+fn split(a: f64) -> (f64, f64) {
+    let t = 134_217_729.0 * a; // 2^27 + 1
+    let h = t - (t - a);
+    (h, a - h)
+}
+
+/// `a + b = s + e` exactly (Knuth's TwoSum).
+fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
 }

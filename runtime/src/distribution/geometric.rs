@@ -2,7 +2,8 @@
 
 use nalgebra::{RealField, SMatrix, SVector};
 
-use super::linear::{min_norm, null_space_projector};
+use super::linear::{min_norm, Qr};
+use super::task::poison;
 
 /// The paper's proposed distribution (Sec. 3.2 and Eq. (10) with a geometric `Z`), read as
 /// "interpretation A" of docs/model.md §5.
@@ -16,6 +17,13 @@ use super::linear::{min_norm, null_space_projector};
 ///    `i` of `J_v` is `s_v,iᵀ / r_v,i`; the other rows are those of `J`.
 /// 3. `τ_v = J_v (J_vᵀJ_v)⁻¹ F` (the virtual geometry's minimum-norm torques) is the paper's
 ///    arbitrary vector `Z`, and `τ = τ_m + (I − J(JᵀJ)⁻¹Jᵀ) τ_v` (Eq. (10)).
+///
+/// The projection is evaluated on the Householder QR factors of `J` (`Q [0; (Qᵀτ_v)_{2..}]`, so
+/// it is exactly `0` for `N = 2`, where the method returns `J⁻ᵀF` like every other), and the sum
+/// is refined once on the residual, `τ += Q₁R⁻ᵀ(F − Jᵀτ)` (docs/model.md §5): a large `τ_v`
+/// (a virtual geometry close to singular) cannot unbalance `F` beyond the rounding of `Jᵀτ`
+/// itself. [`distribute`](super::distribute) certifies the result against
+/// [`BALANCE_TOLERANCE`](super::BALANCE_TOLERANCE).
 ///
 /// It optimises nothing exactly: the paper's aim is a smaller `max|τ_i|` than minimum norm
 /// (Eq. (17)). Where all `ψ_i` are equal it returns `τ_m` (bit for bit).
@@ -36,7 +44,8 @@ use super::linear::{min_norm, null_space_projector};
 /// scalar `RealField` types (`f32`, `f64`) rather than SIMD lanes.
 ///
 /// # Panics
-/// Never; non-finite at a singular pose (real or virtual: `φ_v,i = 0` needs `ψ_v = π`).
+/// Never; non-finite at a singular pose (real or virtual: `φ_v,i = 0` needs `ψ_v = π`), and NaN
+/// everywhere when any input entry is NaN or infinite.
 pub fn geometric<T: RealField + Copy, const N: usize>(
     j: &SMatrix<T, N, 2>,
     f: &SVector<T, 2>,
@@ -44,6 +53,11 @@ pub fn geometric<T: RealField + Copy, const N: usize>(
     u: &[SVector<T, 2>; N],
     a: &SVector<T, N>,
 ) -> SVector<T, N> {
+    let bad = poison(j)
+        + poison(f)
+        + poison(phi)
+        + poison(a)
+        + u.iter().fold(T::zero(), |acc, u| acc + poison(u));
     let psi = phi.map(|p| T::pi() - p.abs());
     let (mut high, mut low) = (0, 0);
     for i in 1..N {
@@ -54,9 +68,10 @@ pub fn geometric<T: RealField + Copy, const N: usize>(
             low = i;
         }
     }
-    let tau_m = min_norm(j, f);
+    let qr = Qr::new(j);
+    let tau_m = qr.min_norm(j, f);
     if psi[high] == psi[low] {
-        return tau_m;
+        return tau_m.add_scalar(bad);
     }
     let two = T::one() + T::one();
     let psi_v = (psi[high] + psi[low]) / two;
@@ -70,5 +85,5 @@ pub fn geometric<T: RealField + Copy, const N: usize>(
         virtual_j[(i, 1)] = s[1] / r;
     }
     let tau_v = min_norm(&virtual_j, f);
-    tau_m + null_space_projector(j) * tau_v
+    qr.refine(j, f, tau_m + qr.project_null(&tau_v)).add_scalar(bad)
 }

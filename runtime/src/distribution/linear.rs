@@ -1,34 +1,42 @@
 //! The linear methods: minimum norm, weighted pseudo-inverse, the null-space projector and bases.
 //!
 //! Every function here is straight-line arithmetic over `T: Real` and any supported task
-//! dimension `M` ([`TaskDim`]): the `M×M` inverse is written in closed form with its determinant
-//! (the adjugate), loops run over the compile-time chain count and task dimension only, and
-//! nothing allocates. At a singular pose (`det(JᵀJ) = 0`) the results are non-finite.
+//! dimension `M` ([`TaskDim`]): loops run over the compile-time chain count and task dimension
+//! only, and nothing allocates. They all work on one Householder QR factorisation `J = Q R`
+//! ([`Qr`]), never on the Gram matrix `JᵀJ`: the Gram matrix squares `cond(J)` into the
+//! rounding (a relative `ε · cond(J)²` in `Jᵀτ = F`, 1e-8 at the `cond(J) ≈ 2·10⁴` that the rank
+//! check of [`distribute`](super::distribute) still accepts), the QR factors do not
+//! (docs/model.md §5). At a singular pose the results are non-finite, and a NaN or infinite
+//! input makes every output non-finite (lane by lane on SIMD types).
 
 use nalgebra::{Const, SMatrix, SVector};
 
-use super::task::{dot_row, gram, inverse_sym, solve_sym, TaskDim};
+use super::task::{poison, TaskDim};
 use crate::__private::c;
 use crate::Real;
 
 /// The minimum-norm torques `τ_m = J (JᵀJ)⁻¹ F = (Jᵀ)⁺ F`: the first term of the paper's Eq. (10).
 ///
 /// Of all `τ` with `Jᵀτ = F` this is the one with the smallest Euclidean norm `‖τ‖₂` (it lies in
-/// the range of `J`, orthogonal to the null space of `Jᵀ`). `(JᵀJ)⁻¹` is the closed-form
-/// adjugate of the `M×M` Gram matrix. Units: point task (`M = 2`) `J` in 1/mm, `F` in N; pose
-/// task (`M = 3`) `J` in [1/mm, 1/mm, 1], `F = W = (F_x, F_y, M_z)` in N, N, N·mm (moment about
-/// `C`); `τ` in N·mm. For `N = M` it is the unique solution `J⁻ᵀF`.
+/// the range of `J`, orthogonal to the null space of `Jᵀ`). Units: point task (`M = 2`) `J` in
+/// 1/mm, `F` in N; pose task (`M = 3`) `J` in [1/mm, 1/mm, 1], `F = W = (F_x, F_y, M_z)` in N,
+/// N, N·mm (moment about `C`); `τ` in N·mm. For `N = M` it is the unique solution `J⁻ᵀF`.
+///
+/// Evaluated from the Householder QR factorisation `J = Q R` as `τ = Q₁ R⁻ᵀ F` (`Q₁` the first
+/// `M` columns of `Q`), followed by one step of iterative refinement on the residual,
+/// `τ += Q₁ R⁻ᵀ (F − Jᵀτ)` (docs/model.md §5). Householder QR is backward stable column by
+/// column, so the result does not depend on the mixed column units of the pose task, and after
+/// the refinement the residual of `Jᵀτ = F` is at the level of rounding in evaluating `Jᵀτ`
+/// itself, about `ε · Σ_i |τ_i| ‖J_i‖` (at most `√(2N) · cond(J) · ε · ‖F‖` for the point
+/// task). [`distribute`](super::distribute) certifies it against
+/// [`BALANCE_TOLERANCE`](super::BALANCE_TOLERANCE).
 ///
 /// Branch-free and allocation-free, so it runs on SIMD lanes (`simba::simd::WideF64x4`, …).
-/// The relative residual of `Jᵀτ = F` is about `ε · cond(J)²` (the Gram matrix is formed). For
-/// `M = 3`, whose mixed column units alone put `cond(J)` near the attachment radius in mm, one
-/// step of iterative refinement (`τ += J (JᵀJ)⁻¹ (F − Jᵀτ)`) follows, which brings the residual
-/// back near rounding level (the tests require a relative residual below `1e-9` up to
-/// `cond(J) = 10⁴`, which the plain Gram solve does not meet).
 ///
 /// # Panics
-/// Never. At a singular pose (all rows of `J` parallel) the result is non-finite; use
-/// [`distribute`](super::distribute) for a typed error instead.
+/// Never. At a singular pose (all rows of `J` parallel) the result is non-finite; a NaN or
+/// infinite entry of `J` or `F` makes every entry NaN. Use [`distribute`](super::distribute) for
+/// a typed error instead.
 ///
 /// # Example
 /// ```
@@ -53,20 +61,8 @@ pub fn min_norm<T: Real, const N: usize, const M: usize>(
 where
     Const<M>: TaskDim,
 {
-    let gram = gram(j, |_| T::one());
-    let g = solve_sym(&gram, f);
-    let tau = SVector::<T, N>::from_fn(|i, _| dot_row(j, i, &g));
-    if M == 2 {
-        tau
-    } else {
-        // The pose task's columns have different units (1/mm and 1), which alone makes
-        // cond(JᵀJ) about L² ≈ 10⁴ (L the attachment radius in mm): one step of iterative
-        // refinement, g += (JᵀJ)⁻¹ (F − Jᵀτ), brings the residual back to rounding level.
-        let r =
-            SVector::<T, M>::from_fn(|p, _| (0..N).fold(f[p], |acc, i| acc - j[(i, p)] * tau[i]));
-        let dg = solve_sym(&gram, &r);
-        SVector::<T, N>::from_fn(|i, _| tau[i] + dot_row(j, i, &dg))
-    }
+    let qr = Qr::new(j);
+    qr.min_norm(j, f).add_scalar(poison(j) + poison(f))
 }
 
 /// The weighted pseudo-inverse torques `τ = W⁻¹ J (Jᵀ W⁻¹ J)⁻¹ F` with `W = diag(w)`: the
@@ -80,17 +76,18 @@ where
 ///
 /// Evaluated in the equivalent null-space form `τ = τ_m + B c` with `B` the orthonormal basis of
 /// `ker Jᵀ` ([`null_space_basis`]) and `(Bᵀ W B) c = −Bᵀ W τ_m` (a Cholesky solve of size
-/// `N − M`). That needs no `W⁻¹` and leaves `Jᵀτ = F` as accurate as for [`min_norm`] however
-/// uneven the weights are; the range form above squares the weight ratio into the condition
-/// number of `Jᵀ W⁻¹ J` and fails outright for ratios near `1e12`, which
-/// [`paper_weighted`] produces whenever a minimum-norm torque is nearly zero.
+/// `N − M`), then one step of iterative refinement on the residual as in [`min_norm`]. That
+/// needs no `W⁻¹` and leaves `Jᵀτ = F` as accurate as for [`min_norm`] however uneven the
+/// weights are; the range form above squares the weight ratio into the condition number of
+/// `Jᵀ W⁻¹ J` and fails outright for ratios near `1e12`, which [`paper_weighted`] produces
+/// whenever a minimum-norm torque is nearly zero.
 ///
 /// Any task dimension of [`TaskDim`]; for `N = M` it returns `J⁻ᵀF` whatever the weights.
 /// Branch-free and allocation-free.
 ///
 /// # Panics
 /// Never. A singular pose, or weights that vanish on a null-space direction, give non-finite
-/// results.
+/// results; a NaN or infinite entry of `J`, `F` or `w` makes every entry NaN.
 ///
 /// # Example
 /// ```
@@ -113,8 +110,21 @@ pub fn weighted_pseudo_inverse<T: Real, const N: usize, const M: usize>(
 where
     Const<M>: TaskDim,
 {
-    let tau_m = min_norm(j, f);
-    let qr = Householder::new(j);
+    let qr = Qr::new(j);
+    let tau_m = qr.min_norm(j, f);
+    weighted(&qr, j, f, &tau_m, w).add_scalar(poison(j) + poison(f) + poison(w))
+}
+
+/// The null-space form of [`weighted_pseudo_inverse`] on a factorised `J` and its minimum-norm
+/// torques `tau_m`, refined once.
+#[inline(always)]
+fn weighted<T: Real, const N: usize, const M: usize>(
+    qr: &Qr<T, N, M>,
+    j: &SMatrix<T, N, M>,
+    f: &SVector<T, M>,
+    tau_m: &SVector<T, N>,
+    w: &SVector<T, N>,
+) -> SVector<T, N> {
     let q: [SVector<T, N>; N] = core::array::from_fn(|k| qr.column(k));
     // Columns M.. of Q span ker Jᵀ. Lower triangle of G = BᵀWB and the right side −BᵀWτ_m.
     let mut g = SMatrix::<T, N, N>::zeros();
@@ -139,8 +149,12 @@ where
     for k in (M..N).rev() {
         c[k] = (k + 1..N).fold(c[k], |acc, m| acc - g[(m, k)] * c[m]) / g[(k, k)];
     }
-    (M..N).fold(tau_m, |tau, k| tau + q[k] * c[k])
+    let tau = (M..N).fold(*tau_m, |tau, k| tau + q[k] * c[k]);
+    qr.refine(j, f, tau)
 }
+
+/// The weight floor of [`paper_weighted`], relative to `max|τ_m|` (docs/model.md §5).
+pub(super) const PAPER_WEIGHT_FLOOR: f64 = 1e-12;
 
 /// The paper's weighted pseudo-inverse: Eq. (11) with `W = diag(|τ_m,i|)`, the magnitudes of the
 /// minimum-norm torques (Sec. 4: "Eq. (11) with minimum-norm torques as weighting matrix").
@@ -152,12 +166,13 @@ where
 /// nothing, see [`weighted_pseudo_inverse`]) and are all 1 when `F = 0`, so the result is `0`
 /// there, not NaN. Units as in [`min_norm`] (point or pose task); `τ` in N·mm.
 ///
-/// Branch-free and allocation-free.
+/// Branch-free and allocation-free; evaluated and refined like [`weighted_pseudo_inverse`], on
+/// one QR factorisation of `J`.
 ///
 /// [`min_max`]: super::min_max
 ///
 /// # Panics
-/// Never; non-finite at a singular pose.
+/// Never; non-finite at a singular pose, NaN everywhere for a NaN or infinite input.
 pub fn paper_weighted<T: Real, const N: usize, const M: usize>(
     j: &SMatrix<T, N, M>,
     f: &SVector<T, M>,
@@ -165,70 +180,56 @@ pub fn paper_weighted<T: Real, const N: usize, const M: usize>(
 where
     Const<M>: TaskDim,
 {
-    let tau_m = min_norm(j, f);
+    let qr = Qr::new(j);
+    let tau_m = qr.min_norm(j, f);
     let peak = max_abs(&tau_m);
     let positive = peak.simd_gt(T::zero());
-    let floor = c::<T>(1e-12);
+    let floor = c::<T>(PAPER_WEIGHT_FLOOR);
     let w = SVector::<T, N>::from_fn(|i, _| {
         (tau_m[i].simd_abs() / peak).simd_max(floor).select(positive, T::one())
     });
-    weighted_pseudo_inverse(j, f, &w)
+    weighted(&qr, j, f, &tau_m, &w).add_scalar(poison(j) + poison(f))
 }
 
 /// `max_i |τ_i|`: the paper's per-pose metric (Eq. (17), Table I), in the unit of `τ` (N·mm).
 ///
-/// Branch-free; NaN entries are ignored on `f64` (IEEE `max`), so check finiteness first where
-/// that matters.
+/// Branch-free. A NaN or infinite entry makes the result NaN (IEEE `max` alone would skip a
+/// NaN), so a non-finite lane stays non-finite.
 pub fn max_abs<T: Real, const N: usize>(tau: &SVector<T, N>) -> T {
     let mut m = T::zero();
     for i in 0..N {
         m = m.simd_max(tau[i].simd_abs());
     }
-    m
+    m + poison(tau)
 }
 
 /// The null-space projector `N = I − J (JᵀJ)⁻¹ Jᵀ` (the paper's `I − (Jᵀ)⁺Jᵀ` in Eq. (10)).
 ///
 /// `N` is symmetric and idempotent, `Jᵀ N = 0`, and its rank is `N − M`: for any `Z`, `N Z`
 /// changes the torques without changing the load they balance (`Jᵀ(τ + N Z) = Jᵀτ`).
-/// Dimensionless. Branch-free and allocation-free; any task dimension of [`TaskDim`]. For
-/// `M = 2` it is evaluated in this Gram form; for `M = 3` as the equal `I − Q₁Q₁ᵀ` (`Q₁` the
-/// first three columns of the Householder `Q` of `J`, see [`null_space_basis`]), because the
-/// pose task's mixed column units make the Gram form lose `ε · cond(J)²`.
+/// Dimensionless. Branch-free and allocation-free; any task dimension of [`TaskDim`]. Evaluated
+/// as the equal `I − Q₁Q₁ᵀ` (`Q₁` the first `M` columns of the Householder `Q` of `J`, see
+/// [`null_space_basis`]), accurate to `ε` whatever `cond(J)`; the Gram form above would lose
+/// `ε · cond(J)²`.
 ///
 /// # Panics
-/// Never; non-finite at a singular pose.
+/// Never; non-finite at a singular pose, NaN everywhere for a NaN or infinite entry of `J`.
 pub fn null_space_projector<T: Real, const N: usize, const M: usize>(
     j: &SMatrix<T, N, M>,
 ) -> SMatrix<T, N, N>
 where
     Const<M>: TaskDim,
 {
-    // Entry (r, k) and (k, r) from the same expression in both forms, so N is exactly
-    // symmetric. `r == k` is a compile-time index comparison, not a branch on data.
-    if M == 2 {
-        let inv = inverse_sym(&gram(j, |_| T::one()));
-        SMatrix::<T, N, N>::from_fn(|r, k| {
-            let (r, k) = (r.min(k), r.max(k));
-            let jk = SVector::<T, M>::from_fn(|q, _| j[(k, q)]);
-            let mut jgj = j[(r, 0)] * dot_row(&inv, 0, &jk);
-            for p in 1..M {
-                jgj += j[(r, p)] * dot_row(&inv, p, &jk);
-            }
-            let delta = if r == k { T::one() } else { T::zero() };
-            delta - jgj
-        })
-    } else {
-        // I − Q₁Q₁ᵀ with Q₁ the first M columns of J's Householder Q: accurate to ε whatever
-        // cond(J) (the Gram form loses ε · cond(J)², large for the pose task's mixed units).
-        let qr = Householder::new(j);
-        let q: [SVector<T, N>; M] = core::array::from_fn(|k| qr.column(k));
-        SMatrix::<T, N, N>::from_fn(|r, k| {
-            let (r, k) = (r.min(k), r.max(k));
-            let delta = if r == k { T::one() } else { T::zero() };
-            q.iter().fold(delta, |acc, qk| acc - qk[r] * qk[k])
-        })
-    }
+    let qr = Qr::new(j);
+    let q: [SVector<T, N>; M] = core::array::from_fn(|k| qr.column(k));
+    let bad = poison(j);
+    // Entry (r, k) and (k, r) from the same expression, so N is exactly symmetric. `r == k` is a
+    // compile-time index comparison, not a branch on data.
+    SMatrix::<T, N, N>::from_fn(|r, k| {
+        let (r, k) = (r.min(k), r.max(k));
+        let delta = if r == k { T::one() } else { T::zero() };
+        q.iter().fold(delta, |acc, qk| acc - qk[r] * qk[k]) + bad
+    })
 }
 
 /// For three chains, the null space of `Jᵀ` as one vector: the cross product of the two columns
@@ -236,7 +237,7 @@ where
 /// arithmetic). Not normalised: `|n| = σ_1 σ_2` of `J`, in 1/mm², and `n = 0` exactly at a
 /// singular pose. Every solution of `Jᵀτ = F` is `τ_m + t·n`.
 ///
-/// Branch-free and allocation-free.
+/// Branch-free and allocation-free; NaN everywhere for a NaN or infinite entry of `J`.
 pub fn null_vector<T: Real>(j: &SMatrix<T, 3, 2>) -> SVector<T, 3> {
     let (u, v) = (j.column(0), j.column(1));
     SVector::<T, 3>::new(
@@ -244,6 +245,7 @@ pub fn null_vector<T: Real>(j: &SMatrix<T, 3, 2>) -> SVector<T, 3> {
         u[2] * v[0] - u[0] * v[2],
         u[0] * v[1] - u[1] * v[0],
     )
+    .add_scalar(poison(j))
 }
 
 /// An orthonormal basis of the null space of `Jᵀ` (its `K = N − M` columns), from a Householder
@@ -251,7 +253,8 @@ pub fn null_vector<T: Real>(j: &SMatrix<T, 3, 2>) -> SVector<T, 3> {
 ///
 /// `K` must equal `N − M`; it is usually inferred from the annotated result type, and any other
 /// value is a compile-time error. Dimensionless. Branch-free (the reflector signs are chosen with
-/// `copysign`), allocation-free; non-finite at a singular pose.
+/// `copysign`), allocation-free; non-finite at a singular pose, NaN everywhere for a NaN or
+/// infinite entry of `J`.
 ///
 /// # Example
 /// ```
@@ -284,57 +287,118 @@ where
     Const<M>: TaskDim,
 {
     const { assert!(K + M == N, "the null space of Jᵀ has N − M dimensions: K must be N − M") };
-    let qr = Householder::new(j);
+    let qr = Qr::new(j);
+    let bad = poison(j);
     let mut basis = SMatrix::<T, N, K>::zeros();
     for k in 0..K {
-        basis.set_column(k, &qr.column(k + M));
+        basis.set_column(k, &qr.column(k + M).add_scalar(bad));
     }
     basis
 }
 
-/// The orthogonal factor `Q = H_0 H_1 ⋯ H_{M−1}` of a Householder QR factorisation `J = Q R`,
-/// kept as its `M` reflectors `H_k = I − h_k v_k v_kᵀ` (`h_k = 2 / v_kᵀv_k`). Columns `M..N` of
-/// `Q` span `ker Jᵀ`.
-struct Householder<T, const N: usize, const M: usize> {
+/// A Householder QR factorisation `J = Q R` (docs/model.md §5): `Q = H_0 H_1 ⋯ H_{M−1}` kept as
+/// its `M` reflectors `H_k = I − h_k v_k v_kᵀ` (`h_k = 2 / v_kᵀv_k`), and the `M×M` upper
+/// triangle `R`. Columns `0..M` of `Q` (`Q₁`) span the range of `J`, columns `M..N` span
+/// `ker Jᵀ`. Branch-free (the reflector signs come from `copysign`); non-finite for a
+/// rank-deficient `J`.
+pub(super) struct Qr<T, const N: usize, const M: usize> {
     v: [SVector<T, N>; M],
     h: [T; M],
+    r: SMatrix<T, M, M>,
 }
 
-impl<T: Real, const N: usize, const M: usize> Householder<T, N, M> {
-    fn new(j: &SMatrix<T, N, M>) -> Self {
+impl<T: Real, const N: usize, const M: usize> Qr<T, N, M> {
+    pub(super) fn new(j: &SMatrix<T, N, M>) -> Self {
         let two = c::<T>(2.0);
         let mut v = [SVector::<T, N>::zeros(); M];
         let mut h = [T::zero(); M];
+        let mut r = SMatrix::<T, M, M>::zeros();
         for k in 0..M {
-            // H_k acts on entries k.. of H_{k−1} ⋯ H_0 · column k.
+            // H_k acts on entries k.. of H_{k−1} ⋯ H_0 · column k; entries ..k are R's column k.
             let mut x = j.column(k).into_owned();
             for l in 0..k {
                 x -= v[l] * (h[l] * v[l].dot(&x));
             }
-            for e in 0..k {
+            for e in 0..k.min(N) {
+                r[(e, k)] = x[e];
                 x[e] = T::zero();
             }
             let norm = x.dot(&x).simd_sqrt();
             // `k < N` is a compile-time condition (fewer chains than task dimensions leave no
-            // row to reflect). The sign is chosen with copysign so that `x[k]` never cancels.
+            // row to reflect, and R is singular). The sign is chosen with copysign so that
+            // `x[k]` never cancels; H_k maps x to −sign(x_k) ‖x‖ e_k.
             if k < N {
                 let t = x[k];
-                x[k] = t + norm.simd_copysign(t);
+                let alpha = norm.simd_copysign(t);
+                x[k] = t + alpha;
+                r[(k, k)] = -alpha;
             }
             h[k] = two / x.dot(&x);
             v[k] = x;
         }
-        Householder { v, h }
+        Qr { v, h, r }
     }
 
-    /// Column `e` of `Q`: `H_0 ⋯ H_{M−1} e_e`.
-    fn column(&self, e: usize) -> SVector<T, N> {
-        let last = M - 1;
-        let mut q = self.v[last] * (-self.h[last] * self.v[last][e]);
-        q[e] += T::one();
-        for l in (0..last).rev() {
-            q -= self.v[l] * (self.h[l] * self.v[l].dot(&q));
+    /// `Q z`: `H_0 (H_1 ⋯ (H_{M−1} z))`.
+    fn q(&self, mut z: SVector<T, N>) -> SVector<T, N> {
+        for l in (0..M).rev() {
+            z -= self.v[l] * (self.h[l] * self.v[l].dot(&z));
         }
-        q
+        z
+    }
+
+    /// `Qᵀ z`: `H_{M−1} (⋯ (H_0 z))`.
+    fn qt(&self, mut z: SVector<T, N>) -> SVector<T, N> {
+        for l in 0..M {
+            z -= self.v[l] * (self.h[l] * self.v[l].dot(&z));
+        }
+        z
+    }
+
+    /// Column `e` of `Q`: `Q e_e`.
+    pub(super) fn column(&self, e: usize) -> SVector<T, N> {
+        let mut z = SVector::<T, N>::zeros();
+        z[e] = T::one();
+        self.q(z)
+    }
+
+    /// The minimum-norm solution of `Jᵀτ = f`: `Rᵀ y = f` by forward substitution, `τ = Q [y; 0]`.
+    pub(super) fn solve(&self, f: &SVector<T, M>) -> SVector<T, N> {
+        let mut y = SVector::<T, N>::zeros();
+        for k in 0..M.min(N) {
+            let mut acc = f[k];
+            for l in 0..k {
+                acc -= self.r[(l, k)] * y[l];
+            }
+            y[k] = acc / self.r[(k, k)];
+        }
+        self.q(y)
+    }
+
+    /// One step of iterative refinement: `τ + Q₁ R⁻ᵀ (f − Jᵀτ)`.
+    pub(super) fn refine(
+        &self,
+        j: &SMatrix<T, N, M>,
+        f: &SVector<T, M>,
+        tau: SVector<T, N>,
+    ) -> SVector<T, N> {
+        let r =
+            SVector::<T, M>::from_fn(|p, _| (0..N).fold(f[p], |acc, i| acc - j[(i, p)] * tau[i]));
+        tau + self.solve(&r)
+    }
+
+    /// [`min_norm`] without the NaN propagation: solved, then refined once.
+    pub(super) fn min_norm(&self, j: &SMatrix<T, N, M>, f: &SVector<T, M>) -> SVector<T, N> {
+        self.refine(j, f, self.solve(f))
+    }
+
+    /// The projection `(I − Q₁Q₁ᵀ) z` onto `ker Jᵀ`, as `Q [0; (Qᵀz)_{M..}]`: exactly zero for
+    /// `N = M`, whatever `z`.
+    pub(super) fn project_null(&self, z: &SVector<T, N>) -> SVector<T, N> {
+        let mut y = self.qt(*z);
+        for k in 0..M.min(N) {
+            y[k] = T::zero();
+        }
+        self.q(y)
     }
 }

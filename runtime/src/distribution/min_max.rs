@@ -5,7 +5,7 @@
 use nalgebra::{Const, SMatrix, SVector};
 
 use super::min_max3;
-use super::task::{retype, TaskDim};
+use super::task::{poison, retype, TaskDim};
 use crate::__private::c;
 use crate::Real;
 
@@ -26,7 +26,7 @@ fn cross<T: Real>(ax: T, ay: T, bx: T, by: T) -> T {
 ///
 /// `M = 2`: `z* = max_i |J_i × F| / Σ_j |J_i × J_j|`. `M = 3`:
 /// `z* = max_{i<j} |det[J_i; J_j; W]| / Σ_k |det[J_i; J_j; J_k]|`. Branch-free; see
-/// [`min_max`].
+/// [`min_max`]. NaN when any entry of `J` or `F` is NaN or infinite.
 ///
 /// # Example
 /// ```
@@ -44,11 +44,13 @@ pub fn min_max_value<T: Real, const N: usize, const M: usize>(
 where
     Const<M>: TaskDim,
 {
-    if M == 2 {
+    let z = if M == 2 {
         select_dual::<T, N>(&retype(j), &retype(f)).0
     } else {
         min_max3::select_dual::<T, N>(&retype(j), &retype(f)).z
-    }
+    };
+    // The running arg-max skips NaN ratios: without this an all-NaN J would give −1.
+    z + poison(j) + poison(f)
 }
 
 /// `(z*, J_i*)`: the optimal value and the row `i*` that attains the maximum in
@@ -115,11 +117,11 @@ fn select_dual<T: Real, const N: usize>(j: &SMatrix<T, N, 2>, f: &SVector<T, 2>)
 /// z*  = max_{i<j} |det[J_i; J_j; W]| / Σ_k |det[J_i; J_j; J_k]|     (pair S* = {i*, j*})
 /// y*  = sign(W · (J_i* × J_j*)) · (J_i* × J_j*)                      (so that y* · W ≥ 0)
 /// τ_k = z* · sign(J_k · y*)     for k ∉ S*                          (N − 2 saturated at ±z*)
-/// τ_S* from Jᵀτ = W:  [J_i* J_j*] τ_S* = W − Σ_{k∉S*} τ_k J_k       (a 2×2 normal solve)
+/// τ_S* from Jᵀτ = W:  [J_i* J_j*] τ_S* = W − Σ_{k∉S*} τ_k J_k
 /// ```
 /// The degenerate case is another row coplanar with `S*` (`J_k · y* = 0`,
-/// `|det[J_i*; J_j*; J_k]| ≤ 1024 ε |J_i*| |J_j*| |J_k|`). Then the sign of `J_k · y*` is noise
-/// and the plain rule returns an infeasible `|τ_S*| > z*` in a large share of such cases
+/// `|J_k · y*| ≤ 1024 ε |y*| |J_k|`, the sine of its angle to the plane at most `1024 ε`). Then
+/// the sign of `J_k · y*` is noise and the plain rule returns an infeasible `|τ_S*| > z*` in a large share of such cases
 /// (docs/model.md §9; the tests construct coplanar cases, parallel rows included). Instead
 /// every coplanar row joins `S*` in the free set `P`; the forced rows are exact as above, and
 /// what is left, `R = W − Σ_{k∉P} τ_k J_k`, lies in the plane `Π = y*⊥`. The freed rows solve the
@@ -128,8 +130,11 @@ fn select_dual<T: Real, const N: usize>(j: &SMatrix<T, N, 2>, f: &SVector<T, 2>)
 /// `(J_k · e_1, J_k · e_2)`, `k ∈ P`, and the load `(R · e_1, R · e_2)` (its own parallel-row case
 /// included). Its optimum is at most `z*` (the freed entries of any 3-D optimum are feasible for
 /// it), so the result has `max|τ| = z*`. Finally `τ_S*` is re-solved from `Jᵀτ = W` with the
-/// other entries fixed, as one refinement step `δ_S* = (J_S*ᵀJ_S*)⁻¹ J_S*ᵀ (W − Jᵀτ)`, which
-/// takes the rounding of the projection out of the residual. A pair of rows parallel to
+/// other entries fixed, as one refinement step `J_S* δ_S* = W − Jᵀτ` solved in the basis
+/// `(e_1, e_2)` (where it is triangular), which takes the rounding of the projection out of the
+/// residual. The normal `y*` of the selected pair is evaluated once more with exact products, so
+/// that `z*`, the forced signs and the residual stay at rounding level even when `J_i*` and
+/// `J_j*` are nearly parallel (the plain cross product loses a relative `ε / sin θ` there). A pair of rows parallel to
 /// rounding (`|J_i × J_j| ≤ 1024 ε |J_i| |J_j|`) is never selected: its cross product is noise;
 /// the vertex it stands for is found through a third row, with the parallel row freed.
 /// Without a coplanar row `P = S*`, the 2-D problem has two independent rows and one solution, and
@@ -143,7 +148,8 @@ fn select_dual<T: Real, const N: usize>(j: &SMatrix<T, N, 2>, f: &SVector<T, 2>)
 /// Cost: `O(N²)` for `M = 2`, `O(N³)` for `M = 3` (`N(N − 1)/2` pairs, `N` determinants each).
 ///
 /// # Panics
-/// Never. At a singular pose (rank-deficient `Jᵀ`) the result is non-finite; use
+/// Never. At a singular pose (rank-deficient `Jᵀ`) the result is non-finite, and a NaN or
+/// infinite entry of `J` or `F` makes every entry NaN (lane by lane); use
 /// [`distribute`](super::distribute) for a typed error.
 ///
 /// # Example
@@ -173,11 +179,14 @@ pub fn min_max<T: Real, const N: usize, const M: usize>(
 where
     Const<M>: TaskDim,
 {
-    if M == 2 {
+    let tau = if M == 2 {
         min_max2::<T, N>(&retype(j), &retype(f))
     } else {
         min_max3::min_max3::<T, N>(&retype(j), &retype(f))
-    }
+    };
+    // NaN in, NaN out (docs/model.md §4): the arg-max and the lane masks skip NaN comparisons,
+    // which would otherwise turn an unreachable pose into finite torques.
+    tau.add_scalar(poison(j) + poison(f))
 }
 
 /// The 2-D closed form of [`min_max`] (docs/model.md §5), also the lower-dimensional solve of the

@@ -24,6 +24,34 @@ fn cross<T: Real>(a: V3<T>, b: V3<T>) -> V3<T> {
     [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 }
 
+/// `a × b` with every component accurate to a few ulps of itself (not of `|a| |b|`): each
+/// `x_1 y_2 − x_2 y_1` from exact products (Dekker's `TwoProduct` with Veltkamp's split, plain
+/// arithmetic, so the same on every lane type). The plain formula loses the direction of the
+/// cross product of nearly parallel rows (a relative `ε / sin θ`), which would leave a residual
+/// of that size in `Jᵀτ = W` when such a pair is the optimal vertex (docs/model.md §9).
+#[inline(always)]
+fn cross_accurate<T: Real>(a: V3<T>, b: V3<T>) -> V3<T> {
+    let det = |x1: T, y2: T, x2: T, y1: T| {
+        let (p, e) = two_product(x1, y2);
+        let (q, f) = two_product(x2, y1);
+        (p - q) + (e - f)
+    };
+    [det(a[1], b[2], a[2], b[1]), det(a[2], b[0], a[0], b[2]), det(a[0], b[1], a[1], b[0])]
+}
+
+/// `a · b = p + e` exactly (barring overflow): Dekker's product.
+#[inline(always)]
+fn two_product<T: Real>(a: T, b: T) -> (T, T) {
+    let split = |v: T| {
+        let t = c::<T>(134_217_729.0) * v; // 2^27 + 1
+        let h = t - (t - v);
+        (h, v - h)
+    };
+    let p = a * b;
+    let ((ah, al), (bh, bl)) = (split(a), split(b));
+    (p, al * bl - (((p - ah * bh) - al * bh) - ah * bl))
+}
+
 #[inline(always)]
 fn pick<T: Real>(a: V3<T>, cond: T::SimdBool, b: V3<T>) -> V3<T> {
     [a[0].select(cond, b[0]), a[1].select(cond, b[1]), a[2].select(cond, b[2])]
@@ -80,6 +108,14 @@ pub(super) fn select_dual<T: Real, const N: usize>(
             d.j = c::<T>(b as f64).select(better, d.j);
         }
     }
+    // The selected vertex once more with an accurate normal, so that z*, y* and the forced
+    // torques agree to rounding even for a nearly parallel pair.
+    d.y = cross_accurate(d.ji, d.jj);
+    let mut den = T::zero();
+    for k in 0..N {
+        den += dot(row(j, k), d.y).simd_abs();
+    }
+    d.z = dot(w, d.y).simd_abs() / den;
     d
 }
 
@@ -97,19 +133,22 @@ pub(super) fn min_max3<T: Real, const N: usize>(
     let wv = [w[0], w[1], w[2]];
     // Orient y* so that y* · W ≥ 0.
     let side = one.simd_copysign(dot(wv, d.y));
-    let (nii, njj) = (dot(d.ji, d.ji), dot(d.jj, d.jj));
+    let (nii, ny) = (dot(d.ji, d.ji), dot(d.y, d.y));
     let in_s: [T::SimdBool; N] = core::array::from_fn(|k| {
         let k = c::<T>(k as f64);
         k.simd_eq(d.i) | k.simd_eq(d.j)
     });
-    // Forced rows: τ_k = z* sign(J_k · y*) unless det[J_i*; J_j*; J_k] is rounding noise.
+    // Forced rows: τ_k = z* sign(J_k · y*) unless J_k · y* is rounding noise, that is unless the
+    // sine of J_k's angle to the plane Π is at most 1024 ε. (Measured against |y*| |J_k|, not
+    // |J_i*| |J_j*| |J_k|: y* is accurate, and a row off Π by more than that sine is not
+    // freed, since freeing it leaves τ_k J_k · ŷ* in the residual.)
     let mut forced = SVector::<T, N>::zeros();
     let mut free = in_s;
     let mut r = wv;
     for k in 0..N {
         let jk = row(j, k);
         let g = dot(jk, d.y);
-        let coplanar = (g * g).simd_le(tol * tol * nii * njj * dot(jk, jk));
+        let coplanar = (g * g).simd_le(tol * tol * ny * dot(jk, jk));
         free[k] = in_s[k] | coplanar;
         let tau = T::zero().select(free[k], d.z * side * one.simd_copysign(g));
         forced[k] = tau;
@@ -119,7 +158,7 @@ pub(super) fn min_max3<T: Real, const N: usize>(
     }
     // The plane Π = y*⊥ in the orthonormal basis e1 = J_i*/|J_i*|, e2 = y* × J_i*/(|y*||J_i*|).
     let s1 = one / nii.simd_sqrt();
-    let s2 = one / (dot(d.y, d.y) * nii).simd_sqrt();
+    let s2 = one / (ny * nii).simd_sqrt();
     let e1 = [d.ji[0] * s1, d.ji[1] * s1, d.ji[2] * s1];
     let e2 = {
         let v = cross(d.y, d.ji);
@@ -132,8 +171,11 @@ pub(super) fn min_max3<T: Real, const N: usize>(
     let rp = SVector::<T, 2>::new(dot(r, e1), dot(r, e2));
     let t = min_max2(&p, &rp);
     let mut tau = SVector::<T, N>::from_fn(|k, _| t[k].select(free[k], forced[k]));
-    // Re-solve S* from Jᵀτ = W: one refinement step δ = (J_SᵀJ_S)⁻¹ J_Sᵀ (W − Jᵀτ) on its rows
-    // (zero in exact arithmetic; it takes the rounding of the projection out of the residual).
+    // Re-solve S* from Jᵀτ = W with the other entries fixed: one refinement step on its rows,
+    // δ_i J_i* + δ_j J_j* = res (zero in exact arithmetic; it takes the rounding of the
+    // projection out of the residual). In the basis (e1, e2) of Π the system is triangular,
+    // J_i* = |J_i*| e1 and J_j* · e2 = |y*| / |J_i*| (y* = J_i* × J_j*), both accurate however
+    // nearly parallel the two rows are, unlike their 2×2 normal equations.
     let mut res = wv;
     for k in 0..N {
         let jk = row(j, k);
@@ -141,10 +183,10 @@ pub(super) fn min_max3<T: Real, const N: usize>(
             res[e] -= tau[k] * jk[e];
         }
     }
-    let (nij, bi, bj) = (dot(d.ji, d.jj), dot(d.ji, res), dot(d.jj, res));
-    let inv_det = one / (nii * njj - nij * nij);
-    let di = (njj * bi - nij * bj) * inv_det;
-    let dj = (nii * bj - nij * bi) * inv_det;
+    let norm_i = nii.simd_sqrt();
+    let jj_e2 = ny.simd_sqrt() / norm_i;
+    let dj = dot(res, e2) / jj_e2;
+    let di = (dot(res, e1) - dj * dot(d.jj, e1)) / norm_i;
     for k in 0..N {
         let kk = c::<T>(k as f64);
         let delta = di.select(kk.simd_eq(d.i), dj.select(kk.simd_eq(d.j), T::zero()));

@@ -29,8 +29,12 @@
 //! lanes (`simba::simd::WideF64x4`); that holds for `M = 3` too, including the degenerate case
 //! of [`min_max`]. The weighted methods are branch-free as well; [`geometric`] branches and takes
 //! scalar `RealField` types. The unchecked functions return non-finite numbers at singular
-//! poses and never panic; [`distribute`] checks the input and the pose and never returns a
-//! non-finite number in an `Ok`.
+//! poses and never panic, and a NaN or infinite input reaches every output (NaN in, NaN out,
+//! lane by lane on SIMD types, so lanes can be masked by non-finiteness). All linear solves go
+//! through one Householder QR factorisation of `J` and one step of iterative refinement, never
+//! the Gram matrix `JᵀJ` (docs/model.md §5). [`distribute`] checks the input and the pose, never
+//! returns a non-finite number in an `Ok`, and certifies that every `Ok` balances the load to
+//! [`BALANCE_TOLERANCE`].
 
 mod error;
 mod geometric;
@@ -43,7 +47,7 @@ use nalgebra::{ComplexField, Const, SMatrix, SVector};
 
 use crate::ParallelRobot;
 
-pub use error::{DistributionError, RANK_TOLERANCE};
+pub use error::{DistributionError, BALANCE_TOLERANCE, RANK_TOLERANCE};
 pub use geometric::geometric;
 pub use linear::{
     max_abs, min_norm, null_space_basis, null_space_projector, null_vector, paper_weighted,
@@ -98,17 +102,20 @@ impl core::fmt::Display for Method {
 ///
 /// Checks, in order: `x` and `f` finite, the method defined for the task, the pose reachable and
 /// no chain singular ([`ParallelRobot::check_pose`]), `J` finite and `Jᵀ` of full rank (the
-/// relative Gram determinant above [`RANK_TOLERANCE`]); then evaluates the method on `J` and
-/// checks that every torque is finite. An `Ok` satisfies `Jᵀτ = F` to a relative
-/// `ε · cond(J)²` or better.
+/// relative Gram determinant above [`RANK_TOLERANCE`]); then evaluates the method on `J`, checks
+/// that every torque is finite and certifies that the torques balance the load:
+/// **every `Ok` satisfies `‖Jᵀτ − F‖ ≤ BALANCE_TOLERANCE · ‖F‖` (1e-10) for the exact residual**
+/// on `J =` [`ParallelRobot::jacobian`] at `x` (see [`BALANCE_TOLERANCE`]; docs/model.md §5).
+/// The torques are those of the unchecked function of the method, bit for bit.
 ///
 /// # Errors
 /// [`DistributionError::NonFiniteInput`] for a NaN or infinite coordinate of `x` or `f`,
 /// [`DistributionError::Unsupported`] for [`Method::Geometric`] on a pose robot,
 /// [`DistributionError::Kinematics`] when the pose fails [`ParallelRobot::check_pose`],
 /// [`DistributionError::RankDeficient`] when `Jᵀ` is (nearly) rank-deficient (all distal lines
-/// nearly parallel, or for the pose task nearly concurrent), and
-/// [`DistributionError::NonFiniteResult`] if a torque still overflows.
+/// nearly parallel, or for the pose task nearly concurrent),
+/// [`DistributionError::NonFiniteResult`] if a torque still overflows, and
+/// [`DistributionError::IllConditioned`] if the torques do not meet [`BALANCE_TOLERANCE`].
 ///
 /// # Example
 /// ```
@@ -193,11 +200,13 @@ where
             geometric(&j2, &f2, &phi, &u, &a)
         }
     };
-    error::finite(tau)
+    error::balanced(&j, f, error::finite(tau)?)
 }
 
 /// [`weighted_pseudo_inverse`] with the weights `w`, checked like [`distribute`]; for either
 /// task (the units of [`distribute`]).
+///
+/// Every `Ok` balances the load to [`BALANCE_TOLERANCE`], as for [`distribute`].
 ///
 /// # Errors
 /// As [`distribute`], and [`DistributionError::InvalidWeight`] for a weight that is not a finite
@@ -240,7 +249,7 @@ where
         return Err(DistributionError::NonFiniteInput);
     }
     let j = checked_jacobian(robot, x)?;
-    error::finite(weighted_pseudo_inverse(&j, f, w))
+    error::balanced(&j, f, error::finite(weighted_pseudo_inverse(&j, f, w))?)
 }
 
 /// `J` at the finite pose `x` after the pose and rank checks of [`distribute`].
