@@ -309,3 +309,46 @@ fn r1_every_ok_balances_the_load() {
 fn r2_every_ok_balances_the_load() {
     soak("R2", &R2, 14, platform_pose);
 }
+
+/// Where the torques must cancel (two nearly parallel chains made to carry the load by a heavy
+/// weight on the third), the rounding of `f64` leaves a residual above the tolerance: the checked
+/// call says so with `IllConditioned` instead of returning it, and the check is sharp (the exact
+/// residual of the unchecked result is then above the tolerance too, and below it for every `Ok`).
+#[test]
+fn torques_that_cancel_are_ill_conditioned_not_ok() {
+    use kinegen::distribution::weighted_pseudo_inverse;
+    use kinegen_tests::sample::param3;
+    let c = Vector2::new(10.0, -20.0);
+    let (mut ill, mut ok) = (0, 0);
+    for e in 2..=9 {
+        let delta = 10f64.powi(-e);
+        // Chains 0 and 2 (both elbows left) reach C with the same links and interior angle from
+        // directions 2πδ apart: their distal lines are about that far from parallel.
+        let robot =
+            param3(c, [[0.5, 0.5, 0.5, 0.55], [0.3, 0.6, 0.4, 0.1], [0.5, 0.5, 0.5, 0.55 + delta]]);
+        let j = robot.jacobian(&c);
+        // Across the two nearly parallel lines: they can carry it only with opposite, large
+        // torques.
+        let f = Vector2::new(-j[(0, 1)], j[(0, 0)]).normalize();
+        for w0 in [1e3, 1e6, 1e9, 1e12, 1e15, 1e18] {
+            let w = SVector::<f64, 3>::new(1.0, w0, 1.0);
+            let unchecked = weighted_pseudo_inverse(&j, &f, &w);
+            let exact = exact_residual(&j, &unchecked, &f) / f.norm();
+            match distribute_weighted(&robot, &c, &f, &w) {
+                Ok(tau) => {
+                    assert!(exact_residual(&j, &tau, &f) <= BALANCE_TOLERANCE * f.norm());
+                    ok += 1;
+                }
+                Err(DistributionError::IllConditioned { residual, cancellation }) => {
+                    assert!(exact > 0.99 * BALANCE_TOLERANCE, "δ {delta:e}, w0 {w0:e}: {exact:e}");
+                    assert!(residual >= exact * (1.0 - 1e-6), "{residual:e} vs exact {exact:e}");
+                    assert!(cancellation > 1e5, "{cancellation:e}");
+                    ill += 1;
+                }
+                Err(e) => panic!("δ {delta:e}, w0 {w0:e}: {e:?}"),
+            }
+        }
+    }
+    println!("{ok} ok, {ill} ill-conditioned");
+    assert!(ill > 0 && ok > 0, "{ok} ok, {ill} ill-conditioned");
+}
