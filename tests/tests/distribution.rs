@@ -8,13 +8,14 @@
 //! draws (the test checks `sin ψ_i ≥ 0.2` on the robot all the same).
 //! Direct cases (any N, the only source of 5 chains) take random unit rows `s_i`, signed moment
 //! arms `r_i` and deviation angles `φ_i`, and set `a_i = r_i / sin φ_i`, `u_i = rot(−φ_i) s_i`.
-//! Both reject `cond(J) > 1e3` (all distal lines nearly parallel), where a relative 1e-9 on
-//! `Jᵀτ = F` is below what the closed forms promise (`ε cond²`).
+//! Both reject `cond(J) > 1e3` (all distal lines nearly parallel), so that the checks of
+//! optimality and homogeneity below are not blurred by conditioning; the balance of `Jᵀτ = F`
+//! itself is tested up to the rank threshold in `equilibrium.rs` and `distribution_oracles.rs`.
 
 use kinegen::distribution::{
     distribute, distribute_weighted, geometric, max_abs, min_max, min_max_value, min_norm,
     null_space_basis, null_space_projector, null_vector, paper_weighted, weighted_pseudo_inverse,
-    DistributionError, Method,
+    DistributionError, Method, BALANCE_TOLERANCE,
 };
 use kinegen::nalgebra::{Matrix2, SMatrix, SVector, Vector2};
 use kinegen::{KinematicsError, ParallelRobot};
@@ -388,7 +389,13 @@ proptest! {
         for m in Method::ALL {
             if let Ok(tau) = distribute(&robot, &x, &f, m) {
                 prop_assert!(tau.iter().all(|v| v.is_finite()), "{m} at {x}: {tau}");
-                prop_assert!((robot.jacobian(&x).transpose() * tau - f).norm() <= 1e-6 * f.norm().max(1e-300));
+                // The certified balance (docs/model.md §5), read through one f64 evaluation of
+                // the residual, which may add the rounding of Jᵀτ itself, γ₄ Σ|J||τ| + |F|.
+                let j = robot.jacobian(&x);
+                let res = (j.transpose() * tau - f).norm();
+                let terms = (j.abs().transpose() * tau.abs() + f.abs()).norm();
+                let allowance = BALANCE_TOLERANCE * f.norm() + 4.0 * f64::EPSILON * terms;
+                prop_assert!(res <= allowance, "{m} at {x}: {res:e}");
             }
         }
     }

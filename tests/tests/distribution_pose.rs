@@ -7,8 +7,9 @@
 //! attachment point, link lengths and interior angle, each base placed so that the chain closes.
 //! Wrenches `W = (F_x, F_y, M_z)` (N, N, N·mm, moment about C) have a random direction in the
 //! scaled space `(F_x, F_y, M_z / 100 mm)` and a magnitude over six decades. Cases with
-//! `cond(J) > 1e4` (distal lines nearly concurrent, where a relative 1e-9 on `Jᵀτ = W` is below
-//! what the closed forms promise, `ε cond²`) are rejected.
+//! `cond(J) > 1e4` (distal lines nearly concurrent) are rejected, so that the checks of
+//! optimality and homogeneity are not blurred by conditioning; the balance of `Jᵀτ = W` itself
+//! is tested up to the rank threshold in `equilibrium.rs`.
 //!
 //! Direct cases take random rows `J_k = [cos α, sin α, m] / r` (any 3-vector is a pose
 //! Jacobian row for some chain); degenerate ones put a group of 3 to N − 1 rows in one plane
@@ -17,6 +18,7 @@
 use kinegen::distribution::{
     distribute, distribute_weighted, max_abs, min_max, min_max_value, min_norm, null_space_basis,
     null_space_projector, paper_weighted, weighted_pseudo_inverse, DistributionError, Method,
+    BALANCE_TOLERANCE,
 };
 use kinegen::nalgebra::{Matrix3, SMatrix, SVector, Vector2, Vector3};
 use kinegen::{KinematicsError, ParallelRobot};
@@ -383,7 +385,11 @@ proptest! {
             if let Ok(tau) = distribute(&robot, &x, &w, m) {
                 prop_assert!(tau.iter().all(|v| v.is_finite()), "{m} at {x}: {tau}");
                 let res = (robot.jacobian(&x).transpose() * tau - w).norm();
-                prop_assert!(res <= 1e-6 * w.norm().max(1e-300), "{m} at {x}: {res:e}");
+                // The certified balance (docs/model.md §5), read through one f64 evaluation.
+                let j = robot.jacobian(&x);
+                let terms = (j.abs().transpose() * tau.abs() + w.abs()).norm();
+                let allowance = BALANCE_TOLERANCE * w.norm() + 5.0 * f64::EPSILON * terms;
+                prop_assert!(res <= allowance, "{m} at {x}: {res:e}");
             }
         }
     }
