@@ -19,9 +19,9 @@ use std::collections::BTreeMap;
 use distribution_support::{amplitude, dd_solve, exact_residual, Dd, FiveBar, Rng};
 use kinegen::distribution::{
     distribute, distribute_weighted, max_abs, min_max_value, DistributionError, Method, TaskDim,
-    BALANCE_TOLERANCE,
+    BALANCE_TOLERANCE, RANK_TOLERANCE,
 };
-use kinegen::nalgebra::{Const, SMatrix, SVector, Vector2, Vector3};
+use kinegen::nalgebra::{Const, DMatrix, SMatrix, SVector, Vector2, Vector3};
 use kinegen::{KinematicsError, ParallelRobot};
 use kinegen_tests::robots::{Reference, R1, R2};
 
@@ -124,6 +124,29 @@ fn load<const M: usize>(rng: &mut Rng) -> SVector<f64, M> {
     v * rng.log(-3.0, 3.0)
 }
 
+/// The rank measure of docs/model.md §4 and §9 from the singular values `σ` of the scaled
+/// `J' = J · diag(1, 1, 1/L)`, `L = rms_i |P_i − C|` (pose task; the point task is unscaled):
+/// `κ = 4 σ₁²σ₂² / (σ₁² + σ₂²)²` for `M = 2`, `27 σ₁²σ₂²σ₃² / (σ₁² + σ₂² + σ₃²)³` for `M = 3`.
+fn rank_measure<const N: usize, const M: usize, R: ParallelRobot<N, M>>(
+    robot: &R,
+    x: &SVector<f64, M>,
+    j: &SMatrix<f64, N, M>,
+) -> f64 {
+    let scale = if M == 3 {
+        let p = robot.attachment_points(x);
+        let mean_square =
+            p.iter().map(|p| (p.x - x[0]).powi(2) + (p.y - x[1]).powi(2)).sum::<f64>() / N as f64;
+        1.0 / mean_square.sqrt()
+    } else {
+        1.0
+    };
+    let scaled = DMatrix::from_fn(N, M, |r, c| if c == 2 { j[(r, c)] * scale } else { j[(r, c)] });
+    let s2: Vec<f64> = scaled.singular_values().iter().map(|s| s * s).collect();
+    let (product, sum) = (s2.iter().product::<f64>(), s2.iter().sum::<f64>());
+    let m = M as f64;
+    m.powf(m) * product / sum.powi(M as i32)
+}
+
 /// Outcome counts per method name.
 type Counts = BTreeMap<(&'static str, String), usize>;
 
@@ -218,9 +241,20 @@ fn soak<const N: usize, const M: usize, R: ParallelRobot<N, M>>(
         let weights = SVector::<f64, N>::from_fn(|_, _| rng.log(-6.0, 6.0));
         let j = robot.jacobian(&x);
         let context = || format!("x = {:?}, W = {:?}", x.as_slice(), w.as_slice());
+        let kappa = robot.check_pose(&x).is_ok().then(|| rank_measure(robot, &x, &j));
         let mut oks = Vec::new();
         for m in Method::ALL {
             let got = distribute(robot, &x, &w, m);
+            // The rank check against κ of the scaled J from its singular values (docs/model.md
+            // §4, §9), away from the threshold by more than the rounding of either evaluation.
+            if let (Some(kappa), false) = (kappa, M == 3 && m == Method::Geometric) {
+                let rank_deficient = matches!(got, Err(DistributionError::RankDeficient { .. }));
+                if kappa < RANK_TOLERANCE * (1.0 - 1e-5) {
+                    assert!(rank_deficient, "{m}: κ = {kappa:e} but {got:?} at {}", context());
+                } else if kappa > RANK_TOLERANCE * (1.0 + 1e-5) {
+                    assert!(!rank_deficient, "{m}: κ = {kappa:e} but {got:?} at {}", context());
+                }
+            }
             if M == 3 && m == Method::Geometric {
                 assert!(matches!(got, Err(DistributionError::Unsupported { .. })), "{got:?}");
             }
