@@ -2,18 +2,123 @@
 //! construction time and equal expressions share one id.
 //!
 //! Each rule is exact in real arithmetic on the domain the kinematics uses (finite operands,
-//! `sqrt` of non-negative values); none changes a finite result by more than rounding. Rules:
-//! - constant folding for every operation;
-//! - neutral and absorbing elements: `0 + a = a`, `1 · a = a`, `0 · a = 0`, `−1 · a = −a`, `a^1 = a`;
-//! - canonical order of commutative operands (ascending id);
-//! - signs move outwards: `(−a) · b = −(a · b)`, `−(−a) = a`, `1/(−a) = −(1/a)`, and are
-//!   absorbed where that is free: `−(a − b) = b − a`, `−((a − b) · c) = (b − a) · c`;
-//! - like terms: `c₁·t + c₂·t = (c₁ + c₂)·t` (so `a − a = 0`), `c₁ · (c₂ · t) = (c₁c₂) · t`
-//!   (a constant inside a product of non-constants stays where it is, so `(½D²)·x` reuses `½D²`);
-//! - powers: `a · a = a²`, `aᵐ · aⁿ = aᵐ⁺ⁿ`, `(aᵐ)ⁿ = aᵐⁿ`, `(√a)²ᵏ = aᵏ`, `a · (1/a) = 1`,
-//!   `1/(1/a) = a`, `a⁻ⁿ = 1/aⁿ = (1/a)ⁿ` (stored as a power of the one reciprocal of `a`).
+//! `sqrt` of non-negative values); none changes a finite result by more than rounding. Each
+//! folded operation, each quoted equation below and the operand swap of each commutative
+//! node is one rule with its own counter (`ExprPool::rule_hits`, with the `internals` feature),
+//! so tests can check that their expression generators reach every rule. Rules:
+//! - constant folding for every operation (`+`, `·`, `−`, `1/`, `aⁿ`, `√`, `atan2`, `sin`, `cos`);
+//! - neutral and absorbing elements: `0 + a = a`, `a + 0 = a`, `1 · a = a`, `0 · a = 0`,
+//!   `−1 · a = −a`, `a¹ = a`, `a⁰ = 1`;
+//! - canonical order of commutative operands (ascending id) in `a + b`, `a · b` and `c · t`;
+//! - signs move outwards: `(−a) · b = −(a · b)`, `a · (−b) = −(a · b)`, `−(−a) = a`,
+//!   `1/(−a) = −(1/a)`, `(−a)ⁿ = aⁿ` for even n and `(−a)ⁿ = −aⁿ` for odd n, and are absorbed
+//!   where that is free: `−(c·t) = (−c)·t`, `−(a − b) = b − a` (also when stored as
+//!   `−(−b + a) = b − a`), `−(−a − b) = a + b`, `−((a − b) · c) = (b − a) · c`,
+//!   `−(c · (a − b)) = c · (b − a)`;
+//! - like terms: `c₁·t + c₂·t = (c₁ + c₂)·t` (so a − a = 0), `c₁ · (c₂ · t) = (c₁c₂) · t`
+//!   (a constant inside a product of non-constants stays where it is, so (½D²)·x reuses ½D²);
+//! - powers: `a · a = a²`, `aᵐ · aⁿ = aᵐ⁺ⁿ`, `a · (1/a) = 1`, `(aᵐ)ⁿ = aᵐⁿ`, `(√a)²ᵏ = aᵏ`,
+//!   `1/(1/a) = a`, `1/aⁿ = (1/a)ⁿ`, `a⁻ⁿ = (1/a)ⁿ` (stored as a power of the one reciprocal
+//!   of `a`), `1/(c·t) = (1/c)·(1/t)`.
 
 use crate::expr::{Const, ExprId, ExprPool, Node};
+
+/// Declares [`Rule`] and its table of `(name, formula)`, in one order.
+macro_rules! rules {
+    ($($rule:ident => $formula:literal,)*) => {
+        /// One rule of the module doc.
+        #[derive(Copy, Clone, Debug, PartialEq, Eq)]
+        enum Rule {
+            $($rule,)*
+        }
+
+        /// `(name, formula)` of every [`Rule`], indexed by the rule. A formula with `=` is quoted
+        /// verbatim in the module doc.
+        const RULES: &[(&str, &str)] = &[$((stringify!($rule), $formula),)*];
+    };
+}
+
+rules! {
+    FoldAdd => "fold +",
+    FoldMul => "fold ·",
+    FoldNeg => "fold −",
+    FoldRecip => "fold 1/",
+    FoldPowi => "fold aⁿ",
+    FoldSqrt => "fold √",
+    FoldAtan2 => "fold atan2",
+    FoldSin => "fold sin",
+    FoldCos => "fold cos",
+    ZeroPlus => "0 + a = a",
+    PlusZero => "a + 0 = a",
+    TimesOne => "1 · a = a",
+    TimesZero => "0 · a = 0",
+    TimesMinusOne => "−1 · a = −a",
+    PowOne => "a¹ = a",
+    PowZero => "a⁰ = 1",
+    OrderAdd => "order a + b",
+    OrderMul => "order a · b",
+    OrderScale => "order c · t",
+    NegTimes => "(−a) · b = −(a · b)",
+    TimesNeg => "a · (−b) = −(a · b)",
+    NegNeg => "−(−a) = a",
+    RecipNeg => "1/(−a) = −(1/a)",
+    PowNegEven => "(−a)ⁿ = aⁿ",
+    PowNegOdd => "(−a)ⁿ = −aⁿ",
+    NegScaled => "−(c·t) = (−c)·t",
+    NegDifference => "−(a − b) = b − a",
+    NegDifferenceStoredLeft => "−(−b + a) = b − a",
+    NegNegatedSum => "−(−a − b) = a + b",
+    NegDifferenceTimes => "−((a − b) · c) = (b − a) · c",
+    NegTimesDifference => "−(c · (a − b)) = c · (b − a)",
+    LikeTerms => "c₁·t + c₂·t = (c₁ + c₂)·t",
+    ScaleScaled => "c₁ · (c₂ · t) = (c₁c₂) · t",
+    Square => "a · a = a²",
+    PowProduct => "aᵐ · aⁿ = aᵐ⁺ⁿ",
+    TimesRecip => "a · (1/a) = 1",
+    PowPow => "(aᵐ)ⁿ = aᵐⁿ",
+    PowSqrt => "(√a)²ᵏ = aᵏ",
+    RecipRecip => "1/(1/a) = a",
+    RecipPow => "1/aⁿ = (1/a)ⁿ",
+    PowNegative => "a⁻ⁿ = (1/a)ⁿ",
+    RecipScaled => "1/(c·t) = (1/c)·(1/t)",
+}
+
+#[cfg(any(test, feature = "internals"))]
+thread_local! {
+    /// How often each rule fired on this thread since the last reset.
+    static HITS: [core::cell::Cell<u64>; RULES.len()] =
+        const { [const { core::cell::Cell::new(0) }; RULES.len()] };
+}
+
+/// Counts one firing of `rule` (only for tests: without `internals` this is nothing).
+#[inline(always)]
+fn hit(rule: Rule) {
+    #[cfg(any(test, feature = "internals"))]
+    HITS.with(|h| h[rule as usize].set(h[rule as usize].get() + 1));
+    #[cfg(not(any(test, feature = "internals")))]
+    let _ = rule;
+}
+
+/// `(a, b)`, counting `rule`: the operands of a commutative node swapped into ascending order.
+fn ordered(rule: Rule, a: ExprId, b: ExprId) -> (ExprId, ExprId) {
+    hit(rule);
+    (a, b)
+}
+
+#[cfg(any(test, feature = "internals"))]
+impl ExprPool {
+    /// Every simplification rule of this module as `(name, formula)`, and how often it fired on
+    /// the calling thread since the last [`reset_rule_hits`](Self::reset_rule_hits), in all pools.
+    /// For tests that check which rules an expression generator reaches.
+    pub fn rule_hits() -> Vec<(&'static str, &'static str, u64)> {
+        HITS.with(|h| RULES.iter().zip(h).map(|(&(n, f), c)| (n, f, c.get())).collect())
+    }
+
+    /// Sets every counter of [`rule_hits`](Self::rule_hits) on the calling thread to zero.
+    pub fn reset_rule_hits() {
+        HITS.with(|h| h.iter().for_each(|c| c.set(0)));
+    }
+}
 
 impl ExprPool {
     /// The node `node` built through the constructor of its kind, so a node rebuilt with new
@@ -59,23 +164,27 @@ impl ExprPool {
     /// `a + b`.
     pub fn add(&mut self, a: ExprId, b: ExprId) -> ExprId {
         if let (Some(x), Some(y)) = (self.as_const(a), self.as_const(b)) {
+            hit(Rule::FoldAdd);
             return self.constant(x + y);
         }
         if self.as_const(a) == Some(0.0) {
+            hit(Rule::ZeroPlus);
             return b;
         }
         if self.as_const(b) == Some(0.0) {
+            hit(Rule::PlusZero);
             return a;
         }
         let (ca, ta) = self.split_coefficient(a);
         let (cb, tb) = self.split_coefficient(b);
         if let (Some(ta), Some(tb)) = (ta, tb) {
             if ta == tb {
+                hit(Rule::LikeTerms);
                 let c = self.constant(ca + cb);
                 return self.mul(c, ta);
             }
         }
-        let (a, b) = if a <= b { (a, b) } else { (b, a) };
+        let (a, b) = if a <= b { (a, b) } else { ordered(Rule::OrderAdd, b, a) };
         self.intern(Node::Add(a, b))
     }
 
@@ -94,8 +203,14 @@ impl ExprPool {
     /// `−a`.
     pub fn neg(&mut self, a: ExprId) -> ExprId {
         match self.node(a) {
-            Node::Const(c) => self.constant(-c.get()),
-            Node::Neg(x) => x,
+            Node::Const(c) => {
+                hit(Rule::FoldNeg);
+                self.constant(-c.get())
+            }
+            Node::Neg(x) => {
+                hit(Rule::NegNeg);
+                x
+            }
             // −(x − b) = b − x: a difference absorbs the sign when that costs nothing.
             Node::Add(..) => match self.flip(a) {
                 Some(f) => f,
@@ -104,15 +219,18 @@ impl ExprPool {
             Node::Mul(x, y) => {
                 if let (c, Some(t)) = self.split_coefficient(a) {
                     if c != 1.0 {
+                        hit(Rule::NegScaled);
                         let k = self.constant(-c);
                         return self.mul(k, t);
                     }
                 }
                 // −(d · y) = (b − x) · y for a factor d = x − b that flips for free.
                 if let Some(fx) = self.flip(x) {
+                    hit(Rule::NegDifferenceTimes);
                     return self.mul(fx, y);
                 }
                 if let Some(fy) = self.flip(y) {
+                    hit(Rule::NegTimesDifference);
                     return self.mul(x, fy);
                 }
                 self.intern(Node::Neg(a))
@@ -131,12 +249,17 @@ impl ExprPool {
                 && p.split_coefficient(t).0 == 1.0
         };
         match (self.node(x), self.node(y)) {
-            (Node::Neg(p), Node::Neg(q)) => Some(self.add(p, q)),
+            (Node::Neg(p), Node::Neg(q)) => {
+                hit(Rule::NegNegatedSum);
+                Some(self.add(p, q))
+            }
             (_, Node::Neg(b)) if plain(self, x) => {
+                hit(Rule::NegDifference);
                 let nx = self.intern(Node::Neg(x));
                 Some(self.add(b, nx))
             }
             (Node::Neg(b), _) if plain(self, y) => {
+                hit(Rule::NegDifferenceStoredLeft);
                 let ny = self.intern(Node::Neg(y));
                 Some(self.add(b, ny))
             }
@@ -147,45 +270,63 @@ impl ExprPool {
     /// `a · b`.
     pub fn mul(&mut self, a: ExprId, b: ExprId) -> ExprId {
         match (self.as_const(a), self.as_const(b)) {
-            (Some(x), Some(y)) => return self.constant(x * y),
+            (Some(x), Some(y)) => {
+                hit(Rule::FoldMul);
+                return self.constant(x * y);
+            }
             (Some(c), None) => return self.scale(c, b),
             (None, Some(c)) => return self.scale(c, a),
             (None, None) => {}
         }
         if let Node::Neg(x) = self.node(a) {
+            hit(Rule::NegTimes);
             let p = self.mul(x, b);
             return self.neg(p);
         }
         if let Node::Neg(y) = self.node(b) {
+            hit(Rule::TimesNeg);
             let p = self.mul(a, y);
             return self.neg(p);
         }
         let (base_a, exp_a) = self.split_power(a);
         let (base_b, exp_b) = self.split_power(b);
         if base_a == base_b {
+            hit(if a == b {
+                Rule::Square
+            } else if exp_a + exp_b == 0 {
+                Rule::TimesRecip
+            } else {
+                Rule::PowProduct
+            });
             return self.powi(base_a, exp_a + exp_b);
         }
-        let (a, b) = if a <= b { (a, b) } else { (b, a) };
+        let (a, b) = if a <= b { (a, b) } else { ordered(Rule::OrderMul, b, a) };
         self.intern(Node::Mul(a, b))
     }
 
     /// `c · t` for a constant `c` and a non-constant `t`.
     fn scale(&mut self, c: f64, t: ExprId) -> ExprId {
         if c == 0.0 {
+            hit(Rule::TimesZero);
             return self.constant(0.0);
         }
         if c == 1.0 {
+            hit(Rule::TimesOne);
             return t;
         }
         if c == -1.0 {
+            hit(Rule::TimesMinusOne);
             return self.neg(t);
         }
         match self.split_coefficient(t) {
             (_, None) => unreachable!("scale is only called with a non-constant term"),
-            (c2, Some(inner)) if c2 != 1.0 => self.scale(c * c2, inner),
+            (c2, Some(inner)) if c2 != 1.0 => {
+                hit(Rule::ScaleScaled);
+                self.scale(c * c2, inner)
+            }
             _ => {
                 let k = self.constant(c);
-                let (k, t) = if k <= t { (k, t) } else { (t, k) };
+                let (k, t) = if k <= t { (k, t) } else { ordered(Rule::OrderScale, t, k) };
                 self.intern(Node::Mul(k, t))
             }
         }
@@ -206,18 +347,27 @@ impl ExprPool {
     /// `1 / a`.
     pub fn recip(&mut self, a: ExprId) -> ExprId {
         match self.node(a) {
-            Node::Const(c) => self.constant(1.0 / c.get()),
-            Node::Recip(x) => x,
+            Node::Const(c) => {
+                hit(Rule::FoldRecip);
+                self.constant(1.0 / c.get())
+            }
+            Node::Recip(x) => {
+                hit(Rule::RecipRecip);
+                x
+            }
             Node::Neg(x) => {
+                hit(Rule::RecipNeg);
                 let r = self.recip(x);
                 self.neg(r)
             }
             Node::Powi(x, n) => {
+                hit(Rule::RecipPow);
                 let r = self.recip(x);
                 self.powi(r, n)
             }
             Node::Mul(..) => match self.split_coefficient(a) {
                 (c, Some(t)) if c != 1.0 => {
+                    hit(Rule::RecipScaled);
                     let r = self.recip(t);
                     self.scale(1.0 / c, r)
                 }
@@ -236,24 +386,42 @@ impl ExprPool {
     /// `a^n` for any integer `n`.
     pub fn powi(&mut self, a: ExprId, n: i32) -> ExprId {
         match n {
-            0 => return self.constant(1.0),
-            1 => return a,
+            0 => {
+                hit(Rule::PowZero);
+                return self.constant(1.0);
+            }
+            1 => {
+                hit(Rule::PowOne);
+                return a;
+            }
             // Negative powers are powers of the reciprocal, so `1/a` stays one shared division.
             n if n < 0 => {
+                hit(Rule::PowNegative);
                 let r = self.recip(a);
                 return self.powi(r, -n);
             }
             _ => {}
         }
         match self.node(a) {
-            Node::Const(c) => self.constant(c.get().powi(n)),
-            Node::Powi(x, m) => self.powi(x, m * n),
-            Node::Sqrt(x) if n % 2 == 0 => self.powi(x, n / 2),
+            Node::Const(c) => {
+                hit(Rule::FoldPowi);
+                self.constant(c.get().powi(n))
+            }
+            Node::Powi(x, m) => {
+                hit(Rule::PowPow);
+                self.powi(x, m * n)
+            }
+            Node::Sqrt(x) if n % 2 == 0 => {
+                hit(Rule::PowSqrt);
+                self.powi(x, n / 2)
+            }
             Node::Neg(x) => {
                 let p = self.powi(x, n);
                 if n % 2 == 0 {
+                    hit(Rule::PowNegEven);
                     p
                 } else {
+                    hit(Rule::PowNegOdd);
                     self.neg(p)
                 }
             }
@@ -264,7 +432,10 @@ impl ExprPool {
     /// `sqrt(a)`.
     pub fn sqrt(&mut self, a: ExprId) -> ExprId {
         match self.as_const(a) {
-            Some(c) => self.constant(c.sqrt()),
+            Some(c) => {
+                hit(Rule::FoldSqrt);
+                self.constant(c.sqrt())
+            }
             None => self.intern(Node::Sqrt(a)),
         }
     }
@@ -272,7 +443,10 @@ impl ExprPool {
     /// `atan2(y, x)`.
     pub fn atan2(&mut self, y: ExprId, x: ExprId) -> ExprId {
         match (self.as_const(y), self.as_const(x)) {
-            (Some(cy), Some(cx)) => self.constant(cy.atan2(cx)),
+            (Some(cy), Some(cx)) => {
+                hit(Rule::FoldAtan2);
+                self.constant(cy.atan2(cx))
+            }
             _ => self.intern(Node::Atan2(y, x)),
         }
     }
@@ -280,7 +454,10 @@ impl ExprPool {
     /// `sin(a)`.
     pub fn sin(&mut self, a: ExprId) -> ExprId {
         match self.as_const(a) {
-            Some(c) => self.constant(c.sin()),
+            Some(c) => {
+                hit(Rule::FoldSin);
+                self.constant(c.sin())
+            }
             None => self.intern(Node::Sin(a)),
         }
     }
@@ -288,7 +465,10 @@ impl ExprPool {
     /// `cos(a)`.
     pub fn cos(&mut self, a: ExprId) -> ExprId {
         match self.as_const(a) {
-            Some(c) => self.constant(c.cos()),
+            Some(c) => {
+                hit(Rule::FoldCos);
+                self.constant(c.cos())
+            }
             None => self.intern(Node::Cos(a)),
         }
     }
@@ -389,5 +569,595 @@ mod tests {
         let r = p.recip(na);
         let ra = p.recip(a);
         assert_eq!(r, p.neg(ra));
+    }
+}
+
+/// One fixed case per rule, each checked against the interpreter at random points: the rule must
+/// fire while the case is built, and `ExprPool::eval` of the simplified node must match the
+/// unsimplified formula evaluated directly in `f64`.
+#[cfg(test)]
+mod rule_cases {
+    use super::*;
+
+    /// Builds a case from the symbols `s` and the random constants `k`.
+    type Build = fn(&mut ExprPool, [ExprId; 3], [f64; 3]) -> ExprId;
+    /// The unsimplified formula at the point `x` with the constants `k`.
+    type Direct = fn([f64; 3], [f64; 3]) -> f64;
+
+    /// Every rule with at least one case; several cases per rule where operand shapes differ.
+    fn cases() -> Vec<(Rule, Build, Direct)> {
+        use Rule::*;
+        vec![
+            (
+                FoldAdd,
+                |p, _, k| {
+                    let (a, b) = (p.constant(k[0]), p.constant(k[1]));
+                    p.add(a, b)
+                },
+                |_, k| k[0] + k[1],
+            ),
+            (
+                FoldMul,
+                |p, _, k| {
+                    let (a, b) = (p.constant(k[0]), p.constant(k[1]));
+                    p.mul(a, b)
+                },
+                |_, k| k[0] * k[1],
+            ),
+            (
+                FoldNeg,
+                |p, _, k| {
+                    let a = p.constant(k[0]);
+                    p.neg(a)
+                },
+                |_, k| -k[0],
+            ),
+            (
+                FoldRecip,
+                |p, _, k| {
+                    let a = p.constant(k[0]);
+                    p.recip(a)
+                },
+                |_, k| 1.0 / k[0],
+            ),
+            (
+                FoldPowi,
+                |p, _, k| {
+                    let a = p.constant(k[0]);
+                    p.powi(a, 3)
+                },
+                |_, k| k[0] * k[0] * k[0],
+            ),
+            (
+                FoldPowi,
+                |p, _, k| {
+                    let a = p.constant(k[0]);
+                    p.powi(a, -2)
+                },
+                |_, k| 1.0 / (k[0] * k[0]),
+            ),
+            (
+                FoldSqrt,
+                |p, _, k| {
+                    let a = p.constant(k[0].abs());
+                    p.sqrt(a)
+                },
+                |_, k| k[0].abs().sqrt(),
+            ),
+            (
+                FoldAtan2,
+                |p, _, k| {
+                    let (y, x) = (p.constant(k[0]), p.constant(k[1]));
+                    p.atan2(y, x)
+                },
+                |_, k| k[0].atan2(k[1]),
+            ),
+            (
+                FoldSin,
+                |p, _, k| {
+                    let a = p.constant(k[0]);
+                    p.sin(a)
+                },
+                |_, k| k[0].sin(),
+            ),
+            (
+                FoldCos,
+                |p, _, k| {
+                    let a = p.constant(k[0]);
+                    p.cos(a)
+                },
+                |_, k| k[0].cos(),
+            ),
+            (
+                ZeroPlus,
+                |p, s, _| {
+                    let z = p.constant(0.0);
+                    p.add(z, s[0])
+                },
+                |x, _| 0.0 + x[0],
+            ),
+            (
+                PlusZero,
+                |p, s, _| {
+                    let z = p.constant(0.0);
+                    p.add(s[0], z)
+                },
+                |x, _| x[0] + 0.0,
+            ),
+            (
+                TimesOne,
+                |p, s, _| {
+                    let one = p.constant(1.0);
+                    p.mul(one, s[0])
+                },
+                |x, _| 1.0 * x[0],
+            ),
+            (
+                TimesZero,
+                |p, s, _| {
+                    let z = p.constant(0.0);
+                    p.mul(s[0], z)
+                },
+                |x, _| x[0] * 0.0,
+            ),
+            (
+                TimesMinusOne,
+                |p, s, _| {
+                    let m = p.constant(-1.0);
+                    p.mul(m, s[0])
+                },
+                |x, _| -x[0],
+            ),
+            (PowOne, |p, s, _| p.powi(s[0], 1), |x, _| x[0]),
+            (PowZero, |p, s, _| p.powi(s[0], 0), |_, _| 1.0),
+            (OrderAdd, |p, s, _| p.add(s[1], s[0]), |x, _| x[1] + x[0]),
+            (OrderMul, |p, s, _| p.mul(s[1], s[0]), |x, _| x[1] * x[0]),
+            // The constant is interned after the product, so it has the larger id.
+            (
+                OrderScale,
+                |p, s, k| {
+                    let t = p.mul(s[0], s[1]);
+                    let c = p.constant(k[0]);
+                    p.mul(t, c)
+                },
+                |x, k| x[0] * x[1] * k[0],
+            ),
+            (
+                NegTimes,
+                |p, s, _| {
+                    let n = p.neg(s[0]);
+                    p.mul(n, s[1])
+                },
+                |x, _| (-x[0]) * x[1],
+            ),
+            (
+                TimesNeg,
+                |p, s, _| {
+                    let n = p.neg(s[1]);
+                    p.mul(s[0], n)
+                },
+                |x, _| x[0] * (-x[1]),
+            ),
+            (
+                NegNeg,
+                |p, s, _| {
+                    let n = p.neg(s[0]);
+                    p.neg(n)
+                },
+                |x, _| -(-x[0]),
+            ),
+            (
+                RecipNeg,
+                |p, s, _| {
+                    let n = p.neg(s[0]);
+                    p.recip(n)
+                },
+                |x, _| 1.0 / (-x[0]),
+            ),
+            (
+                RecipNeg,
+                |p, s, k| {
+                    let t = p.mul(s[0], s[1]);
+                    let c = p.constant(k[0]);
+                    let d = p.sub(c, t);
+                    let n = p.neg(d);
+                    let n = p.sin(n);
+                    let n = p.neg(n);
+                    p.recip(n)
+                },
+                |x, k| 1.0 / (-(-(k[0] - x[0] * x[1])).sin()),
+            ),
+            (
+                PowNegEven,
+                |p, s, _| {
+                    let n = p.neg(s[0]);
+                    p.powi(n, 2)
+                },
+                |x, _| (-x[0]) * (-x[0]),
+            ),
+            (
+                PowNegEven,
+                |p, s, _| {
+                    let n = p.neg(s[0]);
+                    p.powi(n, 4)
+                },
+                |x, _| (-x[0]).powi(4),
+            ),
+            (
+                PowNegOdd,
+                |p, s, _| {
+                    let n = p.neg(s[0]);
+                    p.powi(n, 3)
+                },
+                |x, _| (-x[0]) * (-x[0]) * (-x[0]),
+            ),
+            (
+                PowNegOdd,
+                |p, s, _| {
+                    let n = p.neg(s[0]);
+                    p.powi(n, 5)
+                },
+                |x, _| (-x[0]).powi(5),
+            ),
+            (
+                PowNegOdd,
+                |p, s, _| {
+                    let n = p.neg(s[0]);
+                    p.powi(n, -3)
+                },
+                |x, _| 1.0 / (-x[0]).powi(3),
+            ),
+            (
+                NegScaled,
+                |p, s, k| {
+                    let c = p.constant(k[0]);
+                    let t = p.mul(c, s[0]);
+                    p.neg(t)
+                },
+                |x, k| -(k[0] * x[0]),
+            ),
+            (
+                NegDifference,
+                |p, s, _| {
+                    let d = p.sub(s[0], s[1]);
+                    p.neg(d)
+                },
+                |x, _| -(x[0] - x[1]),
+            ),
+            // `−b` is interned before `a·c`, so the sum is stored as `−b + a·c`.
+            (
+                NegDifferenceStoredLeft,
+                |p, s, _| {
+                    let nb = p.neg(s[1]);
+                    let ac = p.mul(s[0], s[2]);
+                    let d = p.add(nb, ac);
+                    p.neg(d)
+                },
+                |x, _| -(-x[1] + x[0] * x[2]),
+            ),
+            (
+                NegNegatedSum,
+                |p, s, _| {
+                    let (na, nb) = (p.neg(s[0]), p.neg(s[1]));
+                    let d = p.add(na, nb);
+                    p.neg(d)
+                },
+                |x, _| -((-x[0]) + (-x[1])),
+            ),
+            // The difference is interned before `sin c`, so it is the product's first operand.
+            (
+                NegDifferenceTimes,
+                |p, s, _| {
+                    let d = p.sub(s[0], s[1]);
+                    let c = p.sin(s[2]);
+                    let m = p.mul(d, c);
+                    p.neg(m)
+                },
+                |x, _| -((x[0] - x[1]) * x[2].sin()),
+            ),
+            (
+                NegTimesDifference,
+                |p, s, _| {
+                    let d = p.sub(s[0], s[1]);
+                    let m = p.mul(s[2], d);
+                    p.neg(m)
+                },
+                |x, _| -(x[2] * (x[0] - x[1])),
+            ),
+            (
+                LikeTerms,
+                |p, s, k| {
+                    let (c1, c2) = (p.constant(k[0]), p.constant(k[1]));
+                    let t = p.mul(s[0], s[1]);
+                    let (a, b) = (p.mul(c1, t), p.mul(c2, t));
+                    p.add(a, b)
+                },
+                |x, k| k[0] * (x[0] * x[1]) + k[1] * (x[0] * x[1]),
+            ),
+            (
+                LikeTerms,
+                |p, s, _| {
+                    let t = p.sin(s[0]);
+                    p.sub(t, t)
+                },
+                |x, _| x[0].sin() - x[0].sin(),
+            ),
+            (
+                LikeTerms,
+                |p, s, k| {
+                    let c = p.constant(k[0]);
+                    let t = p.mul(c, s[0]);
+                    let n = p.neg(s[0]);
+                    p.add(n, t)
+                },
+                |x, k| -x[0] + k[0] * x[0],
+            ),
+            (
+                ScaleScaled,
+                |p, s, k| {
+                    let (c1, c2) = (p.constant(k[0]), p.constant(k[1]));
+                    let t = p.mul(c2, s[0]);
+                    p.mul(c1, t)
+                },
+                |x, k| k[0] * (k[1] * x[0]),
+            ),
+            (
+                ScaleScaled,
+                |p, s, k| {
+                    let c = p.constant(k[0]);
+                    let t = p.mul(s[0], s[1]);
+                    let n = p.neg(t);
+                    p.mul(c, n)
+                },
+                |x, k| k[0] * -(x[0] * x[1]),
+            ),
+            (Square, |p, s, _| p.mul(s[0], s[0]), |x, _| x[0] * x[0]),
+            (
+                Square,
+                |p, s, _| {
+                    let r = p.recip(s[0]);
+                    p.mul(r, r)
+                },
+                |x, _| (1.0 / x[0]) * (1.0 / x[0]),
+            ),
+            (
+                PowProduct,
+                |p, s, _| {
+                    let (a2, a3) = (p.powi(s[0], 2), p.powi(s[0], 3));
+                    p.mul(a2, a3)
+                },
+                |x, _| x[0].powi(2) * x[0].powi(3),
+            ),
+            (
+                PowProduct,
+                |p, s, _| {
+                    let (a2, r3) = (p.powi(s[0], 2), p.powi(s[0], -3));
+                    p.mul(a2, r3)
+                },
+                |x, _| x[0].powi(2) / x[0].powi(3),
+            ),
+            (
+                PowProduct,
+                |p, s, _| {
+                    let r = p.recip(s[0]);
+                    let r2 = p.powi(r, 2);
+                    p.mul(r2, s[0])
+                },
+                |x, _| (1.0 / x[0]).powi(2) * x[0],
+            ),
+            (
+                TimesRecip,
+                |p, s, _| {
+                    let r = p.recip(s[0]);
+                    p.mul(s[0], r)
+                },
+                |x, _| x[0] * (1.0 / x[0]),
+            ),
+            (
+                TimesRecip,
+                |p, s, _| {
+                    let t = p.add(s[0], s[1]);
+                    let r = p.recip(t);
+                    p.mul(r, t)
+                },
+                |x, _| (1.0 / (x[0] + x[1])) * (x[0] + x[1]),
+            ),
+            (
+                TimesRecip,
+                |p, s, _| {
+                    let (a3, r3) = (p.powi(s[0], 3), p.powi(s[0], -3));
+                    p.mul(a3, r3)
+                },
+                |x, _| x[0].powi(3) * x[0].powi(-3),
+            ),
+            (
+                PowPow,
+                |p, s, _| {
+                    let a2 = p.powi(s[0], 2);
+                    p.powi(a2, 3)
+                },
+                |x, _| (x[0] * x[0]).powi(3),
+            ),
+            (
+                PowPow,
+                |p, s, _| {
+                    let a3 = p.powi(s[0], 3);
+                    p.powi(a3, -2)
+                },
+                |x, _| 1.0 / (x[0] * x[0] * x[0]).powi(2),
+            ),
+            (
+                PowPow,
+                |p, s, _| {
+                    let r2 = p.powi(s[0], -2);
+                    p.powi(r2, 3)
+                },
+                |x, _| (1.0 / (x[0] * x[0])).powi(3),
+            ),
+            (
+                PowSqrt,
+                |p, s, _| {
+                    let (a2, b2) = (p.powi(s[0], 2), p.powi(s[1], 2));
+                    let q = p.add(a2, b2);
+                    let r = p.sqrt(q);
+                    p.powi(r, 2)
+                },
+                |x, _| {
+                    let q = x[0] * x[0] + x[1] * x[1];
+                    q.sqrt() * q.sqrt()
+                },
+            ),
+            (
+                PowSqrt,
+                |p, s, _| {
+                    let a2 = p.powi(s[0], 2);
+                    let one = p.constant(3.0);
+                    let q = p.add(a2, one);
+                    let r = p.sqrt(q);
+                    p.powi(r, 6)
+                },
+                |x, _| (x[0] * x[0] + 3.0).sqrt().powi(6),
+            ),
+            (
+                RecipRecip,
+                |p, s, _| {
+                    let r = p.recip(s[0]);
+                    p.recip(r)
+                },
+                |x, _| 1.0 / (1.0 / x[0]),
+            ),
+            (
+                RecipRecip,
+                |p, s, _| {
+                    let r = p.recip(s[0]);
+                    p.powi(r, -2)
+                },
+                |x, _| 1.0 / (1.0 / x[0]).powi(2),
+            ),
+            (
+                RecipPow,
+                |p, s, _| {
+                    let a3 = p.powi(s[0], 3);
+                    p.recip(a3)
+                },
+                |x, _| 1.0 / (x[0] * x[0] * x[0]),
+            ),
+            (
+                RecipPow,
+                |p, s, _| {
+                    let r = p.recip(s[0]);
+                    let r2 = p.powi(r, 2);
+                    p.recip(r2)
+                },
+                |x, _| 1.0 / (1.0 / x[0]).powi(2),
+            ),
+            (PowNegative, |p, s, _| p.powi(s[0], -3), |x, _| x[0].powi(-3)),
+            (
+                PowNegative,
+                |p, s, _| {
+                    let t = p.add(s[0], s[1]);
+                    p.powi(t, -1)
+                },
+                |x, _| 1.0 / (x[0] + x[1]),
+            ),
+            (
+                RecipScaled,
+                |p, s, k| {
+                    let c = p.constant(k[0]);
+                    let t = p.mul(c, s[0]);
+                    p.recip(t)
+                },
+                |x, k| 1.0 / (k[0] * x[0]),
+            ),
+            (
+                RecipScaled,
+                |p, s, k| {
+                    let c = p.constant(k[0]);
+                    let ab = p.mul(s[0], s[1]);
+                    let t = p.mul(ab, c);
+                    p.recip(t)
+                },
+                |x, k| 1.0 / (x[0] * x[1] * k[0]),
+            ),
+            (
+                RecipScaled,
+                |p, s, k| {
+                    let c = p.constant(k[0]);
+                    let t = p.mul(c, s[0]);
+                    p.powi(t, -2)
+                },
+                |x, k| 1.0 / (k[0] * x[0]).powi(2),
+            ),
+        ]
+    }
+
+    /// xorshift64*: deterministic points for the unit tests.
+    struct Points(u64);
+
+    impl Points {
+        /// `±[0.25, 2]`: away from zero, where reciprocals are safe, and from ±1.
+        fn next(&mut self) -> f64 {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            let u = (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64;
+            let m = 0.25 + 1.75 * (2.0 * u - 1.0).abs();
+            if u < 0.5 {
+                -m
+            } else {
+                m
+            }
+        }
+    }
+
+    #[test]
+    fn every_rule_keeps_values_at_random_points() {
+        let mut pts = Points(0x9e37_79b9_7f4a_7c15);
+        for (n, (rule, build, direct)) in cases().into_iter().enumerate() {
+            for _ in 0..64 {
+                let x = [pts.next(), pts.next(), pts.next()];
+                let k = [pts.next(), pts.next(), pts.next()];
+                let mut p = ExprPool::new();
+                let s = [p.symbol("a"), p.symbol("b"), p.symbol("c")];
+                ExprPool::reset_rule_hits();
+                let id = build(&mut p, s, k);
+                let hits = ExprPool::rule_hits()[rule as usize].2;
+                assert!(hits > 0, "case {n}: {rule:?} did not fire");
+                let (got, want) = (p.eval(id, &x), direct(x, k));
+                assert!(
+                    (got - want).abs() <= 1e-13 * (1.0 + want.abs()),
+                    "case {n} ({rule:?}) at x = {x:?}, k = {k:?}: simplified {got} vs direct {want}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn every_rule_has_a_case() {
+        let covered: Vec<Rule> = cases().into_iter().map(|c| c.0).collect();
+        for (i, (name, _)) in RULES.iter().enumerate() {
+            assert!(covered.iter().any(|&r| r as usize == i), "no case for rule {name}");
+        }
+    }
+
+    /// The counters and the module doc list the same rules: every formula with `=` in the table
+    /// is quoted in the doc, and every quoted formula with `=` in the doc has a counter.
+    #[test]
+    fn the_rule_table_matches_the_module_doc() {
+        let doc: String = include_str!("simplify.rs")
+            .lines()
+            .filter_map(|l| l.strip_prefix("//!"))
+            .collect::<Vec<_>>()
+            .join(" ");
+        let quoted: Vec<&str> =
+            doc.split('`').skip(1).step_by(2).filter(|q| q.contains('=')).collect();
+        for (name, formula) in RULES {
+            if formula.contains('=') {
+                assert!(quoted.contains(formula), "{name}: `{formula}` is not in the module doc");
+            }
+        }
+        for q in quoted {
+            assert!(RULES.iter().any(|(_, f)| *f == q), "`{q}` in the module doc has no counter");
+        }
     }
 }

@@ -5,8 +5,20 @@
 //! with `ExprPool::eval`.
 //!
 //! Every operation has a safe domain, so each random tree is finite and smooth everywhere:
-//! denominators are `b² + 1/2`, square roots take `a² + 1`, `atan2` stays off its branch cut
-//! (`atan2(y, x² + 1/2)` or `atan2(y² + 1/2, x)`), integer powers are small.
+//! denominators are either `b² + 1/2` or a *non-zero tree* (built only from `t² + c`, `√(t² + 1)`,
+//! non-zero constants and, recursively, negation, scaling by a non-zero constant, products,
+//! reciprocals, quotients and integer powers of non-zero trees, so its value is bounded away from
+//! 0); square roots take `a² + 1`; `atan2` stays off its branch cut (`atan2(y, x² + 1/2)` or
+//! `atan2(y² + 1/2, x)`); integer powers are small.
+//!
+//! ## Reaching every rule
+//! The reciprocal rules need reciprocals of arbitrary shapes (`1/(c·t)`, `1/(1/a)`, `1/(−a)`,
+//! `1/aⁿ`, `a·(1/a)`), which is what the non-zero trees provide; the sign rules need shapes that
+//! a uniform recursion draws rarely (`−(−a − b)`, `−(−b + a·c)`, `−((a − b)·c)`, `(−a)ⁿ` for odd
+//! and even `n`), which templates among the recursive cases provide. The test
+//! `the_generator_reaches_every_rule` counts, with the engine's rule counters
+//! (`ExprPool::rule_hits`), how often each rule of `simplify.rs` fires while the trees of one
+//! run are built, and fails if one never does.
 //!
 //! ## Tolerances
 //! Random trees can cancel catastrophically (`(t + 1e3) − t`), so a fixed relative tolerance would
@@ -22,6 +34,7 @@ use std::collections::HashMap;
 use kinegen_codegen::internals::expr::{ExprId, ExprPool, Node};
 use kinegen_codegen::internals::lower::{lower, Instr, Operand, Program};
 use proptest::prelude::*;
+use proptest::strategy::ValueTree;
 use proptest::test_runner::FileFailurePersistence;
 
 const EPS: f64 = f64::EPSILON;
@@ -56,8 +69,14 @@ enum Tree {
     Recip(Box<Tree>),
     /// `sqrt(a² + 1)`
     Sqrt(Box<Tree>),
-    /// `powi(a, n)`, `n ∈ {2, 3}`
+    /// `powi(a, n)`, `n ∈ {2, 3, 4}`
     Powi(Box<Tree>, i32),
+    /// `recip(a)` of a non-zero tree
+    RecipNz(Box<Tree>),
+    /// `div(a, b)` with `b` a non-zero tree
+    DivNz(Box<Tree>, Box<Tree>),
+    /// `powi(a, n)` of a non-zero tree, `n ∈ −3..=3`
+    PowNz(Box<Tree>, i32),
     /// `powi(a² + 1/2, −n)`, `n ∈ {1, 2}`
     NegPowi(Box<Tree>, i32),
     /// `atan2(y, x² + 1/2)`: the right half-plane
@@ -107,9 +126,17 @@ impl Tree {
                 let q = square_plus(p, a, syms, one);
                 p.sqrt(q)
             }
-            Tree::Powi(a, n) => {
+            Tree::Powi(a, n) | Tree::PowNz(a, n) => {
                 let a = a.build(p, syms);
                 p.powi(a, *n)
+            }
+            Tree::RecipNz(a) => {
+                let a = a.build(p, syms);
+                p.recip(a)
+            }
+            Tree::DivNz(a, b) => {
+                let (a, b) = (a.build(p, syms), b.build(p, syms));
+                p.div(a, b)
             }
             Tree::NegPowi(a, n) => {
                 let q = square_plus(p, a, syms, half);
@@ -145,6 +172,9 @@ impl Tree {
             Tree::Mul(x, y) => Tree::Mul(b(y), b(x)),
             Tree::Sub(x, y) => Tree::Sub(b(x), b(y)),
             Tree::Div(x, y) => Tree::Div(b(x), b(y)),
+            Tree::DivNz(x, y) => Tree::DivNz(b(x), b(y)),
+            Tree::RecipNz(x) => Tree::RecipNz(b(x)),
+            Tree::PowNz(x, n) => Tree::PowNz(b(x), *n),
             Tree::AtanRight(x, y) => Tree::AtanRight(b(x), b(y)),
             Tree::AtanUp(x, y) => Tree::AtanUp(b(x), b(y)),
             Tree::Neg(x) => Tree::Neg(b(x)),
@@ -166,12 +196,15 @@ impl Tree {
             | Tree::Sub(a, b)
             | Tree::Mul(a, b)
             | Tree::Div(a, b)
+            | Tree::DivNz(a, b)
             | Tree::AtanRight(a, b)
             | Tree::AtanUp(a, b) => a.mentions(k) || b.mentions(k),
             Tree::Neg(a)
             | Tree::Recip(a)
             | Tree::Sqrt(a)
             | Tree::Powi(a, _)
+            | Tree::PowNz(a, _)
+            | Tree::RecipNz(a)
             | Tree::NegPowi(a, _)
             | Tree::Sin(a)
             | Tree::Cos(a) => a.mentions(k),
@@ -192,6 +225,9 @@ impl Tree {
             Tree::Recip(a) => a.eval(x).square_plus(0.5).recip(),
             Tree::Sqrt(a) => a.eval(x).square_plus(1.0).sqrt(),
             Tree::Powi(a, n) => a.eval(x).powi(*n),
+            Tree::PowNz(a, n) => a.eval(x).powi_any(*n),
+            Tree::RecipNz(a) => a.eval(x).recip(),
+            Tree::DivNz(a, b) => a.eval(x).mul(b.eval(x).recip()),
             Tree::NegPowi(a, n) => a.eval(x).square_plus(0.5).recip().powi(*n),
             Tree::AtanRight(y, x2) => Bounded::atan2(y.eval(x), x2.eval(x).square_plus(0.5)),
             Tree::AtanUp(y, x2) => Bounded::atan2(y.eval(x).square_plus(0.5), x2.eval(x)),
@@ -246,6 +282,15 @@ impl Bounded {
         let d = f64::from(n) * self.v.abs().powi(n - 1);
         Bounded { v, e: d * self.e + f64::from(n) * v.abs() }
     }
+    /// `a^n` for any integer `n`: `1` for `n = 0`, `(1/a)^|n|` for `n < 0` (the value computed
+    /// directly by `f64::powi`, the bound as a reciprocal and a power).
+    fn powi_any(self, n: i32) -> Self {
+        match n {
+            0 => Bounded::exact(1.0),
+            n if n > 0 => self.powi(n),
+            n => Bounded { v: self.v.powi(n), ..self.recip().powi(-n) },
+        }
+    }
     fn square_plus(self, c: f64) -> Self {
         self.powi(2).add(Bounded::exact(c))
     }
@@ -294,16 +339,125 @@ fn leaf(nsym: usize) -> impl Strategy<Value = Tree> {
     ]
 }
 
+/// Non-zero constants: the special ones the neutral-element rules look for, and others of
+/// either sign.
+fn nonzero_const() -> impl Strategy<Value = f64> {
+    prop_oneof![Just(1.0), Just(-1.0), Just(2.0), Just(0.5), Just(-2.0), 0.5..2.0f64, -2.0..-0.5f64,]
+}
+
+/// Non-zero trees (see the module docs) over the general trees `inner`: at most two levels of
+/// negation, scaling, products, reciprocals, quotients and powers `−3..=3` above `t² + c`,
+/// `√(t² + 1)`, `1/(t² + 1/2)` and non-zero constants.
+fn nonzero(inner: BoxedStrategy<Tree>) -> BoxedStrategy<Tree> {
+    let b = Box::new;
+    let leaf = prop_oneof![
+        inner.clone().prop_map(move |t| Tree::Sqrt(b(t))),
+        inner.clone().prop_map(move |t| Tree::Recip(b(t))),
+        (inner, 0.5..2.0f64)
+            .prop_map(move |(t, c)| Tree::Add(b(Tree::Powi(b(t), 2)), b(Tree::Const(c)))),
+        nonzero_const().prop_map(Tree::Const),
+    ];
+    leaf.prop_recursive(2, 6, 2, move |nz| {
+        prop_oneof![
+            nz.clone().prop_map(move |t| Tree::Neg(b(t))),
+            (nonzero_const(), nz.clone())
+                .prop_map(move |(c, t)| Tree::Mul(b(Tree::Const(c)), b(t))),
+            (nz.clone(), nz.clone()).prop_map(move |(x, y)| Tree::Mul(b(x), b(y))),
+            nz.clone().prop_map(move |t| Tree::RecipNz(b(t))),
+            (nz.clone(), -3..=3i32).prop_map(move |(t, n)| Tree::PowNz(b(t), n)),
+            (nz.clone(), nz.clone()).prop_map(move |(x, y)| Tree::DivNz(b(x), b(y))),
+            // a · (1/a)
+            nz.prop_map(move |t| Tree::DivNz(b(t.clone()), b(t))),
+        ]
+    })
+    .boxed()
+}
+
+/// Templates, one or more per simplification rule whose shape a uniform recursion rarely draws.
+/// `p`, `q` and `r` are distinct symbols, the *plain* operands (not a sum, negation, constant or
+/// scaled term) the sign-absorbing rules look for; `t` is any tree, `z` a non-zero one.
+fn templates(nsym: usize, t: BoxedStrategy<Tree>, z: BoxedStrategy<Tree>) -> BoxedStrategy<Tree> {
+    use Tree::*;
+    let b = Box::new;
+    // Three distinct symbols (the third equals the first when there are only two).
+    let pqr = move || {
+        (0..nsym, 1..nsym)
+            .prop_map(move |(i, d)| (Sym(i), Sym((i + d) % nsym), Sym((i + nsym - 1) % nsym)))
+    };
+    let t = || t.clone();
+    let z = || z.clone();
+    let c = || nonzero_const().prop_map(Const);
+    let all: Vec<BoxedStrategy<Tree>> = vec![
+        // 0 + p, p + 0, 1·p, p·0, −1·p; atan2, sin and cos of constants
+        pqr().prop_map(move |(x, _, _)| Add(b(Const(0.0)), b(x))).boxed(),
+        pqr().prop_map(move |(x, _, _)| Add(b(x), b(Const(0.0)))).boxed(),
+        pqr().prop_map(move |(x, _, _)| Mul(b(Const(1.0)), b(x))).boxed(),
+        pqr().prop_map(move |(x, _, _)| Mul(b(x), b(Const(0.0)))).boxed(),
+        pqr().prop_map(move |(x, _, _)| Mul(b(Const(-1.0)), b(x))).boxed(),
+        (c(), c()).prop_map(move |(y, x)| AtanRight(b(y), b(x))).boxed(),
+        c().prop_map(move |x| Sin(b(x))).boxed(),
+        c().prop_map(move |x| Cos(b(x))).boxed(),
+        // sin p · p: the second operand has the smaller id
+        pqr().prop_map(move |(x, _, _)| Mul(b(Sin(b(x.clone()))), b(x))).boxed(),
+        // (−p)·t, t·(−p), −(−p)
+        (pqr(), t()).prop_map(move |((x, _, _), y)| Mul(b(Neg(b(x))), b(y))).boxed(),
+        (t(), pqr()).prop_map(move |(y, (x, _, _))| Mul(b(y), b(Neg(b(x))))).boxed(),
+        pqr().prop_map(move |(x, _, _)| Neg(b(Neg(b(x))))).boxed(),
+        // (−p)ⁿ, odd and even; (−z)⁻ⁿ
+        (pqr(), 2..=5i32).prop_map(move |((x, _, _), n)| Powi(b(Neg(b(x))), n)).boxed(),
+        (z(), -3..=-1i32).prop_map(move |(x, n)| PowNz(b(Neg(b(x))), n)).boxed(),
+        // −(c·p), −(p − q), −(−p − q), −(−p + q·r), −((p − q)·sin r), −(r·(p − q))
+        (c(), pqr()).prop_map(move |(k, (x, _, _))| Neg(b(Mul(b(k), b(x))))).boxed(),
+        pqr().prop_map(move |(x, y, _)| Neg(b(Sub(b(x), b(y))))).boxed(),
+        pqr().prop_map(move |(x, y, _)| Neg(b(Sub(b(Neg(b(x))), b(y))))).boxed(),
+        pqr().prop_map(move |(x, y, w)| Neg(b(Add(b(Neg(b(x))), b(Mul(b(y), b(w))))))).boxed(),
+        pqr().prop_map(move |(x, y, w)| Neg(b(Mul(b(Sub(b(x), b(y))), b(Sin(b(w))))))).boxed(),
+        pqr().prop_map(move |(x, y, w)| Neg(b(Mul(b(w), b(Sub(b(x), b(y))))))).boxed(),
+        // c₁·p + c₂·p, c₁·(c₂·p)
+        (c(), c(), pqr())
+            .prop_map(move |(k1, k2, (x, _, _))| {
+                Add(b(Mul(b(k1), b(x.clone()))), b(Mul(b(k2), b(x))))
+            })
+            .boxed(),
+        (c(), c(), pqr())
+            .prop_map(move |(k1, k2, (x, _, _))| Mul(b(k1), b(Mul(b(k2), b(x)))))
+            .boxed(),
+        // pᵐ·pᵐ⁺¹, p·pⁿ, z³·(1/z), zⁿ·z⁻ⁿ, (tᵐ)ⁿ, (√t)²ᵏ
+        (pqr(), 2..=3i32)
+            .prop_map(move |((x, _, _), m)| Mul(b(Powi(b(x.clone()), m)), b(Powi(b(x), m + 1))))
+            .boxed(),
+        (pqr(), 2..=4i32)
+            .prop_map(move |((x, _, _), n)| Mul(b(x.clone()), b(Powi(b(x), n))))
+            .boxed(),
+        z().prop_map(move |x| DivNz(b(PowNz(b(x.clone()), 3)), b(x))).boxed(),
+        (z(), 1..=3i32)
+            .prop_map(move |(x, n)| Mul(b(PowNz(b(x.clone()), n)), b(PowNz(b(x), -n))))
+            .boxed(),
+        (t(), 2..=3i32, 2..=3i32).prop_map(move |(x, m, n)| Powi(b(Powi(b(x), m)), n)).boxed(),
+        (t(), prop_oneof![Just(2), Just(4)]).prop_map(move |(x, n)| Powi(b(Sqrt(b(x))), n)).boxed(),
+        // 1/zⁿ, 1/(−z), 1/(c·z), 1/(1/z)
+        (z(), 2..=3i32).prop_map(move |(x, n)| RecipNz(b(PowNz(b(x), n)))).boxed(),
+        z().prop_map(move |x| RecipNz(b(Neg(b(x))))).boxed(),
+        (c(), z()).prop_map(move |(k, x)| RecipNz(b(Mul(b(k), b(x))))).boxed(),
+        z().prop_map(move |x| RecipNz(b(RecipNz(b(x))))).boxed(),
+    ];
+    proptest::strategy::Union::new(all).boxed()
+}
+
 /// Trees of depth ≤ 4 with at most about 24 nodes. A quarter of the binary nodes use one operand
-/// twice (`t + t`, `t − t`, `t · t`, ...), which exercises like terms and powers.
+/// twice (`t + t`, `t − t`, `t · t`, ...), which exercises like terms and powers; reciprocals,
+/// quotients and negative powers of non-zero trees reach the reciprocal rules; templates reach
+/// the sign rules that need a particular shape.
 fn tree(nsym: usize) -> impl Strategy<Value = Tree> {
-    leaf(nsym).prop_recursive(4, 24, 2, |inner| {
+    leaf(nsym).prop_recursive(4, 24, 2, move |inner| {
         let pair = prop_oneof![
             3 => (inner.clone(), inner.clone()),
             1 => inner.clone().prop_map(|a| (a.clone(), a)),
         ];
+        let nz = nonzero(inner.clone());
         let b = Box::new;
-        prop_oneof![
+        let templates = templates(nsym, inner.clone(), nz.clone());
+        let basic = prop_oneof![
             pair.clone().prop_map(move |(x, y)| Tree::Add(b(x), b(y))),
             pair.clone().prop_map(move |(x, y)| Tree::Sub(b(x), b(y))),
             pair.clone().prop_map(move |(x, y)| Tree::Mul(b(x), b(y))),
@@ -313,17 +467,41 @@ fn tree(nsym: usize) -> impl Strategy<Value = Tree> {
             inner.clone().prop_map(move |x| Tree::Neg(b(x))),
             inner.clone().prop_map(move |x| Tree::Recip(b(x))),
             inner.clone().prop_map(move |x| Tree::Sqrt(b(x))),
-            (inner.clone(), 2..=3i32).prop_map(move |(x, n)| Tree::Powi(b(x), n)),
+            (inner.clone(), 2..=4i32).prop_map(move |(x, n)| Tree::Powi(b(x), n)),
             (inner.clone(), 1..=2i32).prop_map(move |(x, n)| Tree::NegPowi(b(x), n)),
             inner.clone().prop_map(move |x| Tree::Sin(b(x))),
-            inner.prop_map(move |x| Tree::Cos(b(x))),
-        ]
+            inner.clone().prop_map(move |x| Tree::Cos(b(x))),
+            nz.clone().prop_map(move |x| Tree::RecipNz(b(x))),
+            (inner.clone(), nz.clone()).prop_map(move |(x, y)| Tree::DivNz(b(x), b(y))),
+            (nz, -3..=3i32).prop_map(move |(x, n)| Tree::PowNz(b(x), n)),
+        ];
+        prop_oneof![1 => basic, 2 => templates]
     })
 }
 
-/// A tree over 2 or 3 symbols and a point in `[−1.5, 1.5]ⁿ`.
+/// Two to four trees joined by `+`, `−`, `·` or `atan2(·, ·² + 1/2)`: one case holds several
+/// independent trees, so one run reaches every rule many times over.
+fn forest(nsym: usize) -> impl Strategy<Value = Tree> {
+    (prop::collection::vec(tree(nsym), 2..=4), prop::collection::vec(0..4u8, 3)).prop_map(
+        |(trees, ops)| {
+            let mut it = trees.into_iter();
+            let first = it.next().expect("at least two trees");
+            it.zip(ops).fold(first, |acc, (t, op)| {
+                let (x, y) = (Box::new(acc), Box::new(t));
+                match op {
+                    0 => Tree::Add(x, y),
+                    1 => Tree::Sub(x, y),
+                    2 => Tree::Mul(x, y),
+                    _ => Tree::AtanRight(x, y),
+                }
+            })
+        },
+    )
+}
+
+/// A forest over 2 or 3 symbols and a point in `[−1.5, 1.5]ⁿ`.
 fn case() -> impl Strategy<Value = (Tree, Vec<f64>)> {
-    (2usize..=3).prop_flat_map(|n| (tree(n), prop::collection::vec(-1.5..1.5f64, n)))
+    (2usize..=3).prop_flat_map(|n| (forest(n), prop::collection::vec(-1.5..1.5f64, n)))
 }
 
 /// The instructions of `program` whose result nothing reads.
@@ -468,4 +646,29 @@ proptest! {
         prop_assert!(program.symbols.iter().all(|s| s.index() < x.len()));
         prop_assert_eq!(dead_instructions(&program), Vec::<usize>::new());
     }
+}
+
+/// The generator reaches every rule of `simplify.rs`: over one run's worth of cases (256, or
+/// `PROPTEST_CASES`), building each tree fires every rule counter at least once. Prints the
+/// counts (`--nocapture`); the rarest rules fire dozens of times per run, so a miss is not
+/// chance.
+#[test]
+fn the_generator_reaches_every_rule() {
+    let cases = config().cases;
+    let mut runner = proptest::test_runner::TestRunner::new(config());
+    let strategy = case();
+    ExprPool::reset_rule_hits();
+    for _ in 0..cases {
+        let (t, x) = strategy.new_tree(&mut runner).expect("a case").current();
+        let (mut p, syms) = pool(x.len());
+        t.build(&mut p, &syms);
+    }
+    let hits = ExprPool::rule_hits();
+    let mut sorted = hits.clone();
+    sorted.sort_by_key(|h| h.2);
+    for (name, formula, n) in &sorted {
+        eprintln!("{n:>7}  {name} ({formula})");
+    }
+    let missing: Vec<_> = hits.iter().filter(|h| h.2 == 0).map(|h| h.0).collect();
+    assert!(missing.is_empty(), "rules no case reached in {cases} cases: {missing:?}");
 }
