@@ -1132,6 +1132,62 @@ mod rule_cases {
         }
     }
 
+    /// No rule fires for an odd power of a square root: `(√q)³` keeps its value `q^1.5`.
+    #[test]
+    fn odd_powers_of_roots_are_not_simplified() {
+        let mut pts = Points(0x2545_f491_4f6c_dd1d);
+        for n in [1, 3, 5, -1, -3] {
+            for _ in 0..16 {
+                let x = pts.next();
+                let mut p = ExprPool::new();
+                let a = p.symbol("a");
+                let a2 = p.powi(a, 2);
+                let one = p.constant(1.0);
+                let q = p.add(a2, one);
+                let r = p.sqrt(q);
+                let id = p.powi(r, n);
+                let want = (x * x + 1.0).powf(f64::from(n) / 2.0);
+                let got = p.eval(id, &[x]);
+                assert!((got - want).abs() <= 1e-13 * want.abs(), "(√q)^{n}: {got} vs {want}");
+            }
+        }
+    }
+
+    /// `split_coefficient` reads a constant as a coefficient with no term, and `c·t`, `t·c`, `−t`
+    /// and `−(c·t)` as `(c, t)`, `(c, t)`, `(−1, t)` and `(−c, t)`, whatever the interned forms.
+    #[test]
+    fn split_coefficient_reads_every_form() {
+        let mut p = ExprPool::new();
+        let a = p.symbol("a");
+        let b = p.symbol("b");
+        let ab = p.mul(a, b);
+        let k = p.constant(-2.5);
+        assert_eq!(p.split_coefficient(k), (-2.5, None));
+        let t = p.mul(k, ab);
+        assert_eq!(p.split_coefficient(t), (-2.5, Some(ab)));
+        let t = p.mul(ab, k);
+        assert_eq!(p.split_coefficient(t), (-2.5, Some(ab)));
+        let n = p.neg(ab);
+        assert_eq!(p.split_coefficient(n), (-1.0, Some(ab)));
+        assert_eq!(p.split_coefficient(ab), (1.0, Some(ab)));
+    }
+
+    /// The counters start from zero after a reset, and count each firing once.
+    #[test]
+    fn rule_counters_reset_and_count() {
+        let mut p = ExprPool::new();
+        let a = p.symbol("a");
+        let _ = p.neg(a);
+        ExprPool::reset_rule_hits();
+        assert!(ExprPool::rule_hits().iter().all(|h| h.2 == 0), "{:?}", ExprPool::rule_hits());
+        let n = p.neg(a);
+        let _ = p.neg(n);
+        let _ = p.neg(n);
+        let hits = ExprPool::rule_hits();
+        assert_eq!(hits[Rule::NegNeg as usize], ("NegNeg", "−(−a) = a", 2));
+        assert_eq!(hits.iter().map(|h| h.2).sum::<u64>(), 2, "{hits:?}");
+    }
+
     #[test]
     fn every_rule_has_a_case() {
         let covered: Vec<Rule> = cases().into_iter().map(|c| c.0).collect();

@@ -422,7 +422,7 @@ fn templates(nsym: usize, t: BoxedStrategy<Tree>, z: BoxedStrategy<Tree>) -> Box
         (c(), c(), pqr())
             .prop_map(move |(k1, k2, (x, _, _))| Mul(b(k1), b(Mul(b(k2), b(x)))))
             .boxed(),
-        // pᵐ·pᵐ⁺¹, p·pⁿ, z³·(1/z), zⁿ·z⁻ⁿ, (tᵐ)ⁿ, (√t)²ᵏ
+        // pᵐ·pᵐ⁺¹, p·pⁿ, z³·(1/z), zⁿ·z⁻ⁿ, (tᵐ)ⁿ, (√t)ⁿ for even and odd n
         (pqr(), 2..=3i32)
             .prop_map(move |((x, _, _), m)| Mul(b(Powi(b(x.clone()), m)), b(Powi(b(x), m + 1))))
             .boxed(),
@@ -434,7 +434,7 @@ fn templates(nsym: usize, t: BoxedStrategy<Tree>, z: BoxedStrategy<Tree>) -> Box
             .prop_map(move |(x, n)| Mul(b(PowNz(b(x.clone()), n)), b(PowNz(b(x), -n))))
             .boxed(),
         (t(), 2..=3i32, 2..=3i32).prop_map(move |(x, m, n)| Powi(b(Powi(b(x), m)), n)).boxed(),
-        (t(), prop_oneof![Just(2), Just(4)]).prop_map(move |(x, n)| Powi(b(Sqrt(b(x))), n)).boxed(),
+        (t(), 2..=5i32).prop_map(move |(x, n)| Powi(b(Sqrt(b(x))), n)).boxed(),
         // 1/zⁿ, 1/(−z), 1/(c·z), 1/(1/z)
         (z(), 2..=3i32).prop_map(move |(x, n)| RecipNz(b(PowNz(b(x), n)))).boxed(),
         z().prop_map(move |x| RecipNz(b(Neg(b(x))))).boxed(),
@@ -533,6 +533,125 @@ fn dead_instructions(program: &Program) -> Vec<usize> {
     (0..used.len()).filter(|&i| !used[i]).collect()
 }
 
+/// `(c, t)` with `a = c·t` as the engine reads coefficients: a constant is `(c, None)`,
+/// `c·t` and `t·c` are `(c, t)`, `−t` is `(−c′, t′)` for `t = c′·t′`, anything else `(1, a)`.
+fn coefficient(p: &ExprPool, a: ExprId) -> (f64, Option<ExprId>) {
+    match p.node(a) {
+        Node::Const(c) => (c.get(), None),
+        Node::Neg(t) => {
+            let (c, t) = coefficient(p, t);
+            (-c, t)
+        }
+        Node::Mul(x, y) => match (p.as_const(x), p.as_const(y)) {
+            (Some(c), None) => (c, Some(y)),
+            (None, Some(c)) => (c, Some(x)),
+            _ => (1.0, Some(a)),
+        },
+        _ => (1.0, Some(a)),
+    }
+}
+
+/// `(base, exponent)` with `a = baseⁿ`, reading powers and reciprocals.
+fn power(p: &ExprPool, a: ExprId) -> (ExprId, i32) {
+    match p.node(a) {
+        Node::Powi(x, n) => match p.node(x) {
+            Node::Recip(y) => (y, -n),
+            _ => (x, n),
+        },
+        Node::Recip(x) => (x, -1),
+        _ => (a, 1),
+    }
+}
+
+/// Whether `−a` for the sum `a` is one of the free flips of `simplify.rs`: `a = −x − b`, or
+/// `a = x − b` (either operand order) with `x` plain (not a sum, negation, constant or scaled term).
+fn flippable(p: &ExprPool, a: ExprId) -> bool {
+    let Node::Add(x, y) = p.node(a) else { return false };
+    let plain = |t: ExprId| {
+        !matches!(p.node(t), Node::Neg(_) | Node::Const(_) | Node::Add(..))
+            && coefficient(p, t).0 == 1.0
+    };
+    match (p.node(x), p.node(y)) {
+        (Node::Neg(_), Node::Neg(_)) => true,
+        (_, Node::Neg(_)) if plain(x) => true,
+        (Node::Neg(_), _) => plain(y),
+        _ => false,
+    }
+}
+
+/// The first rule of `simplify.rs` whose left-hand side the node `id` still matches, if any: a
+/// pool built through the constructors holds only normal forms. (`−(x·y)` with a flippable factor
+/// is allowed: `−(x − b)` stores `b + (−x)` for a plain `x` of that shape, which costs nothing.)
+fn normal_form_violation(p: &ExprPool, id: ExprId) -> Option<&'static str> {
+    let is_const = |a: ExprId| p.as_const(a).is_some();
+    let scaled = |a: ExprId| matches!(p.node(a), Node::Mul(..)) && coefficient(p, a).0 != 1.0;
+    match p.node(id) {
+        Node::Const(_) | Node::Sym(_) => None,
+        Node::Add(a, b) => {
+            let (ta, tb) = (coefficient(p, a).1, coefficient(p, b).1);
+            if a >= b {
+                Some("order a + b")
+            } else if is_const(a) && is_const(b) {
+                Some("fold +")
+            } else if p.as_const(a) == Some(0.0) || p.as_const(b) == Some(0.0) {
+                Some("0 + a = a")
+            } else if ta.is_some() && ta == tb {
+                Some("c₁·t + c₂·t = (c₁ + c₂)·t")
+            } else {
+                None
+            }
+        }
+        Node::Mul(a, b) => {
+            let special =
+                |x: ExprId| matches!(p.as_const(x), Some(c) if c == 0.0 || c.abs() == 1.0);
+            let other = if is_const(a) { b } else { a };
+            if a >= b {
+                Some("order a · b")
+            } else if is_const(a) && is_const(b) {
+                Some("fold ·")
+            } else if special(a) || special(b) {
+                Some("0 · a, 1 · a or −1 · a")
+            } else if matches!(p.node(a), Node::Neg(_)) || matches!(p.node(b), Node::Neg(_)) {
+                Some("(−a) · b = −(a · b)")
+            } else if (is_const(a) || is_const(b))
+                && (scaled(other) || matches!(p.node(other), Node::Neg(_)))
+            {
+                Some("c₁ · (c₂ · t) = (c₁c₂) · t")
+            } else if !is_const(a) && !is_const(b) && power(p, a).0 == power(p, b).0 {
+                Some("aᵐ · aⁿ = aᵐ⁺ⁿ")
+            } else {
+                None
+            }
+        }
+        Node::Neg(a) => match p.node(a) {
+            Node::Const(_) => Some("fold −"),
+            Node::Neg(_) => Some("−(−a) = a"),
+            Node::Add(..) if flippable(p, a) => Some("−(a − b) = b − a"),
+            Node::Mul(..) if scaled(a) => Some("−(c·t) = (−c)·t"),
+            _ => None,
+        },
+        Node::Recip(a) => match p.node(a) {
+            Node::Const(_) => Some("fold 1/"),
+            Node::Recip(_) => Some("1/(1/a) = a"),
+            Node::Neg(_) => Some("1/(−a) = −(1/a)"),
+            Node::Powi(..) => Some("1/aⁿ = (1/a)ⁿ"),
+            Node::Mul(..) if scaled(a) => Some("1/(c·t) = (1/c)·(1/t)"),
+            _ => None,
+        },
+        Node::Powi(a, n) => match p.node(a) {
+            _ if n < 2 => Some("a⁰, a¹ or a⁻ⁿ"),
+            Node::Const(_) => Some("fold aⁿ"),
+            Node::Powi(..) => Some("(aᵐ)ⁿ = aᵐⁿ"),
+            Node::Neg(_) => Some("(−a)ⁿ = ±aⁿ"),
+            Node::Sqrt(_) if n % 2 == 0 => Some("(√a)²ᵏ = aᵏ"),
+            _ => None,
+        },
+        Node::Sqrt(a) | Node::Sin(a) | Node::Cos(a) if is_const(a) => Some("fold √, sin or cos"),
+        Node::Atan2(y, x) if is_const(y) && is_const(x) => Some("fold atan2"),
+        _ => None,
+    }
+}
+
 /// A fresh pool with `n` symbols.
 fn pool(n: usize) -> (ExprPool, Vec<ExprId>) {
     let mut p = ExprPool::new();
@@ -558,6 +677,27 @@ proptest! {
         prop_assert_eq!(t.build(&mut p, &syms), first);
         prop_assert_eq!(p.len(), len, "the second build interned new nodes");
         prop_assert_eq!(t.commuted().build(&mut p, &syms), first, "a + b and b + a differ");
+    }
+
+    /// The pool holds only normal forms: after building a tree and its partial derivatives, no
+    /// node they reach matches the left-hand side of a rule (see `normal_form_violation`).
+    #[test]
+    fn the_pool_holds_only_normal_forms((t, x) in case()) {
+        let (mut p, syms) = pool(x.len());
+        let f = t.build(&mut p, &syms);
+        let mut todo = vec![f];
+        for s in &syms {
+            todo.push(p.diff(f, *s));
+        }
+        let mut seen = std::collections::HashSet::new();
+        while let Some(id) = todo.pop() {
+            if seen.insert(id) {
+                if let Some(rule) = normal_form_violation(&p, id) {
+                    prop_assert!(false, "{:?} = {:?} is not a normal form: {}", id, p.node(id), rule);
+                }
+                todo.extend(p.node(id).children());
+            }
+        }
     }
 
     /// Simplification keeps values: the pool's interpreter against the direct evaluation.
