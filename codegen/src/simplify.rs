@@ -1177,7 +1177,9 @@ mod rule_cases {
     fn rule_counters_reset_and_count() {
         let mut p = ExprPool::new();
         let a = p.symbol("a");
-        let _ = p.neg(a);
+        let n = p.neg(a);
+        let _ = p.neg(n);
+        assert!(ExprPool::rule_hits().iter().any(|h| h.2 > 0));
         ExprPool::reset_rule_hits();
         assert!(ExprPool::rule_hits().iter().all(|h| h.2 == 0), "{:?}", ExprPool::rule_hits());
         let n = p.neg(a);
