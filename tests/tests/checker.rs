@@ -441,6 +441,26 @@ impl<R: ParallelRobot<N, M>, const N: usize, const M: usize> ParallelRobot<N, M>
     ) -> SMatrix<T, M, M> {
         self.robot.screw_stiffness(x, tau, k)
     }
+    fn forward_step<T: Real>(&self, theta: &SVector<T, N>, x: &SVector<T, M>) -> SVector<T, M> {
+        self.robot.forward_step(theta, x)
+    }
+    fn mass_matrix<T: Real>(&self, x: &SVector<T, M>) -> SMatrix<T, M, M> {
+        self.robot.mass_matrix(x)
+    }
+    fn inverse_dynamics<T: Real>(
+        &self,
+        x: &SVector<T, M>,
+        xd: &SVector<T, M>,
+        xdd: &SVector<T, M>,
+    ) -> SVector<T, M> {
+        self.robot.inverse_dynamics(x, xd, xdd)
+    }
+    fn kinetic_energy<T: Real>(&self, x: &SVector<T, M>, xd: &SVector<T, M>) -> T {
+        self.robot.kinetic_energy(x, xd)
+    }
+    fn potential_energy<T: Real>(&self, x: &SVector<T, M>) -> T {
+        self.robot.potential_energy(x)
+    }
 }
 
 /// Each plant on R0 and R2 at edge poses: the aggregate report fails, and every pose where the
