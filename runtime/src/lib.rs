@@ -43,14 +43,28 @@
 //! them holds only finite numbers.
 //!
 //! [`distribution`] splits a load over redundant actuators: min-norm, weighted, exact min-max.
+//! [`forward`] goes from measured actuator angles back to the pose: [`forward::solve`] (the
+//! checked Gauss–Newton loop over the generated [`ParallelRobot::forward_step`]) and
+//! `forward::assembly_modes` (every pose that closes the loops; needs the `alloc` feature, on
+//! with `std`).
+//!
+//! ## Features
+//! `std` (default; implies `alloc`), `alloc` (heap allocation without `std`: enables
+//! `forward::assembly_modes`, which returns a `Vec`) and `derive` (default; re-exports
+//! `#[derive(Robot)]`). Without `std` the crate is `no_std` on libm; everything else works
+//! without an allocator.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
+
+#[cfg(feature = "alloc")]
+extern crate alloc;
 
 // Lets the derive's `::kinegen::…` paths resolve inside this crate (for `reference`).
 extern crate self as kinegen;
 
 mod checked;
 pub mod distribution;
+pub mod forward;
 #[cfg(feature = "derive")]
 pub mod reference;
 mod robot;
