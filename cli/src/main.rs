@@ -5,6 +5,8 @@
 //!   figures.
 //! - `kinegen map` maps R0's workspace: reachability, cond(J), min |r_i| and the worst-case
 //!   min-max torque over load directions, as SVG heatmaps and a CSV.
+//! - `kinegen forward --robot r1 --theta a,b,c` lists every assembly mode of a reference robot at
+//!   the measured actuator angles (docs/model.md §10), `--figure PATH.svg` draws them.
 //! - `kinegen generate ROBOT.toml` prints the code `build.rs` would generate (`--check FILE`
 //!   fails on a stale copy, `--stats` prints operation counts).
 //!
@@ -19,6 +21,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod forward;
 mod generate;
 mod heatmap;
 mod map;
@@ -42,6 +45,8 @@ enum Command {
     Paper(paper::Args),
     /// Map R0's workspace: reachability, cond(J), min |r_i|, worst-case min-max torque.
     Map(map::Args),
+    /// List (and draw) every assembly mode of a reference robot at measured actuator angles.
+    Forward(forward::Args),
     /// Print the code generated from a TOML robot description (or check or count it).
     Generate(generate::Args),
 }
@@ -52,6 +57,7 @@ fn main() -> ExitCode {
         Command::Paper(args) => paper::run(args),
         Command::Map(args) => map::run(args),
         Command::Generate(args) => generate::run(args),
+        Command::Forward(args) => forward::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -244,13 +244,18 @@ pub fn robot_over_path<R: ParallelRobot<3, 2>>(
     Ok(svg)
 }
 
-type RobotChart<'a, 'b> = ChartContext<
+/// A chart in mm over an SVG string, as the robot figures draw on.
+pub type RobotChart<'a, 'b> = ChartContext<
     'a,
     SVGBackend<'b>,
     Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
 >;
 
-fn draw_base(chart: &mut RobotChart<'_, '_>, chains: &[ChainGeometry]) -> Result<()> {
+/// The base: the outline through the base joints and each joint `A_i` labelled.
+///
+/// # Errors
+/// A plotters drawing error.
+pub fn draw_base(chart: &mut RobotChart<'_, '_>, chains: &[ChainGeometry]) -> Result<()> {
     let grey = RGBColor(150, 150, 150);
     let mut outline: Vec<(f64, f64)> = chains.iter().map(|c| (c.base[0], c.base[1])).collect();
     outline.push(outline[0]);
