@@ -1,7 +1,7 @@
 //! Criterion benches of every case of `kinegen_bench::cases` (the same sweeps as the
 //! `kinegen-bench` table): one group per function, one bench per method, each iteration a sweep
-//! over R0's 360 circle poses (throughput in poses); groups `r1j`, `r1jh`, `r1k` do the same for
-//! R1 (task "pose") over its 360 poses.
+//! over R0's 360 circle poses (throughput in poses); groups `r1j`, `r1jh`, `r1k`, `r1fwd` and
+//! `r1modes` do the same for R1 (task "pose") over its 360 poses.
 //!
 //! `cargo bench -p kinegen-bench` runs them all (about a minute); for a quick look
 //! `cargo bench -p kinegen-bench -- --quick ^jh/`, or narrow with a filter such as `^j/gen`.

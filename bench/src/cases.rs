@@ -2,6 +2,10 @@
 //! ([`cases`]) or R1's 360 poses ([`r1_cases`]) with inputs and outputs behind [`black_box`], so
 //! nothing is hoisted out of the loop or removed as dead code.
 //!
+//! Forward kinematics (docs/model.md §10) is timed on the same paths: `forward_step` from the
+//! previous pose of the path to the measured `θ = IK(pose)` (what a controller does once per
+//! tick), and `kinegen::forward::assembly_modes` at each `θ`.
+//!
 //! Every sweep is its own `#[inline(never)]` function (`kinegen_bench::cases::j_generated`, …)
 //! so the timing harness, the criterion benches and the callgrind loop run the same machine code,
 //! and `objdump -d -C` finds each loop by name (R1's are `r1j_generated`, `r1jh_x4`, …). Functions called inside a sweep are inlined into
@@ -10,6 +14,7 @@
 use std::hint::black_box;
 
 use kinegen::distribution::min_max;
+use kinegen::forward::assembly_modes;
 use kinegen::nalgebra::{Matrix3x2, Vector2, Vector3};
 use kinegen::simba::simd::{SimdValue, WideF64x4};
 use kinegen::ParallelRobot;
@@ -35,14 +40,26 @@ pub enum Function {
     K,
     /// `distribution::min_max` on a precomputed `J` and the circle's load.
     MinMax,
+    /// `forward_step`: one Gauss–Newton step of forward kinematics from the previous pose.
+    ForwardStep,
+    /// `forward::assembly_modes`: every pose that closes the loops at the measured `θ`.
+    Modes,
 }
 
 impl Function {
     /// Every function, in table order.
-    pub const ALL: [Function; 5] =
-        [Function::Ik, Function::J, Function::Jh, Function::K, Function::MinMax];
+    pub const ALL: [Function; 7] = [
+        Function::Ik,
+        Function::J,
+        Function::Jh,
+        Function::K,
+        Function::MinMax,
+        Function::ForwardStep,
+        Function::Modes,
+    ];
 
-    /// The short name (`ik`, `j`, `jh`, `k`, `minmax`), as the callgrind loop takes it.
+    /// The short name (`ik`, `j`, `jh`, `k`, `minmax`, `fwd`, `modes`), as the callgrind loop
+    /// takes it.
     pub fn name(self) -> &'static str {
         match self {
             Function::Ik => "ik",
@@ -50,6 +67,8 @@ impl Function {
             Function::Jh => "jh",
             Function::K => "k",
             Function::MinMax => "minmax",
+            Function::ForwardStep => "fwd",
+            Function::Modes => "modes",
         }
     }
 
@@ -61,6 +80,8 @@ impl Function {
             Function::Jh => "J+H",
             Function::K => "K",
             Function::MinMax => "min_max",
+            Function::ForwardStep => "fwd step",
+            Function::Modes => "modes",
         }
     }
 
@@ -74,7 +95,8 @@ impl Function {
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Method {
-    /// kinegen's generated code (the runtime's code for `min_max`) over `f64`.
+    /// kinegen's generated code (the runtime's code for `min_max` and `assembly_modes`) over
+    /// `f64`.
     Generated,
     /// The same over `WideF64x4`, four poses per call; timed per pose.
     GeneratedX4,
@@ -158,6 +180,19 @@ pub struct Inputs {
     pub k: Vector3<f64>,
     /// `k` in every lane.
     pub k_lanes: Vector3<Lanes>,
+    /// R0's forward-kinematics inputs per pose: `θ = IK(pose k)` and the guess, pose `k − 1`
+    /// (the previous pose of the closed path).
+    pub forward: Vec<(Vector3<f64>, Vector2<f64>)>,
+    /// The same, four per element.
+    pub forward_lanes: Vec<(Vector3<Lanes>, Vector2<Lanes>)>,
+    /// R0's `θ = IK(pose)` per pose, for `assembly_modes`.
+    pub thetas: Vec<Vector3<f64>>,
+    /// R1's forward-kinematics inputs, as [`forward`](Self::forward).
+    pub r1_forward: Vec<(Vector3<f64>, Vector3<f64>)>,
+    /// The same, four per element.
+    pub r1_forward_lanes: Vec<(Vector3<Lanes>, Vector3<Lanes>)>,
+    /// R1's `θ = IK(pose)` per pose.
+    pub r1_thetas: Vec<Vector3<f64>>,
 }
 
 impl Default for Inputs {
@@ -184,6 +219,32 @@ impl Inputs {
         // The harness divides every sweep's time by one evaluation count.
         assert_eq!(r1_poses.len(), poses.len());
         let (load, tau, k) = (Vector2::from(robot::LOAD), robot::torques(), robot::stiffnesses());
+        let thetas: Vec<Vector3<f64>> =
+            poses.iter().map(|x| Reference.inverse_kinematics(x)).collect();
+        let r1_thetas: Vec<Vector3<f64>> =
+            r1_poses.iter().map(|x| R1.inverse_kinematics(x)).collect();
+        let n = poses.len();
+        let forward: Vec<_> = (0..n).map(|k| (thetas[k], poses[(k + n - 1) % n])).collect();
+        let r1_forward: Vec<_> =
+            (0..n).map(|k| (r1_thetas[k], r1_poses[(k + n - 1) % n])).collect();
+        let forward_lanes = forward
+            .chunks_exact(4)
+            .map(|f| {
+                (
+                    Vector3::from_fn(|r, _| pack(f, |p| p.0[r])),
+                    Vector2::from_fn(|r, _| pack(f, |p| p.1[r])),
+                )
+            })
+            .collect();
+        let r1_forward_lanes = r1_forward
+            .chunks_exact(4)
+            .map(|f| {
+                (
+                    Vector3::from_fn(|r, _| pack(f, |p| p.0[r])),
+                    Vector3::from_fn(|r, _| pack(f, |p| p.1[r])),
+                )
+            })
+            .collect();
         Inputs {
             poses,
             lanes,
@@ -197,6 +258,12 @@ impl Inputs {
             tau_lanes: tau.map(Lanes::splat),
             k,
             k_lanes: k.map(Lanes::splat),
+            forward,
+            forward_lanes,
+            thetas,
+            r1_forward,
+            r1_forward_lanes,
+            r1_thetas,
         }
     }
 
@@ -289,6 +356,12 @@ sweeps! {
     minmax_generated: jacobians => |j, inp| min_max(j, black_box(&inp.load));
     /// `min_max` on lanes.
     minmax_x4: jacobian_lanes => |j, inp| min_max(j, black_box(&inp.load_lanes));
+    /// Generated `forward_step` from the previous pose.
+    fwd_generated: forward => |f, inp| Reference.forward_step(&f.0, &f.1);
+    /// Generated `forward_step`, four poses per call.
+    fwd_x4: forward_lanes => |f, inp| Reference.forward_step(&f.0, &f.1);
+    /// `assembly_modes` at each `θ` (the result is a `Vec`, allocated per call).
+    modes_generated: thetas => |t, inp| assembly_modes(&Reference, t).ok();
     /// The loop alone over R1's poses.
     r1none: r1_poses => |x, inp| x;
     /// The loop alone over R1's poses in lanes.
@@ -308,6 +381,12 @@ sweeps! {
     r1k_generated: r1_poses => |x, inp| R1.stiffness(x, black_box(&inp.tau), black_box(&inp.k));
     /// R1's generated `K`, four poses per call.
     r1k_x4: r1_lanes => |x, inp| R1.stiffness(x, black_box(&inp.tau_lanes), black_box(&inp.k_lanes));
+    /// R1's generated `forward_step` from the previous pose.
+    r1fwd_generated: r1_forward => |f, inp| R1.forward_step(&f.0, &f.1);
+    /// R1's generated `forward_step`, four poses per call.
+    r1fwd_x4: r1_forward_lanes => |f, inp| R1.forward_step(&f.0, &f.1);
+    /// R1's `assembly_modes` at each `θ`.
+    r1modes_generated: r1_thetas => |t, inp| assembly_modes(&R1, t).ok();
 }
 
 /// Every case, in table order.
@@ -335,11 +414,14 @@ pub fn cases() -> Vec<Case> {
         case(F::K, M::CentralDiff, k_cd),
         case(F::MinMax, M::Generated, minmax_generated),
         case(F::MinMax, M::GeneratedX4, minmax_x4),
+        case(F::ForwardStep, M::Generated, fwd_generated),
+        case(F::ForwardStep, M::GeneratedX4, fwd_x4),
+        case(F::Modes, M::Generated, modes_generated),
     ]
 }
 
-/// R1's cases (task "pose"), in table order: `J`, `J+H`, `K` generated over `f64` and lanes, and
-/// `J+H` by central differences for reference.
+/// R1's cases (task "pose"), in table order: `J`, `J+H`, `K` and `forward_step` generated over
+/// `f64` and lanes, `J+H` by central differences for reference, and `assembly_modes`.
 pub fn r1_cases() -> Vec<Case> {
     use Function as F;
     use Method as M;
@@ -352,11 +434,15 @@ pub fn r1_cases() -> Vec<Case> {
         case(F::Jh, M::CentralDiff, r1jh_cd),
         case(F::K, M::Generated, r1k_generated),
         case(F::K, M::GeneratedX4, r1k_x4),
+        case(F::ForwardStep, M::Generated, r1fwd_generated),
+        case(F::ForwardStep, M::GeneratedX4, r1fwd_x4),
+        case(F::Modes, M::Generated, r1modes_generated),
     ]
 }
 
 /// The functions R1's cases cover, in table order.
-pub const R1_FUNCTIONS: [Function; 3] = [Function::J, Function::Jh, Function::K];
+pub const R1_FUNCTIONS: [Function; 5] =
+    [Function::J, Function::Jh, Function::K, Function::ForwardStep, Function::Modes];
 
 /// The case of R1's `function` by `method`, if there is one.
 pub fn find_r1(function: Function, method: Method) -> Option<Case> {

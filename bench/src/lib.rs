@@ -14,6 +14,8 @@
 //! A second, small table does the same for R1 (docs/model.md §9, task "pose"): `J`, `J` with `H`
 //! and `K` generated over `f64` and `WideF64x4` over 360 poses `(20 cos t, 20 sin t, 10° sin 2t)`,
 //! with central differences over the generated inverse kinematics as a reference alternative.
+//! Both tables also time forward kinematics (docs/model.md §10): the generated `forward_step` from
+//! the previous pose of the path, and `kinegen::forward::assembly_modes`.
 //! The `kinegen-bench` binary ([`cli::main`]) prints [`run`]'s [`Report`].
 //!
 //! ```

@@ -250,7 +250,7 @@ fn r1_lanes_match_scalars() {
 fn every_r1_case_sweeps_and_is_findable() {
     let inputs = Inputs::new();
     let all = cases::r1_cases();
-    assert_eq!(all.len(), 7);
+    assert_eq!(all.len(), 10);
     for case in &all {
         (case.sweep)(&inputs);
         assert!(cases::R1_FUNCTIONS.contains(&case.function));
@@ -264,4 +264,42 @@ fn every_r1_case_sweeps_and_is_findable() {
         cases::r1none_x4 as fn(&Inputs) as usize
     );
     assert!(cases::find_r1(Function::Ik, Method::Generated).is_none());
+}
+
+/// The forward-kinematics inputs: `θ` is the inverse kinematics of each path pose, the guess the
+/// previous pose; one step from there gets at least ten times closer to the pose (the path
+/// steps 1° at a time and the step converges quadratically), lanes agree with scalars, and the
+/// pose is among the assembly modes at `θ`, declared.
+#[test]
+fn forward_inputs_step_to_the_path() {
+    let inputs = Inputs::new();
+    assert_eq!((inputs.forward.len(), inputs.r1_forward.len()), (360, 360));
+    assert_eq!((inputs.forward_lanes.len(), inputs.r1_forward_lanes.len()), (90, 90));
+    for k in (0..360).step_by(37) {
+        let (theta, guess) = inputs.forward[k];
+        assert_eq!(guess, inputs.poses[(k + 359) % 360]);
+        let x = inputs.poses[k];
+        assert!((Reference.forward_step(&theta, &guess) - x).norm() < 0.1 * (guess - x).norm());
+        let modes = kinegen::forward::assembly_modes(&Reference, &inputs.thetas[k]).unwrap();
+        assert!(modes.iter().any(|m| m.declared && (m.pose - x).norm() < 1e-9));
+        let (theta, guess) = inputs.r1_forward[k];
+        let x = inputs.r1_poses[k];
+        assert!((R1.forward_step(&theta, &guess) - x).norm() < 0.1 * (guess - x).norm());
+        let modes = kinegen::forward::assembly_modes(&R1, &inputs.r1_thetas[k]).unwrap();
+        assert!(modes.iter().any(|m| m.declared && (m.pose - x).norm() < 1e-9));
+    }
+    for (n, (t, g)) in inputs.r1_forward_lanes.iter().enumerate().step_by(15) {
+        let step = R1.forward_step(t, g);
+        for l in 0..4 {
+            let (t1, g1) = inputs.r1_forward[4 * n + l];
+            close(&lane(&step, l), &R1.forward_step(&t1, &g1), 1e-12, "R1 lane forward_step");
+        }
+    }
+    for (n, (t, g)) in inputs.forward_lanes.iter().enumerate().step_by(15) {
+        let step = Reference.forward_step(t, g);
+        for l in 0..4 {
+            let (t1, g1) = inputs.forward[4 * n + l];
+            close(&lane(&step, l), &Reference.forward_step(&t1, &g1), 1e-12, "lane forward_step");
+        }
+    }
 }

@@ -15,6 +15,8 @@ fn quick_report_has_every_row_and_cell() {
     assert_eq!(cells(Function::Jh), 4);
     assert_eq!(cells(Function::K), 4);
     assert_eq!(cells(Function::MinMax), 2);
+    assert_eq!(cells(Function::ForwardStep), 2);
+    assert_eq!(cells(Function::Modes), 1);
     for row in &report.rows {
         let gen = row.cell(Method::Generated).expect("generated cell");
         assert_eq!(gen.ratio, 1.0);
@@ -24,7 +26,16 @@ fn quick_report_has_every_row_and_cell() {
     }
 
     let text = report.to_string();
-    for needle in ["kinegen f64x4", "num-dual", "central diff", "J+H", "jacobian", " trans "] {
+    for needle in [
+        "kinegen f64x4",
+        "num-dual",
+        "central diff",
+        "J+H",
+        "jacobian",
+        " trans ",
+        "fwd step",
+        "modes",
+    ] {
         assert!(text.contains(needle), "table lacks {needle}:\n{text}");
     }
     // Measurements only: no verdicts and no citations of internal documents.
@@ -43,7 +54,10 @@ fn quick_report_has_r1_section() {
     let r1 = &report.r1;
     assert_eq!((r1.robot.as_str(), r1.task.as_str(), r1.poses), ("R1", "pose", 360));
     let functions: Vec<_> = r1.rows.iter().map(|r| r.function).collect();
-    assert_eq!(functions, [Function::J, Function::Jh, Function::K]);
+    assert_eq!(
+        functions,
+        [Function::J, Function::Jh, Function::K, Function::ForwardStep, Function::Modes]
+    );
     let methods =
         |f| -> Vec<Method> { r1.row(f).expect("row").cells.iter().map(|c| c.method).collect() };
     assert_eq!(methods(Function::J), [Method::Generated, Method::GeneratedX4]);
@@ -52,6 +66,8 @@ fn quick_report_has_r1_section() {
         [Method::Generated, Method::GeneratedX4, Method::CentralDiff]
     );
     assert_eq!(methods(Function::K), [Method::Generated, Method::GeneratedX4]);
+    assert_eq!(methods(Function::ForwardStep), [Method::Generated, Method::GeneratedX4]);
+    assert_eq!(methods(Function::Modes), [Method::Generated]);
     assert_eq!(r1.reference, [Method::CentralDiff]);
     for row in &r1.rows {
         assert_eq!(row.cell(Method::Generated).expect("generated").ratio, 1.0);

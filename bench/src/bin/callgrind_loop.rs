@@ -1,9 +1,10 @@
 //! `callgrind_loop FUNCTION[:METHOD] REPS`: runs the 360-pose sweep of one function REPS times,
 //! for instruction counts under `valgrind --tool=callgrind`.
 //!
-//! FUNCTION is `ik`, `j`, `jh`, `k`, `minmax`, or `none` (the loop with no call, to subtract) for
-//! R0; `r1j`, `r1jh`, `r1k` or `r1none` for R1 (task "pose", its own 360 poses). METHOD is `gen`
-//! (the default), `x4`, `dual`, `cd`, `hand` or `fused` (R1: `gen`, `x4`, and `cd` for `r1jh`).
+//! FUNCTION is `ik`, `j`, `jh`, `k`, `minmax`, `fwd`, `modes`, or `none` (the loop with no call,
+//! to subtract) for R0; `r1j`, `r1jh`, `r1k`, `r1fwd`, `r1modes` or `r1none` for R1 (task
+//! "pose", its own 360 poses). METHOD is `gen` (the default), `x4`, `dual`, `cd`, `hand` or
+//! `fused` (R1: `gen`, `x4`, and `cd` for `r1jh`; `modes` only `gen`).
 //! Instructions per evaluation = (Ir(FUNCTION) − Ir(none)) / (360 · REPS); for `x4` subtract
 //! `none:x4`, for R1 `r1none` (`r1none:x4`). See the crate's README for the commands.
 
@@ -15,8 +16,8 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let usage = || {
         eprintln!(
-            "usage: callgrind_loop FUNCTION[:METHOD] REPS\n  FUNCTION: ik j jh k minmax none \
-             (R0) | r1j r1jh r1k r1none (R1)\n  METHOD: gen x4 dual cd hand fused"
+            "usage: callgrind_loop FUNCTION[:METHOD] REPS\n  FUNCTION: ik j jh k minmax fwd \
+             modes none (R0) | r1j r1jh r1k r1fwd r1modes r1none (R1)\n  METHOD: gen x4 dual cd hand fused"
         );
         ExitCode::FAILURE
     };
