@@ -20,7 +20,7 @@ use kinegen::simba::simd::{SimdValue, WideF64x4};
 use kinegen::ParallelRobot;
 use serde::Serialize;
 
-use crate::robot::{self, Reference, R1};
+use crate::robot::{self, LoadedR0, LoadedR1, Reference, R1};
 use crate::{diff, dual, hand};
 
 /// Four poses in SIMD lanes.
@@ -44,11 +44,15 @@ pub enum Function {
     ForwardStep,
     /// `forward::assembly_modes`: every pose that closes the loops at the measured `θ`.
     Modes,
+    /// `mass_matrix`: `M(x)` of the robot with masses.
+    Mass,
+    /// `inverse_dynamics`: `W_dyn(x, ẋ, ẍ)` of the robot with masses.
+    Dynamics,
 }
 
 impl Function {
     /// Every function, in table order.
-    pub const ALL: [Function; 7] = [
+    pub const ALL: [Function; 9] = [
         Function::Ik,
         Function::J,
         Function::Jh,
@@ -56,6 +60,8 @@ impl Function {
         Function::MinMax,
         Function::ForwardStep,
         Function::Modes,
+        Function::Mass,
+        Function::Dynamics,
     ];
 
     /// The short name (`ik`, `j`, `jh`, `k`, `minmax`, `fwd`, `modes`), as the callgrind loop
@@ -69,6 +75,8 @@ impl Function {
             Function::MinMax => "minmax",
             Function::ForwardStep => "fwd",
             Function::Modes => "modes",
+            Function::Mass => "mass",
+            Function::Dynamics => "dyn",
         }
     }
 
@@ -82,6 +90,8 @@ impl Function {
             Function::MinMax => "min_max",
             Function::ForwardStep => "fwd step",
             Function::Modes => "modes",
+            Function::Mass => "M (masses)",
+            Function::Dynamics => "W_dyn",
         }
     }
 
@@ -193,6 +203,14 @@ pub struct Inputs {
     pub r1_forward_lanes: Vec<(Vector3<Lanes>, Vector3<Lanes>)>,
     /// R1's `θ = IK(pose)` per pose.
     pub r1_thetas: Vec<Vector3<f64>>,
+    /// `(x, ẋ, ẍ)` along R0's circle at one lap per second.
+    pub motion: Vec<(Vector2<f64>, Vector2<f64>, Vector2<f64>)>,
+    /// The same, four per element.
+    pub motion_lanes: Vec<(Vector2<Lanes>, Vector2<Lanes>, Vector2<Lanes>)>,
+    /// `(X, Ẋ, Ẍ)` along R1's path at one lap per second.
+    pub r1_motion: Vec<(Vector3<f64>, Vector3<f64>, Vector3<f64>)>,
+    /// The same, four per element.
+    pub r1_motion_lanes: Vec<(Vector3<Lanes>, Vector3<Lanes>, Vector3<Lanes>)>,
 }
 
 impl Default for Inputs {
@@ -245,7 +263,33 @@ impl Inputs {
                 )
             })
             .collect();
+        let motion = robot::circle_motion();
+        let r1_motion = robot::r1_motion();
+        let motion_lanes = motion
+            .chunks_exact(4)
+            .map(|m| {
+                (
+                    Vector2::from_fn(|r, _| pack(m, |p| p.0[r])),
+                    Vector2::from_fn(|r, _| pack(m, |p| p.1[r])),
+                    Vector2::from_fn(|r, _| pack(m, |p| p.2[r])),
+                )
+            })
+            .collect();
+        let r1_motion_lanes = r1_motion
+            .chunks_exact(4)
+            .map(|m| {
+                (
+                    Vector3::from_fn(|r, _| pack(m, |p| p.0[r])),
+                    Vector3::from_fn(|r, _| pack(m, |p| p.1[r])),
+                    Vector3::from_fn(|r, _| pack(m, |p| p.2[r])),
+                )
+            })
+            .collect();
         Inputs {
+            motion,
+            motion_lanes,
+            r1_motion,
+            r1_motion_lanes,
             poses,
             lanes,
             r1_poses,
@@ -387,6 +431,26 @@ sweeps! {
     r1fwd_x4: r1_forward_lanes => |f, inp| R1.forward_step(&f.0, &f.1);
     /// R1's `assembly_modes` at each `θ`.
     r1modes_generated: r1_thetas => |t, inp| assembly_modes(&R1, t).ok();
+    /// Generated `M` of R0 with masses.
+    mass_generated: poses => |x, inp| LoadedR0.mass_matrix(x);
+    /// Generated `M` of R0 with masses, four poses per call.
+    mass_x4: lanes => |x, inp| LoadedR0.mass_matrix(x);
+    /// Generated `W_dyn` of R0 with masses along the circle at one lap per second.
+    dyn_generated: motion => |m, inp| LoadedR0.inverse_dynamics(&m.0, &m.1, &m.2);
+    /// Generated `W_dyn`, four poses per call.
+    dyn_x4: motion_lanes => |m, inp| LoadedR0.inverse_dynamics(&m.0, &m.1, &m.2);
+    /// `W_dyn` by central differences of the generated `M` and `V` (the Christoffel formula).
+    dyn_cd: motion => |m, inp| diff::inverse_dynamics(&LoadedR0, &m.0, &m.1, &m.2);
+    /// Generated `M` of R1 with masses.
+    r1mass_generated: r1_poses => |x, inp| LoadedR1.mass_matrix(x);
+    /// Generated `M` of R1 with masses, four poses per call.
+    r1mass_x4: r1_lanes => |x, inp| LoadedR1.mass_matrix(x);
+    /// Generated `W_dyn` of R1 with masses.
+    r1dyn_generated: r1_motion => |m, inp| LoadedR1.inverse_dynamics(&m.0, &m.1, &m.2);
+    /// Generated `W_dyn` of R1, four poses per call.
+    r1dyn_x4: r1_motion_lanes => |m, inp| LoadedR1.inverse_dynamics(&m.0, &m.1, &m.2);
+    /// R1's `W_dyn` by central differences of the generated `M` and `V`.
+    r1dyn_cd: r1_motion => |m, inp| diff::inverse_dynamics(&LoadedR1, &m.0, &m.1, &m.2);
 }
 
 /// Every case, in table order.
@@ -417,6 +481,11 @@ pub fn cases() -> Vec<Case> {
         case(F::ForwardStep, M::Generated, fwd_generated),
         case(F::ForwardStep, M::GeneratedX4, fwd_x4),
         case(F::Modes, M::Generated, modes_generated),
+        case(F::Mass, M::Generated, mass_generated),
+        case(F::Mass, M::GeneratedX4, mass_x4),
+        case(F::Dynamics, M::Generated, dyn_generated),
+        case(F::Dynamics, M::GeneratedX4, dyn_x4),
+        case(F::Dynamics, M::CentralDiff, dyn_cd),
     ]
 }
 
@@ -437,12 +506,24 @@ pub fn r1_cases() -> Vec<Case> {
         case(F::ForwardStep, M::Generated, r1fwd_generated),
         case(F::ForwardStep, M::GeneratedX4, r1fwd_x4),
         case(F::Modes, M::Generated, r1modes_generated),
+        case(F::Mass, M::Generated, r1mass_generated),
+        case(F::Mass, M::GeneratedX4, r1mass_x4),
+        case(F::Dynamics, M::Generated, r1dyn_generated),
+        case(F::Dynamics, M::GeneratedX4, r1dyn_x4),
+        case(F::Dynamics, M::CentralDiff, r1dyn_cd),
     ]
 }
 
 /// The functions R1's cases cover, in table order.
-pub const R1_FUNCTIONS: [Function; 5] =
-    [Function::J, Function::Jh, Function::K, Function::ForwardStep, Function::Modes];
+pub const R1_FUNCTIONS: [Function; 7] = [
+    Function::J,
+    Function::Jh,
+    Function::K,
+    Function::ForwardStep,
+    Function::Modes,
+    Function::Mass,
+    Function::Dynamics,
+];
 
 /// The case of R1's `function` by `method`, if there is one.
 pub fn find_r1(function: Function, method: Method) -> Option<Case> {

@@ -132,3 +132,40 @@ pub fn pose_jacobian_and_hessian<R: ParallelRobot<3, 3>>(
     }
     (j, hs)
 }
+
+/// `W_dyn` from the generated `mass_matrix` and `potential_energy` alone, as a user holding only
+/// `M(x)` and `V(x)` would compute it: `∂M/∂x_i` and `∂V/∂x_k` by central differences
+/// (`2M` evaluations of each; steps 1e-3 mm and 1e-5 rad), the Coriolis loads by the Christoffel
+/// formula `c_k = Σ_ij (∂M_kj/∂x_i − ½ ∂M_ij/∂x_k) ẋ_i ẋ_j`, then `1e-3 (M ẍ + c + ∂V/∂x)`
+/// (docs/model.md §12). The reference alternative of the dynamics benchmarks.
+#[inline]
+pub fn inverse_dynamics<R: ParallelRobot<N, M>, const N: usize, const M: usize>(
+    robot: &R,
+    x: &kinegen::nalgebra::SVector<f64, M>,
+    xd: &kinegen::nalgebra::SVector<f64, M>,
+    xdd: &kinegen::nalgebra::SVector<f64, M>,
+) -> kinegen::nalgebra::SVector<f64, M> {
+    let step = |k: usize| if k == 2 { 1e-5 } else { 1e-3 };
+    let mut dm = [kinegen::nalgebra::SMatrix::<f64, M, M>::zeros(); M];
+    let mut dv = kinegen::nalgebra::SVector::<f64, M>::zeros();
+    for k in 0..M {
+        let (mut p, mut m) = (*x, *x);
+        p[k] += step(k);
+        m[k] -= step(k);
+        let s = 0.5 / step(k);
+        dm[k] = (robot.mass_matrix(&p) - robot.mass_matrix(&m)) * s;
+        dv[k] = (robot.potential_energy(&p) - robot.potential_energy(&m)) * s;
+    }
+    let mut w = robot.mass_matrix(x) * xdd;
+    for k in 0..M {
+        let mut c = 0.0;
+        for i in 0..M {
+            for j in 0..M {
+                c += (dm[i][(k, j)] - 0.5 * dm[k][(i, j)]) * xd[i] * xd[j];
+            }
+        }
+        // The potential energy is already in N·mm (1e-3 of kg·mm²/s²).
+        w[k] += c + 1e3 * dv[k];
+    }
+    w * 1e-3
+}

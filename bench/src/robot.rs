@@ -4,8 +4,22 @@
 
 use kinegen::nalgebra::{Vector2, Vector3};
 
-/// R0 (docs/model.md §6) and R1 (docs/model.md §9), the runtime's public reference robots.
-pub use kinegen::reference::{R0 as Reference, R1};
+/// R0 (docs/model.md §6) and R1 (docs/model.md §9), the runtime's public reference robots, and
+/// R0 with moving masses (docs/model.md §12).
+pub use kinegen::reference::{LoadedR0, R0 as Reference, R1};
+
+/// R1 with moving masses, for the dynamics benchmarks: R1's geometry, 0.15 kg links with a rod's
+/// inertia (500 kg·mm²), rotors of 50 kg·mm², a 0.3 kg platform with its centre of mass 10 mm
+/// off the reference point and 600 kg·mm² about it, standing in a vertical plane.
+#[derive(kinegen::Robot, Debug, Clone, Copy, Default)]
+#[robot(task = "pose", platform_mass = 0.3, platform_com = [10.0, 0.0], platform_inertia = 600.0, gravity = [0.0, -9810.0])]
+#[chain(base = [0.0, 300.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [0.0, 60.0], proximal_mass = 0.15, proximal_inertia = 500.0, rotor_inertia = 50.0, distal_mass = 0.15, distal_inertia = 500.0)]
+#[chain(base = [-259.8076211353316, -150.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [-51.96152422706632, -30.0], proximal_mass = 0.15, proximal_inertia = 500.0, rotor_inertia = 50.0, distal_mass = 0.15, distal_inertia = 500.0)]
+#[chain(base = [259.8076211353316, -150.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [51.96152422706632, -30.0], proximal_mass = 0.15, proximal_inertia = 500.0, rotor_inertia = 50.0, distal_mass = 0.15, distal_inertia = 500.0)]
+pub struct LoadedR1;
+
+/// The lap period of the dynamics benchmarks (s): both paths at one lap per second.
+pub const LAP: f64 = 1.0;
 
 /// The source of `kinegen::reference`, where [`Reference`] and [`R1`] are declared, so the
 /// operation counts are those of exactly the declarations the benchmarks run.
@@ -65,4 +79,32 @@ pub fn torques() -> Vector3<f64> {
 /// [`STIFFNESSES`] as a vector.
 pub fn stiffnesses() -> Vector3<f64> {
     Vector3::from(STIFFNESSES)
+}
+
+/// `(x, ẋ, ẍ)` along R0's circle at one lap per [`LAP`] (mm, mm/s, mm/s²).
+pub fn circle_motion() -> Vec<(Vector2<f64>, Vector2<f64>, Vector2<f64>)> {
+    let w = core::f64::consts::TAU / LAP;
+    circle_poses()
+        .into_iter()
+        .map(|x| {
+            let r = x - Vector2::from(CENTRE);
+            (x, w * Vector2::new(-r.y, r.x), -w * w * r)
+        })
+        .collect()
+}
+
+/// `(X, Ẋ, Ẍ)` along R1's path of [`r1_poses`] at one lap per [`LAP`].
+pub fn r1_motion() -> Vec<(Vector3<f64>, Vector3<f64>, Vector3<f64>)> {
+    let w = core::f64::consts::TAU / LAP;
+    (0..POSES)
+        .map(|k| {
+            let t = core::f64::consts::TAU * k as f64 / POSES as f64;
+            let (s, c) = t.sin_cos();
+            let (s2, c2) = (2.0 * t).sin_cos();
+            let x = Vector3::new(R1_RADIUS * c, R1_RADIUS * s, R1_ROTATION * s2);
+            let xd = w * Vector3::new(-R1_RADIUS * s, R1_RADIUS * c, 2.0 * R1_ROTATION * c2);
+            let xdd = w * w * Vector3::new(-R1_RADIUS * c, -R1_RADIUS * s, -4.0 * R1_ROTATION * s2);
+            (x, xd, xdd)
+        })
+        .collect()
 }

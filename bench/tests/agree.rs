@@ -250,7 +250,7 @@ fn r1_lanes_match_scalars() {
 fn every_r1_case_sweeps_and_is_findable() {
     let inputs = Inputs::new();
     let all = cases::r1_cases();
-    assert_eq!(all.len(), 10);
+    assert_eq!(all.len(), 15);
     for case in &all {
         (case.sweep)(&inputs);
         assert!(cases::R1_FUNCTIONS.contains(&case.function));
@@ -301,5 +301,33 @@ fn forward_inputs_step_to_the_path() {
             let (t1, g1) = inputs.forward[4 * n + l];
             close(&lane(&step, l), &Reference.forward_step(&t1, &g1), 1e-12, "lane forward_step");
         }
+    }
+}
+
+/// The dynamics cases compute what they claim: the central-difference `W_dyn` (the reference
+/// alternative) agrees with the generated one, for R0 and R1 with masses, to the accuracy of its
+/// differences (steps 1e-3 mm and 1e-5 rad: truncation ~h², about 1e-6 relative here), and the
+/// lanes equal `f64` (to 1e-12: wide's sin/cos for R1's γ are a few ulps from libm).
+#[test]
+fn dynamics_alternatives_agree() {
+    use kinegen_bench::robot::{LoadedR0, LoadedR1};
+    let inputs = Inputs::new();
+    for (k, m) in inputs.motion.iter().enumerate().step_by(7) {
+        let gen = LoadedR0.inverse_dynamics(&m.0, &m.1, &m.2);
+        let cd = diff::inverse_dynamics(&LoadedR0, &m.0, &m.1, &m.2);
+        close(&cd, &gen, 1e-6, "R0 central-difference W_dyn");
+        let lanes = &inputs.motion_lanes[k / 4];
+        let wide = LoadedR0.inverse_dynamics(&lanes.0, &lanes.1, &lanes.2);
+        close(&lane(&wide, k % 4), &gen, 1e-12, "R0 lane W_dyn");
+    }
+    for (k, m) in inputs.r1_motion.iter().enumerate().step_by(7) {
+        let gen = LoadedR1.inverse_dynamics(&m.0, &m.1, &m.2);
+        let cd = diff::inverse_dynamics(&LoadedR1, &m.0, &m.1, &m.2);
+        close(&cd, &gen, 1e-6, "R1 central-difference W_dyn");
+        let lanes = &inputs.r1_motion_lanes[k / 4];
+        let wide = LoadedR1.inverse_dynamics(&lanes.0, &lanes.1, &lanes.2);
+        close(&lane(&wide, k % 4), &gen, 1e-12, "R1 lane W_dyn");
+        let mass = LoadedR1.mass_matrix(&m.0);
+        assert!(mass.symmetric_eigenvalues().min() > 0.0);
     }
 }

@@ -56,7 +56,15 @@ fn quick_report_has_r1_section() {
     let functions: Vec<_> = r1.rows.iter().map(|r| r.function).collect();
     assert_eq!(
         functions,
-        [Function::J, Function::Jh, Function::K, Function::ForwardStep, Function::Modes]
+        [
+            Function::J,
+            Function::Jh,
+            Function::K,
+            Function::ForwardStep,
+            Function::Modes,
+            Function::Mass,
+            Function::Dynamics
+        ]
     );
     let methods =
         |f| -> Vec<Method> { r1.row(f).expect("row").cells.iter().map(|c| c.method).collect() };
@@ -68,6 +76,11 @@ fn quick_report_has_r1_section() {
     assert_eq!(methods(Function::K), [Method::Generated, Method::GeneratedX4]);
     assert_eq!(methods(Function::ForwardStep), [Method::Generated, Method::GeneratedX4]);
     assert_eq!(methods(Function::Modes), [Method::Generated]);
+    assert_eq!(methods(Function::Mass), [Method::Generated, Method::GeneratedX4]);
+    assert_eq!(
+        methods(Function::Dynamics),
+        [Method::Generated, Method::GeneratedX4, Method::CentralDiff]
+    );
     assert_eq!(r1.reference, [Method::CentralDiff]);
     for row in &r1.rows {
         assert_eq!(row.cell(Method::Generated).expect("generated").ratio, 1.0);

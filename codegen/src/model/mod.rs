@@ -345,12 +345,14 @@ impl ValidRobot {
     }
 
     /// Overrides the type name (the build script's `Builder::type_name`).
+    #[cfg(feature = "build")]
     pub(crate) fn rename(&mut self, name: Ident) {
         self.0.name = name;
     }
 
     /// Overrides the runtime path (the build script's `Builder::runtime_path`), a path already
     /// checked to be Rust.
+    #[cfg(feature = "build")]
     pub(crate) fn set_runtime_path(&mut self, path: TokenStream) {
         self.0.runtime_path = path;
     }
