@@ -42,9 +42,11 @@ pub fn r1_model() -> kinegen_codegen::internals::model::ValidRobot {
     model("R1")
 }
 
-/// The model of the struct `name` declared in `kinegen::reference`.
+/// The model of the struct `name` declared in `kinegen::reference` (or, for the robots with
+/// masses, in this crate's `robot.rs`).
 fn model(name: &str) -> kinegen_codegen::internals::model::ValidRobot {
-    let file = syn::parse_file(REFERENCE_SOURCE).expect("reference.rs parses");
+    let source = if name == "LoadedR1" { ROBOT_SOURCE } else { REFERENCE_SOURCE };
+    let file = syn::parse_file(source).expect("the source parses");
     let item = file
         .items
         .into_iter()
@@ -57,14 +59,38 @@ fn model(name: &str) -> kinegen_codegen::internals::model::ValidRobot {
     kinegen_codegen::internals::attr::parse_robot(&input).expect("the declaration is valid")
 }
 
-/// The operation counts of every generated method of R0, in the generator's order.
+/// This crate's `robot.rs`, where `LoadedR1` is declared.
+const ROBOT_SOURCE: &str = include_str!("robot.rs");
+
+/// The dynamics methods, timed on the robots with masses: their counts come from those.
+const DYNAMICS: [&str; 4] =
+    ["mass_matrix", "inverse_dynamics", "kinetic_energy", "potential_energy"];
+
+/// The operation counts of every generated method of R0, in the generator's order; the
+/// dynamics methods (zero for the massless R0) are `LoadedR0`'s, the robot they are timed on.
 pub fn op_counts() -> Vec<OpCount> {
-    counts_of(&r0_model())
+    with_dynamics_of(counts_of(&r0_model()), "LoadedR0")
 }
 
-/// The operation counts of every generated method of R1, in the generator's order.
+/// The operation counts of every generated method of R1, in the generator's order; the
+/// dynamics methods are `LoadedR1`'s.
 pub fn r1_op_counts() -> Vec<OpCount> {
-    counts_of(&r1_model())
+    with_dynamics_of(counts_of(&r1_model()), "LoadedR1")
+}
+
+/// `counts` with the dynamics rows replaced by those of the robot `loaded`, renamed
+/// `method (loaded)`.
+fn with_dynamics_of(counts: Vec<OpCount>, loaded: &str) -> Vec<OpCount> {
+    let dynamics = counts_of(&model(loaded));
+    counts
+        .into_iter()
+        .map(|c| match dynamics.iter().find(|d| d.function == c.function) {
+            Some(d) if DYNAMICS.contains(&c.function.as_str()) => {
+                OpCount { function: format!("{} ({loaded})", d.function), ..d.clone() }
+            }
+            _ => c,
+        })
+        .collect()
 }
 
 fn counts_of(model: &kinegen_codegen::internals::model::ValidRobot) -> Vec<OpCount> {

@@ -167,13 +167,13 @@ fn write_counts(f: &mut fmt::Formatter<'_>, robot: &str, counts: &[OpCount]) -> 
     writeln!(f, "\ngenerator operation counts ({robot})")?;
     writeln!(
         f,
-        "  {:<22}{:>6}{:>6}{:>6}{:>6}{:>6}{:>6}{:>7}",
+        "  {:<29}{:>6}{:>6}{:>6}{:>6}{:>6}{:>6}{:>7}",
         "function", "add", "mul", "div", "neg", "sqrt", "trans", "total"
     )?;
     for c in counts {
         writeln!(
             f,
-            "  {:<22}{:>6}{:>6}{:>6}{:>6}{:>6}{:>6}{:>7}",
+            "  {:<29}{:>6}{:>6}{:>6}{:>6}{:>6}{:>6}{:>7}",
             c.function, c.add, c.mul, c.div, c.neg, c.sqrt, c.transcendental, c.total
         )?;
     }
