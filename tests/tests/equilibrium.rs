@@ -187,6 +187,16 @@ fn check<const N: usize, const M: usize>(
                 amplitude(j, tau, w),
                 context()
             );
+            // Refined: the residual is at the level of the rounding of one evaluation of Jᵀτ,
+            // γ_{N+1} ‖a‖ ≈ (N + 1) u ‖a‖ (measured: at most about 9 u ‖a‖). A solve that is
+            // not refined (or refined the wrong way) leaves up to 10⁴ times more here at
+            // ill-conditioned poses while still inside the balance tolerance.
+            let floor = 32.0 * (N + 1) as f64 * 0.5 * f64::EPSILON * amplitude(j, tau, w);
+            assert!(
+                res <= floor,
+                "{name}: residual {res:e} above the rounding floor {floor:e} at {}",
+                context()
+            );
             "ok".to_string()
         }
         Err(e) => {
