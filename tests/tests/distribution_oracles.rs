@@ -329,8 +329,44 @@ fn near_coplanar<const N: usize>() -> impl Strategy<Value = (SMatrix<f64, N, 3>,
         .prop_filter("full rank, W ≠ 0", |(j, w)| cond(j) <= 1e5 && w.norm() > 1e-3)
 }
 
+/// Exactly parallel rows along the `y` axis (`x = 0` exactly, either sense) that the optimum
+/// frees: `F` is built from `τ_k = z sign(J_k · y)` off the group and interior values on it, with
+/// `y = perp(J_p)` certifying `z` (as in `distribution.rs`, but with rows whose first entry is
+/// exactly zero, where a product with it is exact and a quotient is `0/0`).
+fn axis_parallel<const N: usize>() -> impl Strategy<Value = (SMatrix<f64, N, 2>, Vector2<f64>, f64)>
+{
+    (
+        rows::<N, 2>(),
+        prop::collection::vec((0.002..0.05f64, any::<bool>(), -0.95..0.95f64), 2),
+        -3.0..3.0f64,
+    )
+        .prop_map(|(mut j, group, e)| {
+            for (k, &(len, sense, _)) in group.iter().enumerate() {
+                j[(k, 0)] = 0.0;
+                j[(k, 1)] = if sense { len } else { -len };
+            }
+            let y = Vector2::new(-j[(0, 1)], 0.0);
+            let z = 10f64.powf(e);
+            let tau = SVector::<f64, N>::from_fn(|i, _| {
+                if i < 2 {
+                    z * group[i].2
+                } else {
+                    z * j.row(i).transpose().dot(&y).signum()
+                }
+            });
+            (j, j.transpose() * tau, z)
+        })
+        .prop_filter("full rank", |(j, f, _)| cond(j) <= 1e4 && f.norm() > 0.0)
+}
+
 proptest! {
     #![proptest_config(kinegen_tests::proptest_config("distribution_oracles"))]
+
+    #[test]
+    fn min_max_axis_parallel_4((j, f, z) in axis_parallel::<4>()) {
+        check_min_max(&j, &f, z)?;
+        prop_assert!((vertices_2(&j, &f) - z).abs() <= 1e-9 * z);
+    }
 
     #[test]
     fn min_max_near_parallel_3((j, f) in near_parallel::<3>()) { check_min_max(&j, &f, vertices_2(&j, &f))?; }
