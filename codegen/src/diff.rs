@@ -112,7 +112,7 @@ impl ExprPool {
 
 #[cfg(test)]
 mod tests {
-    use crate::expr::ExprPool;
+    use crate::expr::{ExprId, ExprPool};
 
     /// Central difference of `f` at `x` with step `h`.
     fn central(f: impl Fn(f64) -> f64, x: f64, h: f64) -> f64 {
@@ -182,6 +182,171 @@ mod tests {
         let f = p.mul(b, b);
         let d = p.diff(f, a);
         assert_eq!(p.as_const(d), Some(0.0));
+    }
+
+    /// Deterministic points in `±[0.3, 1.8]` (xorshift64*).
+    struct Points(u64);
+
+    impl Points {
+        fn next(&mut self) -> f64 {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            let u = (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64;
+            let m = 0.3 + 1.5 * (2.0 * u - 1.0).abs();
+            if u < 0.5 {
+                -m
+            } else {
+                m
+            }
+        }
+    }
+
+    type Build = fn(&mut ExprPool, ExprId, ExprId) -> ExprId;
+    /// `(∂f/∂a, ∂f/∂b)` at `(a, b)`, derived by hand.
+    type Partials = fn(f64, f64) -> (f64, f64);
+
+    /// Each rule, alone and inside the chain rule, in two symbols; against hand-derived partial
+    /// derivatives at random points.
+    #[test]
+    fn partial_derivatives_match_hand_derived_ones() {
+        let cases: Vec<(&str, Build, Partials)> = vec![
+            ("a + b", |p, a, b| p.add(a, b), |_, _| (1.0, 1.0)),
+            ("a · b", |p, a, b| p.mul(a, b), |a, b| (b, a)),
+            (
+                "−(a·b)",
+                |p, a, b| {
+                    let m = p.mul(a, b);
+                    p.neg(m)
+                },
+                |a, b| (-b, -a),
+            ),
+            (
+                "1/(a·b)",
+                |p, a, b| {
+                    let m = p.mul(a, b);
+                    p.recip(m)
+                },
+                |a, b| (-1.0 / (a * a * b), -1.0 / (a * b * b)),
+            ),
+            (
+                "a³·b",
+                |p, a, b| {
+                    let a3 = p.powi(a, 3);
+                    p.mul(a3, b)
+                },
+                |a, b| (3.0 * a * a * b, a * a * a),
+            ),
+            (
+                "(a + b)⁻²",
+                |p, a, b| {
+                    let s = p.add(a, b);
+                    p.powi(s, -2)
+                },
+                |a, b| (-2.0 / (a + b).powi(3), -2.0 / (a + b).powi(3)),
+            ),
+            (
+                "√(a² + b²)",
+                |p, a, b| {
+                    let (a2, b2) = (p.powi(a, 2), p.powi(b, 2));
+                    let s = p.add(a2, b2);
+                    p.sqrt(s)
+                },
+                |a, b| {
+                    let r = (a * a + b * b).sqrt();
+                    (a / r, b / r)
+                },
+            ),
+            (
+                "atan2(a·b, a − b)",
+                |p, a, b| {
+                    let y = p.mul(a, b);
+                    let x = p.sub(a, b);
+                    p.atan2(y, x)
+                },
+                |a, b| {
+                    // d atan2(y, x) = (x dy − y dx)/(x² + y²)
+                    let (y, x) = (a * b, a - b);
+                    let r2 = x * x + y * y;
+                    ((x * b - y) / r2, (x * a + y) / r2)
+                },
+            ),
+            (
+                "sin(a·b)",
+                |p, a, b| {
+                    let m = p.mul(a, b);
+                    p.sin(m)
+                },
+                |a, b| ((a * b).cos() * b, (a * b).cos() * a),
+            ),
+            (
+                "cos(a + 2b)",
+                |p, a, b| {
+                    let two = p.constant(2.0);
+                    let tb = p.mul(two, b);
+                    let s = p.add(a, tb);
+                    p.cos(s)
+                },
+                |a, b| (-(a + 2.0 * b).sin(), -2.0 * (a + 2.0 * b).sin()),
+            ),
+        ];
+        let mut pts = Points(0x9e37_79b9_7f4a_7c15);
+        for (name, build, partials) in cases {
+            for _ in 0..32 {
+                let (x, y) = (pts.next(), pts.next());
+                let mut p = ExprPool::new();
+                let (a, b) = (p.symbol("a"), p.symbol("b"));
+                let f = build(&mut p, a, b);
+                let (da, db) = (p.diff(f, a), p.diff(f, b));
+                let got = (p.eval(da, &[x, y]), p.eval(db, &[x, y]));
+                let want = partials(x, y);
+                for (g, w, s) in [(got.0, want.0, "a"), (got.1, want.1, "b")] {
+                    assert!(
+                        (g - w).abs() <= 1e-12 * (1.0 + w.abs()),
+                        "∂({name})/∂{s} at ({x}, {y}): {g} vs {w}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// Differentiating `f` touches only the nodes below it: a node outside its sub-DAG gets no
+    /// derivative (which would add nodes to the pool and shift the ids, hence the operand order,
+    /// of everything built later).
+    #[test]
+    fn diff_walks_only_the_sub_dag() {
+        let mut p = ExprPool::new();
+        let a = p.symbol("a");
+        let b = p.symbol("b");
+        let unrelated = p.sin(a);
+        let ab = p.mul(a, b);
+        let f = p.cos(ab);
+        let before = p.len();
+        let df = p.diff(f, a);
+        let sym = p.as_symbol(a).unwrap();
+        assert!(!p.diff_memo.contains_key(&(unrelated, sym)));
+        assert!(p.diff_memo.contains_key(&(ab, sym)));
+        // Memoized: asking again adds nothing.
+        let len = p.len();
+        assert_eq!(p.diff(f, a), df);
+        assert_eq!(p.len(), len);
+        assert!(len > before);
+    }
+
+    /// A chain deeper than a test thread's stack allows for recursion differentiates fine.
+    #[test]
+    fn deep_chains_do_not_recurse() {
+        let mut p = ExprPool::new();
+        let a = p.symbol("a");
+        let half = p.constant(0.5);
+        let mut f = a;
+        for _ in 0..50_000 {
+            let s = p.sin(f);
+            f = p.mul(half, s);
+        }
+        let df = p.diff(f, a);
+        // ∂/∂a of (½ sin)ⁿ(a) at a = 0 is 2⁻ⁿ, which underflows to 0 for n = 50,000.
+        assert_eq!(p.eval(df, &[0.0]), 0.0);
     }
 
     #[test]
