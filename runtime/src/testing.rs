@@ -102,7 +102,8 @@ pub struct DerivativeReport {
     /// How many poses were checked.
     pub poses: usize,
     /// How many of them could not be checked: on or outside an annulus edge, a non-finite result,
-    /// or an error bound above [`MAX_RESOLUTION`] (closer than about 1e-9 mm to an edge).
+    /// or an error bound above [`MAX_RESOLUTION`] (closer than about 1e-9 mm to an edge). Each
+    /// counts as an infinite error in `jacobian` and `hessian`.
     pub unresolved: usize,
     /// The index (in the pose list) of the pose with the largest disagreement, if any entry
     /// disagreed beyond the error bound at all.
@@ -187,13 +188,17 @@ where
     let chains = robot.chains();
     let mut worst = 0.0;
     for (index, x) in poses.iter().enumerate() {
-        let pose = check_pose(robot, &chains, x);
+        let mut pose = check_pose(robot, &chains, x);
+        // A pose the differences cannot resolve proves nothing: an infinite error, so that
+        // `worst() < 1e-6` rejects it as `passed()` does.
+        if pose.resolution.is_nan() || pose.resolution > MAX_RESOLUTION {
+            report.unresolved += 1;
+            pose.jacobian = f64::INFINITY;
+            pose.hessian = f64::INFINITY;
+        }
         report.jacobian = report.jacobian.max(pose.jacobian);
         report.hessian = report.hessian.max(pose.hessian);
         report.resolution = report.resolution.max(pose.resolution);
-        if pose.resolution.is_nan() || pose.resolution > MAX_RESOLUTION {
-            report.unresolved += 1;
-        }
         let w = pose.jacobian.max(pose.hessian);
         if w > worst {
             worst = w;

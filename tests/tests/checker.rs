@@ -510,9 +510,15 @@ fn a_pose_outside_the_workspace_is_an_infinite_error() {
     assert!(!r.passed());
     assert_eq!(r.worst(), f64::INFINITY);
     assert_eq!(r.worst_pose, Some(0));
-    // On the edge itself (chain 0 stretched): not regular, not differentiable.
-    let r = check_derivatives(&R0, &[Vector2::new(400.0 * 0.5f64.sqrt(), 400.0 * 0.5f64.sqrt())]);
-    assert!(!r.passed(), "{r}");
+    // On the edge itself (chain 0 stretched), or a rounding error away from it: not
+    // differentiable, or not to double precision.
+    for by in [0.0, 1e-12] {
+        let d = 400.0 - by;
+        let x = Vector2::new(d * 30f64.to_radians().cos(), d * 30f64.to_radians().sin());
+        let r = check_derivatives(&R0, &[x, R0::CENTROID]);
+        assert!(!r.passed(), "{r}");
+        assert_eq!((r.unresolved, r.worst(), r.worst_pose), (1, f64::INFINITY, Some(0)), "{r}");
+    }
 }
 
 #[test]
