@@ -58,10 +58,10 @@ pub const MAX_RESOLUTION: f64 = 1e-2;
 //
 // The exact value's own rounding `e_f′` is the same model one derivative up.
 //
-// Measured at 8·10⁶ poses within 1e-6 to 1e-3 mm of every edge (base joints included) of the
-// reference robots and of random robots with links of 20 to 300 mm (tests/tests/checker.rs),
-// `|f′ − D_h f|` reached 0.46 times `T + 1.5·e_f/h + e_f′` with `K = 1` (truncation included in
-// the measured error); `K = 2` keeps a factor of four.
+// Measured at 8.25·10⁶ poses within 1e-6 to 1e-3 mm of every edge (base joints included) of the
+// reference robots and of random robots with links of 20 to 300 mm (tests/tests/checker.rs), the
+// whole error `|f′ − D_h f|` (truncation included) reached 0.46 times the rounding part alone,
+// `1.5·e_f/h + e_f′` with `K = 1`; `K = 2` keeps a factor of four, and `T` comes on top.
 
 /// `K`: the safety factor of the rounding model.
 const ROUNDING: f64 = 2.0;
@@ -102,7 +102,8 @@ pub struct DerivativeReport {
     /// How many poses were checked.
     pub poses: usize,
     /// How many of them could not be checked: on or outside an annulus edge, a non-finite result,
-    /// or an error bound above [`MAX_RESOLUTION`] (closer than about 1e-9 mm to an edge).
+    /// or an error bound above [`MAX_RESOLUTION`] (closer than about 1e-9 mm to an edge). Each
+    /// counts as an infinite error in `jacobian` and `hessian`.
     pub unresolved: usize,
     /// The index (in the pose list) of the pose with the largest disagreement, if any entry
     /// disagreed beyond the error bound at all.
@@ -187,13 +188,17 @@ where
     let chains = robot.chains();
     let mut worst = 0.0;
     for (index, x) in poses.iter().enumerate() {
-        let pose = check_pose(robot, &chains, x);
+        let mut pose = check_pose(robot, &chains, x);
+        // A pose the differences cannot resolve proves nothing: an infinite error, so that
+        // `worst() < 1e-6` rejects it as `passed()` does.
+        if pose.resolution.is_nan() || pose.resolution > MAX_RESOLUTION {
+            report.unresolved += 1;
+            pose.jacobian = f64::INFINITY;
+            pose.hessian = f64::INFINITY;
+        }
         report.jacobian = report.jacobian.max(pose.jacobian);
         report.hessian = report.hessian.max(pose.hessian);
         report.resolution = report.resolution.max(pose.resolution);
-        if pose.resolution.is_nan() || pose.resolution > MAX_RESOLUTION {
-            report.unresolved += 1;
-        }
         let w = pose.jacobian.max(pose.hessian);
         if w > worst {
             worst = w;
