@@ -413,6 +413,17 @@ fn templates(nsym: usize, t: BoxedStrategy<Tree>, z: BoxedStrategy<Tree>) -> Box
         pqr().prop_map(move |(x, y, w)| Neg(b(Add(b(Neg(b(x))), b(Mul(b(y), b(w))))))).boxed(),
         pqr().prop_map(move |(x, y, w)| Neg(b(Mul(b(Sub(b(x), b(y))), b(Sin(b(w))))))).boxed(),
         pqr().prop_map(move |(x, y, w)| Neg(b(Mul(b(w), b(Sub(b(x), b(y))))))).boxed(),
+        // Differences whose negation is not a free flip, so it must stay a negation (the
+        // normal-form property checks it): −(c − p), −(c·p − q), −((p + q) − r), −(−p + c),
+        // −(−p + c·q), −(−p + (q + r)).
+        (c(), pqr()).prop_map(move |(k, (x, _, _))| Neg(b(Sub(b(k), b(x))))).boxed(),
+        (c(), pqr()).prop_map(move |(k, (x, y, _))| Neg(b(Sub(b(Mul(b(k), b(x))), b(y))))).boxed(),
+        pqr().prop_map(move |(x, y, w)| Neg(b(Sub(b(Add(b(x), b(y))), b(w))))).boxed(),
+        (c(), pqr()).prop_map(move |(k, (x, _, _))| Neg(b(Add(b(Neg(b(x))), b(k))))).boxed(),
+        (c(), pqr())
+            .prop_map(move |(k, (x, y, _))| Neg(b(Add(b(Neg(b(x))), b(Mul(b(k), b(y)))))))
+            .boxed(),
+        pqr().prop_map(move |(x, y, w)| Neg(b(Add(b(Neg(b(x))), b(Add(b(y), b(w))))))).boxed(),
         // c₁·p + c₂·p, c₁·(c₂·p)
         (c(), c(), pqr())
             .prop_map(move |(k1, k2, (x, _, _))| {
