@@ -764,6 +764,17 @@ proptest! {
             };
             let (d1, r1) = central(h);
             let (d2, r2) = central(2.0 * h);
+            // The estimate holds only where the difference resolves the function: its truncation
+            // error then shrinks like h² (D(2h) − D(h) ≈ 4·(D(h) − D(h/2))) or both sit at the
+            // rounding floor. A random tree can oscillate faster than any step can follow
+            // (`cos(g⁶)` with g ≈ 12 turns by tens of radians across 2h); there the finite
+            // difference, not `diff`, is what cannot be checked, and the case is set aside.
+            let (d0, r0) = central(0.5 * h);
+            let (coarse, fine) = ((d2 - d1).abs(), (d1 - d0).abs());
+            let floor = 4.0 * (r0 + r1 + r2);
+            let resolved = (coarse <= floor && fine <= floor)
+                || (fine > 0.0 && (2.0..=8.0).contains(&(coarse / fine)));
+            prop_assume!(resolved, "central differences do not resolve ∂f/∂s{}", k);
             let tol = 2.0 * ((d2 - d1).abs() + r1 + r2) + 8.0 * EPS * exact_err;
             prop_assert!(
                 (exact - d1).abs() <= tol,
