@@ -373,7 +373,7 @@ fn torques_that_cancel_are_ill_conditioned_not_ok() {
         let j = robot.jacobian(&c);
         // Across the two nearly parallel lines: they can carry it only with opposite, large
         // torques.
-        let f = Vector2::new(-j[(0, 1)], j[(0, 0)]).normalize();
+        let f = Vector2::new(-j[(0, 1)], j[(0, 0)]).normalize() * 37.5;
         for w0 in [1e3, 1e6, 1e9, 1e12, 1e15, 1e18] {
             let w = SVector::<f64, 3>::new(1.0, w0, 1.0);
             let unchecked = weighted_pseudo_inverse(&j, &f, &w);
@@ -385,7 +385,14 @@ fn torques_that_cancel_are_ill_conditioned_not_ok() {
                 }
                 Err(DistributionError::IllConditioned { residual, cancellation }) => {
                     assert!(exact > 0.99 * BALANCE_TOLERANCE, "δ {delta:e}, w0 {w0:e}: {exact:e}");
-                    assert!(residual >= exact * (1.0 - 1e-6), "{residual:e} vs exact {exact:e}");
+                    // The reported numbers are the relative residual (certified: the exact one
+                    // to rounding) and the cancellation ‖|F| + |J|ᵀ|τ|‖ / ‖F‖.
+                    assert!((residual - exact).abs() <= 1e-6 * exact, "{residual:e} vs {exact:e}");
+                    let amp = amplitude(&j, &unchecked, &f) / f.norm();
+                    assert!(
+                        (cancellation - amp).abs() <= 1e-9 * amp,
+                        "{cancellation:e} vs {amp:e}"
+                    );
                     assert!(cancellation > 1e5, "{cancellation:e}");
                     ill += 1;
                 }
