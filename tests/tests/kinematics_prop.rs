@@ -443,8 +443,9 @@ proptest! {
         geometry_identities(&Param4::from(&c), &c)?;
     }
 
-    /// `check_derivatives` steps by `1e-4` of the mean link length (about 0.02 mm), which is
-    /// fine at least `CHECK_MARGIN` mm inside every annulus (measured worst 5e-8)...
+    /// `check_derivatives` chooses each chain's step from its distance to the annulus edge and
+    /// compares only the error beyond the stencil's own bound, so it passes here with a wide
+    /// margin at least `CHECK_MARGIN` mm inside every annulus...
     #[test]
     fn param3_check_derivatives_agrees(c in case::<3>(CHECK_MARGIN)) {
         runtime_check(&Param3::from(&c), &c)?;
