@@ -60,3 +60,23 @@ pub fn place_pose<const N: usize>(
     }
     (base, a, b, c)
 }
+
+/// SplitMix64: a few lines of deterministic randomness for soaks that draw many poses without
+/// proptest's shrinking machinery.
+pub struct SplitMix(pub u64);
+
+impl SplitMix {
+    /// The next value in `[0, 1)`.
+    pub fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// The next value in `[lo, hi)`.
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}

@@ -363,10 +363,11 @@ proptest! {
         let x = Vector2::from(c);
         let robot = point3(x, seeds, links, payload, g);
         let b = bodies(&robot, robot.bodies, (payload, [0.0, 0.0], 0.0));
+        // M's lower triangle is its upper one by construction, so symmetry is not a test: every
+        // entry is compared with the bodies' instead.
         let m = robot.mass_matrix(&x);
         let want = oracle_mass(&b, &x);
         prop_assert!(rel(&m, &want) <= TOL, "M {m} vs {want}");
-        prop_assert!(rel(&m, &m.transpose()) == 0.0);
         prop_assert!(m.symmetric_eigenvalues().min() > 0.0, "M not positive definite: {m}");
         let (xd, xdd) = (Vector2::from(xd), Vector2::from(xdd));
         let w = robot.inverse_dynamics(&x, &xd, &xdd);
@@ -395,7 +396,6 @@ proptest! {
         let m = robot.mass_matrix(&x);
         let want = oracle_mass(&b, &x);
         prop_assert!(rel(&m, &want) <= TOL, "M {m} vs {want}");
-        prop_assert!(rel(&m, &m.transpose()) == 0.0);
         prop_assert!(m.symmetric_eigenvalues().min() > 0.0, "M not positive definite: {m}");
         let (xd, xdd) = (Vector3::from(xd), Vector3::from(xdd));
         let w = robot.inverse_dynamics(&x, &xd, &xdd);

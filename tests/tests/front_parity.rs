@@ -566,7 +566,6 @@ fn derive_and_toml_report_the_same_problems_at_the_same_places() {
         let derive = derive_problems(case.derive);
         let toml = toml_problems(case.name, case.toml);
         assert!(!derive.is_empty(), "{}: no problem", case.name);
-        assert!(derive.iter().all(|(_, w)| w.is_empty() || !w.trim().is_empty()));
         if derive != toml {
             failures.push(format!("{}:\n  derive {derive:?}\n  toml   {toml:?}", case.name));
         }

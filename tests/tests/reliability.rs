@@ -122,22 +122,7 @@ fn random_token_streams_never_panic() {
         .unwrap();
 }
 
-/// SplitMix64: a few lines of deterministic randomness for the pose soak.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
+use kinegen_tests::sample::SplitMix as Rng;
 
 /// A pose inside, outside or on the boundary of some chain's annulus, or a plain non-finite.
 fn random_pose<R: ParallelRobot<N, 2>, const N: usize>(robot: &R, rng: &mut Rng) -> Vector2<f64> {

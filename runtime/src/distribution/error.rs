@@ -146,8 +146,23 @@ pub(super) fn check_rank<const N: usize, const M: usize>(
     j: &SMatrix<f64, N, M>,
     length: f64,
 ) -> Result<(), DistributionError> {
+    let measure = rank_measure(j, length);
+    // A NaN measure (a zero Jacobian) counts as rank-deficient too.
+    if measure.is_nan() || measure <= RANK_TOLERANCE {
+        return Err(DistributionError::RankDeficient { measure });
+    }
+    Ok(())
+}
+
+/// The relative Gram determinant `κ` of `J` that [`RANK_TOLERANCE`] bounds: `4 det G / tr² G`
+/// for the point task, `27 det G / tr³ G` of `G = (J D)ᵀ(J D)`, `D = diag(1, 1, 1/L)`, for the
+/// pose task (`length` is `L`, mm; docs/model.md §9). 1 for a perfectly conditioned `J`.
+pub(crate) fn rank_measure<const N: usize, const M: usize>(
+    j: &SMatrix<f64, N, M>,
+    length: f64,
+) -> f64 {
     let g = j.transpose() * j;
-    let measure = if M == 2 {
+    if M == 2 {
         let trace = g[(0, 0)] + g[(1, 1)];
         let det = g[(0, 0)] * g[(1, 1)] - g[(0, 1)] * g[(1, 0)];
         4.0 * det / (trace * trace)
@@ -160,12 +175,7 @@ pub(super) fn check_rank<const N: usize, const M: usize>(
             + m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
         let trace = m(0, 0) + m(1, 1) + m(2, 2);
         27.0 * det / (trace * trace * trace)
-    };
-    // A NaN measure (a zero Jacobian) counts as rank-deficient too.
-    if measure.is_nan() || measure <= RANK_TOLERANCE {
-        return Err(DistributionError::RankDeficient { measure });
     }
-    Ok(())
 }
 
 /// `Ok(m)` if every entry of `m` is finite.

@@ -47,6 +47,7 @@ use nalgebra::{ComplexField, Const, SMatrix, SVector};
 
 use crate::ParallelRobot;
 
+pub(crate) use error::rank_measure;
 pub use error::{DistributionError, BALANCE_TOLERANCE, RANK_TOLERANCE};
 pub use geometric::geometric;
 pub use linear::{
@@ -263,18 +264,23 @@ where
 {
     robot.check_pose(x).map_err(DistributionError::Kinematics)?;
     let j = error::finite(robot.jacobian(x))?;
-    // The pose task's length scale L = rms |P_i − C| (mm) for the rank measure; the point task
-    // has none (P_i = C).
-    let length = if M == 2 {
-        1.0
-    } else {
-        let ends = robot.attachment_points(x);
-        let square: f64 = ends
-            .iter()
-            .map(|p| (p[0] - x[0]) * (p[0] - x[0]) + (p[1] - x[1]) * (p[1] - x[1]))
-            .sum();
-        ComplexField::sqrt(square / N as f64)
-    };
-    error::check_rank(&j, length)?;
+    error::check_rank(&j, length_scale(robot, x))?;
     Ok(j)
+}
+
+/// The pose task's length scale `L = rms_i |P_i − C|` (mm) of the rank measure
+/// (docs/model.md §9); 1 for the point task, which has none (`P_i = C`).
+pub(crate) fn length_scale<R, const N: usize, const M: usize>(robot: &R, x: &SVector<f64, M>) -> f64
+where
+    R: ParallelRobot<N, M> + ?Sized,
+{
+    if M == 2 {
+        return 1.0;
+    }
+    let square: f64 = robot
+        .attachment_points(x)
+        .iter()
+        .map(|p| (p[0] - x[0]) * (p[0] - x[0]) + (p[1] - x[1]) * (p[1] - x[1]))
+        .sum();
+    ComplexField::sqrt(square / N as f64)
 }

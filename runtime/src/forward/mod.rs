@@ -44,7 +44,7 @@
 
 use core::fmt;
 
-use nalgebra::{ComplexField, Const, SMatrix, SVector};
+use nalgebra::{ComplexField, Const, SVector};
 
 use crate::distribution::{TaskDim, RANK_TOLERANCE};
 use crate::{Elbow, KinematicsError, ParallelRobot};
@@ -356,31 +356,14 @@ where
     Ok(())
 }
 
-/// The relative Gram determinant `κ` of `J` at `x`, as [`RANK_TOLERANCE`] defines it: for the
-/// pose task on `J · diag(1, 1, 1/L)` with `L = rms_i |P_i − C|` (docs/model.md §9).
+/// The relative Gram determinant `κ` of `J` at `x`, as [`RANK_TOLERANCE`] defines it (the
+/// measure `distribute` checks).
 fn rank_measure<R, const N: usize, const M: usize>(robot: &R, x: &SVector<f64, M>) -> f64
 where
     R: ParallelRobot<N, M> + ?Sized,
 {
-    let j: SMatrix<f64, N, M> = robot.jacobian(x);
-    let g = j.transpose() * j;
-    if M == 2 {
-        let trace = g[(0, 0)] + g[(1, 1)];
-        let det = g[(0, 0)] * g[(1, 1)] - g[(0, 1)] * g[(1, 0)];
-        4.0 * det / (trace * trace)
-    } else {
-        let ends = robot.attachment_points(x);
-        let mut sum = 0.0;
-        for p in &ends {
-            sum += (p.x - x[0]) * (p.x - x[0]) + (p.y - x[1]) * (p.y - x[1]);
-        }
-        let length = ComplexField::sqrt(sum / N as f64);
-        let d = [1.0, 1.0, 1.0 / length];
-        let m = |r: usize, k: usize| g[(r, k)] * d[r] * d[k];
-        let det = m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1))
-            - m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0))
-            + m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
-        let trace = m(0, 0) + m(1, 1) + m(2, 2);
-        27.0 * det / (trace * trace * trace)
-    }
+    crate::distribution::rank_measure(
+        &robot.jacobian(x),
+        crate::distribution::length_scale(robot, x),
+    )
 }
