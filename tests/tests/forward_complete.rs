@@ -158,7 +158,7 @@ fn check_case<R: ParallelRobot<N, 3>, const N: usize>(
 }
 
 fn seed(rng: &mut Rng) -> PoseChainSeed {
-    ([rng.next(), rng.next(), rng.next(), rng.next()], [rng.next(), rng.next()])
+    ([rng.unit(), rng.unit(), rng.unit(), rng.unit()], [rng.unit(), rng.unit()])
 }
 
 #[test]

@@ -127,11 +127,11 @@ use kinegen_tests::sample::SplitMix as Rng;
 /// A pose inside, outside or on the boundary of some chain's annulus, or a plain non-finite.
 fn random_pose<R: ParallelRobot<N, 2>, const N: usize>(robot: &R, rng: &mut Rng) -> Vector2<f64> {
     let chains = robot.chains();
-    let c = &chains[(rng.next() * N as f64) as usize % N];
+    let c = &chains[(rng.unit() * N as f64) as usize % N];
     let angle = rng.range(0.0, std::f64::consts::TAU);
     let outer = c.proximal + c.distal;
     let inner = (c.proximal - c.distal).abs();
-    let radius = match (rng.next() * 6.0) as u32 {
+    let radius = match (rng.unit() * 6.0) as u32 {
         0 => outer * (1.0 + rng.range(-1e-9, 1e-9)),
         1 => inner * (1.0 + rng.range(-1e-9, 1e-9)),
         2 => rng.range(0.0, 3.0 * outer),
@@ -139,7 +139,7 @@ fn random_pose<R: ParallelRobot<N, 2>, const N: usize>(robot: &R, rng: &mut Rng)
         _ => rng.range(inner, outer),
     };
     let x = Vector2::new(c.base[0] + radius * angle.cos(), c.base[1] + radius * angle.sin());
-    match (rng.next() * 200.0) as u32 {
+    match (rng.unit() * 200.0) as u32 {
         0 => Vector2::new(f64::NAN, x.y),
         1 => Vector2::new(x.x, f64::INFINITY),
         _ => x,
