@@ -4,7 +4,7 @@ use core::fmt;
 
 use nalgebra::{ComplexField, SMatrix, SVector};
 
-use super::Method;
+use super::{Infeasibility, Method};
 use crate::KinematicsError;
 
 /// `Jᵀ` counts as rank-deficient when the relative Gram determinant `κ ≤ RANK_TOLERANCE`.
@@ -84,6 +84,42 @@ pub enum DistributionError {
         /// than the load the terms of `Jᵀτ` are (at least 1).
         cancellation: f64,
     },
+    /// A rating in [`Limits`](super::Limits) is not a finite positive number.
+    InvalidRating {
+        /// The chain (0-based).
+        chain: usize,
+    },
+    /// A preload in [`Limits`](super::Limits) has a sign other than `±1` or a magnitude that is
+    /// negative or not finite.
+    InvalidPreload {
+        /// The chain (0-based).
+        chain: usize,
+    },
+    /// An actuator stiffness given to [`stiffest`](super::stiffest) is negative or not finite.
+    InvalidStiffness {
+        /// The chain (0-based).
+        chain: usize,
+    },
+    /// No torques balance the load within the [`Limits`](super::Limits) (docs/model.md §11).
+    Infeasible {
+        /// Which requirement cannot be met.
+        cause: Infeasibility,
+        /// The largest `α ∈ [0, 1]` for which the preload `α τpre` (same signs) is feasible
+        /// with the ratings; 0 when no preload was asked for, or when even the signs alone
+        /// (`α = 0`) cannot be kept within the ratings.
+        preload_scale: f64,
+        /// `1 / u*` of the rated min-max torques without preload: the factor by which the load
+        /// may grow before the ratings alone fail (below 1: they already do).
+        load_margin: f64,
+    },
+    /// The null space has `null_dim ≥ 2` dimensions and the problem needs the linear-programme
+    /// solver, which this build leaves out (enable the `lp` feature).
+    NeedsSolver {
+        /// `N − M`.
+        null_dim: usize,
+    },
+    /// The linear-programme solver gave up (a numerical failure it could not recover from).
+    SolverFailed,
     /// The method is not defined for this task: [`Method::Geometric`], the paper's virtual
     /// geometry, exists for the point task only (docs/model.md §9), so a pose robot gets this
     /// error.
@@ -115,6 +151,27 @@ impl fmt::Display for DistributionError {
                 "the torques balance the load only to a relative {residual:e} (the torques \
                  cancel by a factor {cancellation:e}): the pose is too ill-conditioned"
             ),
+            DistributionError::InvalidRating { chain } => {
+                write!(f, "the rating of chain {chain} is not a finite positive number")
+            }
+            DistributionError::InvalidPreload { chain } => write!(
+                f,
+                "the preload of chain {chain} needs a sign of +1 or -1 and a finite magnitude >= 0"
+            ),
+            DistributionError::InvalidStiffness { chain } => {
+                write!(f, "the actuator stiffness of chain {chain} is negative or not finite")
+            }
+            DistributionError::Infeasible { cause, preload_scale, load_margin } => write!(
+                f,
+                "{cause} (largest feasible preload scale {preload_scale}, load margin \
+                 {load_margin})"
+            ),
+            DistributionError::NeedsSolver { null_dim } => write!(
+                f,
+                "a null space of {null_dim} dimensions needs the linear-programme solver (the \
+                 `lp` feature of kinegen)"
+            ),
+            DistributionError::SolverFailed => write!(f, "the linear-programme solver failed"),
             DistributionError::Unsupported { method, task_dim } => write!(
                 f,
                 "the {method} method is defined for the point task only, not for a task of \

@@ -38,9 +38,15 @@
 
 mod error;
 mod geometric;
+mod limits;
 mod linear;
+mod lp;
 mod min_max;
 mod min_max3;
+#[cfg(feature = "alloc")]
+mod polygon;
+mod rated;
+mod stiffest;
 mod task;
 
 use nalgebra::{ComplexField, Const, SMatrix, SVector};
@@ -50,11 +56,16 @@ use crate::ParallelRobot;
 pub(crate) use error::rank_measure;
 pub use error::{DistributionError, BALANCE_TOLERANCE, RANK_TOLERANCE};
 pub use geometric::geometric;
+pub use limits::{internal_force_signs, preloaded, Infeasibility, Limits, Preload};
 pub use linear::{
     max_abs, min_norm, null_space_basis, null_space_projector, null_vector, paper_weighted,
     weighted_pseudo_inverse,
 };
 pub use min_max::{min_max, min_max_value};
+#[cfg(feature = "alloc")]
+pub use polygon::{wrench_polygon, wrench_polygon_at_moment, WrenchPolygon};
+pub use rated::{rated_min_max, utilisation, wrench_inradius, wrench_inradius_at_moment, Rated};
+pub use stiffest::{stiffest, Stiffest, StiffnessTarget};
 pub use task::TaskDim;
 
 /// A distribution method of [`distribute`] (docs/model.md §8).
@@ -254,7 +265,7 @@ where
 }
 
 /// `J` at the finite pose `x` after the pose and rank checks of [`distribute`].
-fn checked_jacobian<R, const N: usize, const M: usize>(
+pub(super) fn checked_jacobian<R, const N: usize, const M: usize>(
     robot: &R,
     x: &SVector<f64, M>,
 ) -> Result<SMatrix<f64, N, M>, DistributionError>

@@ -1,0 +1,246 @@
+//! The wrench capability as a polygon (docs/model.md §11): for plots and inspection, not the hot
+//! path, so it allocates (`alloc` feature) and branches. The per-pose numbers a map needs, the
+//! inradii, are the branch-free functions of [`super::rated`].
+
+use alloc::vec::Vec;
+
+use nalgebra::{RealField, SMatrix, SVector, Vector2};
+
+/// A convex polygon of forces (N): the set of loads the rated actuators can hold.
+///
+/// Vertices are counter-clockwise, the first at the smallest polar angle `≥ 0` (measured about
+/// the origin, in `[0, 2π)`). Empty when no load can be held (a moment that the actuators cannot
+/// hold at all, for [`wrench_polygon_at_moment`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct WrenchPolygon {
+    vertices: Vec<Vector2<f64>>,
+}
+
+impl WrenchPolygon {
+    /// The vertices (N), counter-clockwise, the first at the smallest polar angle `≥ 0`.
+    pub fn vertices(&self) -> &[Vector2<f64>] {
+        &self.vertices
+    }
+
+    /// Whether no load can be held.
+    pub fn is_empty(&self) -> bool {
+        self.vertices.is_empty()
+    }
+
+    /// The area (N²); 0 for an empty or degenerate polygon.
+    pub fn area(&self) -> f64 {
+        let n = self.vertices.len();
+        (0..n)
+            .map(|k| {
+                let (a, b) = (self.vertices[k], self.vertices[(k + 1) % n]);
+                a.x * b.y - a.y * b.x
+            })
+            .sum::<f64>()
+            / 2.0
+    }
+
+    /// Whether the force `f` (N) lies in the polygon (boundary included, to a relative `1e-12`
+    /// of the polygon's size).
+    pub fn contains(&self, f: &Vector2<f64>) -> bool {
+        let n = self.vertices.len();
+        if n == 0 {
+            return false;
+        }
+        let size = self.vertices.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        (0..n).all(|k| {
+            let (a, b) = (self.vertices[k], self.vertices[(k + 1) % n]);
+            let edge = b - a;
+            let side = edge.x * (f.y - a.y) - edge.y * (f.x - a.x);
+            side >= -1e-12 * size * edge.norm()
+        })
+    }
+
+    /// The distance (N) from the origin to the nearest edge when the origin is inside: the
+    /// largest load held in every direction. 0 when the origin is outside or on the boundary.
+    pub fn inradius(&self) -> f64 {
+        let n = self.vertices.len();
+        if n < 3 {
+            return 0.0;
+        }
+        (0..n)
+            .map(|k| {
+                let (a, b) = (self.vertices[k], self.vertices[(k + 1) % n]);
+                let edge = b - a;
+                // Signed distance of the origin to the edge's line, positive inside.
+                (edge.x * (-a.y) - edge.y * (-a.x)) / edge.norm()
+            })
+            .fold(f64::INFINITY, f64::min)
+            .max(0.0)
+    }
+}
+
+/// A half-plane `n · F ≤ h` of forces.
+#[derive(Copy, Clone)]
+struct HalfPlane {
+    n: Vector2<f64>,
+    h: f64,
+}
+
+/// The polygon `{F : n · F ≤ h}` for every half-plane, clipped from a box of half-width
+/// `bound` that contains it (Sutherland–Hodgman), with duplicate vertices removed.
+fn clip(planes: &[HalfPlane], bound: f64) -> WrenchPolygon {
+    let b = bound;
+    let mut poly: Vec<Vector2<f64>> =
+        [(-b, -b), (b, -b), (b, b), (-b, b)].into_iter().map(|(x, y)| Vector2::new(x, y)).collect();
+    for plane in planes {
+        if poly.is_empty() {
+            break;
+        }
+        let mut next = Vec::with_capacity(poly.len() + 1);
+        for k in 0..poly.len() {
+            let (p, q) = (poly[k], poly[(k + 1) % poly.len()]);
+            let (dp, dq) = (plane.n.dot(&p) - plane.h, plane.n.dot(&q) - plane.h);
+            if dp <= 0.0 {
+                next.push(p);
+            }
+            if (dp < 0.0 && dq > 0.0) || (dp > 0.0 && dq < 0.0) {
+                next.push(p + (q - p) * (dp / (dp - dq)));
+            }
+        }
+        poly = next;
+    }
+    let tol = 1e-12 * bound;
+    let mut vertices: Vec<Vector2<f64>> = Vec::with_capacity(poly.len());
+    for v in poly {
+        if vertices.last().is_none_or(|last| (v - last).norm() > tol) {
+            vertices.push(v);
+        }
+    }
+    while vertices.len() > 1 && (vertices[0] - vertices[vertices.len() - 1]).norm() <= tol {
+        vertices.pop();
+    }
+    if vertices.len() < 3 {
+        vertices.clear();
+    }
+    // Counter-clockwise already (the box is, and clipping keeps the orientation); start at the
+    // smallest polar angle ≥ 0.
+    let angle = |v: &Vector2<f64>| {
+        let a = RealField::atan2(v.y, v.x);
+        if a < 0.0 {
+            a + core::f64::consts::TAU
+        } else {
+            a
+        }
+    };
+    if let Some(first) =
+        (0..vertices.len()).min_by(|&a, &b| angle(&vertices[a]).total_cmp(&angle(&vertices[b])))
+    {
+        vertices.rotate_left(first);
+    }
+    WrenchPolygon { vertices }
+}
+
+/// The point task's wrench capability `Z = {Jᵀτ : |τ_i| ≤ τmax_i}` (N): the exact set of forces
+/// the rated actuators hold at the pose of `j` (1/mm), with ratings `tau_max` (N·mm, each
+/// `> 0`). A centrally symmetric polygon (a zonotope with generators `τmax_i J_i`) with at most
+/// `2N` vertices, counter-clockwise from the smallest polar angle `≥ 0` (docs/model.md §11).
+///
+/// Its inradius is [`wrench_inradius`](super::wrench_inradius); a force can be held iff the
+/// polygon contains it, iff [`rated_min_max`](super::rated_min_max) has `u* ≤ 1`. Built as
+/// the intersection of the strips `|perp(J_j) · F| ≤ Σ_i τmax_i |J_i × J_j|` (one per row,
+/// rows of zeros skipped). Empty for non-finite input.
+///
+/// # Example
+/// ```
+/// use kinegen::distribution::{wrench_inradius, wrench_polygon};
+/// use kinegen::nalgebra::{Matrix3x2, Vector2, Vector3};
+///
+/// let j = Matrix3x2::<f64>::new(1.0, 0.0, 0.0, 1.0, 1.0, 1.0);
+/// let tau_max = Vector3::repeat(1.0);
+/// let z = wrench_polygon(&j, &tau_max);
+/// assert_eq!(z.vertices().len(), 6);
+/// assert!(z.contains(&Vector2::new(2.0, 2.0)) && !z.contains(&Vector2::new(2.1, 2.0)));
+/// assert!((z.inradius() - wrench_inradius(&j, &tau_max)).abs() < 1e-12);
+/// ```
+pub fn wrench_polygon<const N: usize>(
+    j: &SMatrix<f64, N, 2>,
+    tau_max: &SVector<f64, N>,
+) -> WrenchPolygon {
+    if j.iter().chain(tau_max.iter()).any(|v| !v.is_finite()) {
+        return WrenchPolygon { vertices: Vec::new() };
+    }
+    let g: [Vector2<f64>; N] =
+        core::array::from_fn(|i| Vector2::new(j[(i, 0)], j[(i, 1)]) * tau_max[i]);
+    let bound = g.iter().map(|g| g.x.abs() + g.y.abs()).sum::<f64>() * 1.5 + f64::MIN_POSITIVE;
+    let mut planes = Vec::with_capacity(2 * N);
+    for gj in &g {
+        let norm = gj.norm();
+        if norm == 0.0 {
+            continue;
+        }
+        let n = Vector2::new(-gj.y, gj.x) / norm;
+        let h: f64 = g.iter().map(|gi| n.dot(gi).abs()).sum();
+        planes.push(HalfPlane { n, h });
+        planes.push(HalfPlane { n: -n, h });
+    }
+    clip(&planes, bound)
+}
+
+/// The pose task's force slice of the wrench capability at the moment `mz` (N·mm, about `C`):
+/// the forces `(F_x, F_y)` (N) that the rated actuators hold **together with** `M_z = mz`
+/// (docs/model.md §11), for `j` the pose task's `J` ([1/mm, 1/mm, 1]) and ratings `tau_max`
+/// (N·mm, each `> 0`). Counter-clockwise from the smallest polar angle `≥ 0`; empty when `mz`
+/// alone cannot be held.
+///
+/// The 3-D zonotope `{Jᵀτ : |τ_i| ≤ τmax_i}` is the intersection of the slabs
+/// `|y · W| ≤ Σ_k |g_k · y|` over the facet normals `y = g_a × g_b` of the generator pairs
+/// (`g_i = τmax_i J_i`); at `M_z = mz` each slab is a strip of forces. The inradius about the
+/// origin is [`wrench_inradius_at_moment`](super::wrench_inradius_at_moment) (branch-free).
+///
+/// # Example
+/// ```
+/// use kinegen::distribution::{rated_min_max, wrench_polygon_at_moment};
+/// use kinegen::nalgebra::{Matrix4x3, Vector3};
+///
+/// let j = Matrix4x3::<f64>::new(1.0, 0.0, 1.0, 0.0, 1.0, -1.0, -1.0, 0.0, 1.0, 0.0, -1.0, -1.0);
+/// let tau_max = kinegen::nalgebra::Vector4::repeat(1.0);
+/// let slice = wrench_polygon_at_moment(&j, &tau_max, 1.0);
+/// for v in slice.vertices() {
+///     // Every vertex is a wrench the actuators hold exactly at their ratings.
+///     let u = rated_min_max(&j, &Vector3::new(v.x, v.y, 1.0), &tau_max).utilisation;
+///     assert!((u - 1.0).abs() < 1e-9);
+/// }
+/// assert!(wrench_polygon_at_moment(&j, &tau_max, 4.5).is_empty());
+/// ```
+pub fn wrench_polygon_at_moment<const N: usize>(
+    j: &SMatrix<f64, N, 3>,
+    tau_max: &SVector<f64, N>,
+    mz: f64,
+) -> WrenchPolygon {
+    if j.iter().chain(tau_max.iter()).any(|v| !v.is_finite()) || !mz.is_finite() {
+        return WrenchPolygon { vertices: Vec::new() };
+    }
+    let g: [SVector<f64, 3>; N] = core::array::from_fn(|i| {
+        SVector::<f64, 3>::new(j[(i, 0)], j[(i, 1)], j[(i, 2)]) * tau_max[i]
+    });
+    let bound = g.iter().map(|g| g.x.abs() + g.y.abs()).sum::<f64>() * 1.5 + f64::MIN_POSITIVE;
+    let mut planes = Vec::with_capacity(N * N);
+    for a in 0..N {
+        for b in a + 1..N {
+            let y = g[a].cross(&g[b]);
+            let scale = y.norm();
+            if scale <= 1e-14 * g[a].norm() * g[b].norm() {
+                continue; // parallel generators: no facet
+            }
+            let y = y / scale;
+            let h: f64 = g.iter().map(|gk| y.dot(gk).abs()).sum();
+            let planar = Vector2::new(y.x, y.y);
+            // |planar · F + y_z mz| ≤ h as two half-planes; a facet parallel to the slice
+            // (planar = 0) either holds for every F or for none.
+            if planar.norm() <= 1e-14 {
+                if (y.z * mz).abs() > h {
+                    return WrenchPolygon { vertices: Vec::new() };
+                }
+                continue;
+            }
+            planes.push(HalfPlane { n: planar, h: h - y.z * mz });
+            planes.push(HalfPlane { n: -planar, h: h + y.z * mz });
+        }
+    }
+    clip(&planes, bound)
+}
