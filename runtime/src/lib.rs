@@ -42,7 +42,9 @@
 //! [`ParallelRobot`] check the pose first and return a [`KinematicsError`] instead; an `Ok` from
 //! them holds only finite numbers.
 //!
-//! [`distribution`] splits a load over redundant actuators: min-norm, weighted, exact min-max;
+//! [`distribution`] splits a load over redundant actuators: min-norm, weighted, exact min-max,
+//! and, with actuator ratings, the rated min-max, the exact wrench capability, anti-backlash
+//! preload and stiffness shaping (docs/model.md §11);
 //! [`motion`] adds the loads of motion (mass matrix, Coriolis and weights, generated from the
 //! declared bodies' energy) for a robot that moves.
 //! [`forward`] goes from measured actuator angles back to the pose: [`forward::solve`] (the
@@ -52,9 +54,10 @@
 //!
 //! ## Features
 //! `std` (default; implies `alloc`), `alloc` (heap allocation without `std`: enables
-//! `forward::assembly_modes`, which returns a `Vec`) and `derive` (default; re-exports
-//! `#[derive(Robot)]`). Without `std` the crate is `no_std` on libm; everything else works
-//! without an allocator.
+//! `forward::assembly_modes` and the wrench polygons, which return a `Vec`), `lp` (default;
+//! implies `std`: the `microlp` simplex solver for preload and stiffness problems whose null
+//! space has two or more dimensions) and `derive` (default; re-exports `#[derive(Robot)]`).
+//! Without `std` the crate is `no_std` on libm; everything else works without an allocator.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 

@@ -57,6 +57,14 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
     /// The declared geometry of every chain, with runtime parameters read from `self`.
     fn chains(&self) -> [ChainGeometry; N];
 
+    /// `τmax`, the actuators' torque ratings (N·mm), when the robot declares them (`rating = ..`
+    /// on every chain); `None` otherwise. [`Method::RatedMinMax`](crate::distribution::Method)
+    /// uses them; the functions of [`distribution`](crate::distribution) that take ratings
+    /// explicitly accept any (docs/model.md §11).
+    fn ratings(&self) -> Option<SVector<f64, N>> {
+        None
+    }
+
     /// `θ`: the actuated joint angles (rad, counter-clockwise from +x) that place the
     /// end-effector at `x`.
     fn inverse_kinematics<T: Real>(&self, x: &SVector<T, M>) -> SVector<T, N>;

@@ -47,6 +47,8 @@ fn bad_descriptions_point_at_the_mistake() {
         ("bad_task.toml", 2, 8, "`task` expects `\"point\"` or `\"pose\"`, found `\"spatial\"`"),
         ("bad_expression.toml", 5, 12, "is not a Rust expression"),
         ("platform_on_point.toml", 8, 12, "`platform` is only for `task = \"pose\"`"),
+        ("partial_rating.toml", 10, 1, "chain 1 has no `rating`: declare one on every chain or on none"),
+        ("zero_rating.toml", 8, 10, "`rating` must be finite and > 0"),
     ];
     let mut failures = Vec::new();
     for &(file, line, column, message) in cases {

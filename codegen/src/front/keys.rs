@@ -38,6 +38,9 @@ pub(crate) enum Need {
 pub(crate) enum Kind<T> {
     /// A length in mm: a finite number > 0, or a `self.` expression of type `f64`.
     Length(fn(&mut T, Value)),
+    /// A positive quantity other than a length (an actuator rating in N·mm): a finite number
+    /// > 0, or a `self.` expression.
+    Positive(fn(&mut T, Value)),
     /// A mass (kg) or an inertia (kg·mm²): a finite number ≥ 0, or a `self.` expression.
     NonNegative(fn(&mut T, Value)),
     /// A signed distance in mm (a centre of mass may sit behind its joint): a finite number, or
@@ -147,4 +150,6 @@ pub(crate) const CHAIN: &[Key<Chain>] = &[
     key("distal_com", "mm", Need::Optional, Kind::Offset(|c, v| c.bodies.distal_com = Some(v))),
     // distal_inertia = 500.0  (kg·mm², about the link's centre of mass)
     key("distal_inertia", "kg·mm²", Need::Optional, Kind::NonNegative(|c, v| c.bodies.distal_inertia = v)),
+    // rating = 300.0  (N·mm, the actuator's torque rating τmax; on every chain or on none)
+    key("rating", "N·mm", Need::Optional, Kind::Positive(|c, v| c.rating = Some(v))),
 ];

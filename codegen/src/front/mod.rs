@@ -192,8 +192,11 @@ pub fn validate<L: Clone>(raw: Raw<L>) -> Result<ValidRobot, Vec<Problem<L>>> {
     // Per chain: where its `base` was written, for the reach check; `None` for a chain that
     // already has a problem, so it is not reported again.
     let mut bases: Vec<Option<L>> = Vec::with_capacity(raw.chains.len());
+    // Per chain: whether it writes `rating` (valid or not), for the every-or-none rule.
+    let mut rated: Vec<bool> = Vec::with_capacity(raw.chains.len());
     for (i, section) in raw.chains.iter().enumerate() {
         let mut chain = Chain::default();
+        rated.push(section.unreadable || section.entries.iter().any(|e| e.key == "rating"));
         let base = if section.unreadable {
             None
         } else {
@@ -229,6 +232,21 @@ pub fn validate<L: Clone>(raw: Raw<L>) -> Result<ValidRobot, Vec<Problem<L>>> {
             raw.at.clone(),
             format!("kinegen supports robots of up to {MAX_CHAINS} chains, found {}", chains.len()),
         ));
+    }
+    // Ratings describe the actuator set as a whole: a distribution needs one per actuator.
+    let first = raw.chains.iter().zip(&rated).position(|(s, &r)| r && !s.unreadable);
+    if let Some(first) = first {
+        for (i, section) in raw.chains.iter().enumerate() {
+            if !rated[i] {
+                problems.push(
+                    Problem::new(
+                        section.at.clone(),
+                        format!("chain {i} has no `rating`: declare one on every chain or on none"),
+                    )
+                    .note(raw.chains[first].at.clone(), format!("chain {first} declares one")),
+                );
+            }
+        }
     }
     for (i, j, message) in unreachable_pairs(&chains) {
         if let (Some(a), Some(b)) = (&bases[i], &bases[j]) {

@@ -22,6 +22,9 @@ pub(super) fn store<T, L: Clone>(
             target,
             ranged(name, key.unit, item, front, |x| x > 0.0, "must be a finite length > 0 mm")?,
         ),
+        Kind::Positive(set) => {
+            set(target, ranged(name, key.unit, item, front, |x| x > 0.0, "must be finite and > 0")?)
+        }
         Kind::NonNegative(set) => {
             set(target, ranged(name, key.unit, item, front, |x| x >= 0.0, "must be finite and ≥ 0")?)
         }

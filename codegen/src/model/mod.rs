@@ -175,6 +175,8 @@ pub struct Chain {
     pub platform: Option<[Value; 2]>,
     /// The chain's moving bodies, for dynamics (all massless unless declared).
     pub bodies: ChainBodies,
+    /// `τmax_i`, the actuator's rating in N·mm, if declared (all chains or none).
+    pub rating: Option<Value>,
 }
 
 impl Chain {
@@ -186,6 +188,7 @@ impl Chain {
             .chain([&self.proximal, &self.distal])
             .chain(self.platform.iter().flatten())
             .chain(self.bodies.values())
+            .chain(self.rating.iter())
     }
 }
 
@@ -286,6 +289,7 @@ impl Default for Chain {
             elbow: Elbow::Left,
             platform: None,
             bodies: ChainBodies::default(),
+            rating: None,
         }
     }
 }

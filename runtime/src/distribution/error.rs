@@ -84,6 +84,9 @@ pub enum DistributionError {
         /// than the load the terms of `Jᵀτ` are (at least 1).
         cancellation: f64,
     },
+    /// [`Method::RatedMinMax`] on a robot that declares no
+    /// [`ratings`](crate::ParallelRobot::ratings).
+    NoRatings,
     /// A rating in [`Limits`](super::Limits) is not a finite positive number.
     InvalidRating {
         /// The chain (0-based).
@@ -150,6 +153,11 @@ impl fmt::Display for DistributionError {
                 f,
                 "the torques balance the load only to a relative {residual:e} (the torques \
                  cancel by a factor {cancellation:e}): the pose is too ill-conditioned"
+            ),
+            DistributionError::NoRatings => write!(
+                f,
+                "the rated-min-max method needs actuator ratings: declare `rating = ..` on every \
+                 chain, or pass ratings to `distribute_rated`"
             ),
             DistributionError::InvalidRating { chain } => {
                 write!(f, "the rating of chain {chain} is not a finite positive number")

@@ -81,20 +81,30 @@ pub enum Method {
     Geometric,
     /// [`min_max`]: the exact minimum of `max_i |τ_i|`.
     MinMax,
+    /// [`rated_min_max`] with the robot's declared [`ratings`](ParallelRobot::ratings): the
+    /// exact minimum of the utilisation `max_i |τ_i| / τmax_i` (docs/model.md §11).
+    /// [`DistributionError::NoRatings`] for a robot that declares none; use
+    /// [`distribute_rated`] for ratings known only at run time. The optimum is returned also
+    /// when it overloads an actuator; [`distribute_rated`] reports the utilisation.
+    RatedMinMax,
 }
 
 impl Method {
-    /// Every method, in the order of the paper's Table I, then the exact optimum.
+    /// Every method that needs nothing beyond the robot's geometry, in the order of the paper's
+    /// Table I, then the exact optimum ([`Method::RatedMinMax`], which needs declared ratings,
+    /// is not among them).
     pub const ALL: [Method; 4] =
         [Method::MinNorm, Method::WeightedPseudoInverse, Method::Geometric, Method::MinMax];
 
-    /// A short lower-case name (`"min-norm"`, `"weighted"`, `"geometric"`, `"min-max"`).
+    /// A short lower-case name (`"min-norm"`, `"weighted"`, `"geometric"`, `"min-max"`,
+    /// `"rated-min-max"`).
     pub fn name(self) -> &'static str {
         match self {
             Method::MinNorm => "min-norm",
             Method::WeightedPseudoInverse => "weighted",
             Method::Geometric => "geometric",
             Method::MinMax => "min-max",
+            Method::RatedMinMax => "rated-min-max",
         }
     }
 }
@@ -192,8 +202,18 @@ where
     if method == Method::Geometric && M != 2 {
         return Err(DistributionError::Unsupported { method, task_dim: M });
     }
+    // The ratings are checked before the pose, like every other input.
+    let tau_max = match method {
+        Method::RatedMinMax => {
+            let limits = Limits::new(robot.ratings().ok_or(DistributionError::NoRatings)?);
+            limits.check()?;
+            limits.tau_max
+        }
+        _ => SVector::zeros(),
+    };
     let j = checked_jacobian(robot, x)?;
     let tau = match method {
+        Method::RatedMinMax => rated_min_max(&j, f, &tau_max).tau,
         Method::MinNorm => min_norm(&j, f),
         Method::WeightedPseudoInverse => paper_weighted(&j, f),
         Method::MinMax => min_max(&j, f),
@@ -262,6 +282,50 @@ where
     }
     let j = checked_jacobian(robot, x)?;
     error::balanced(&j, f, error::finite(weighted_pseudo_inverse(&j, f, w))?)
+}
+
+/// [`rated_min_max`] with the ratings `tau_max` (N·mm), checked like [`distribute`]; for either
+/// task (the units of [`distribute`]). The torques of least utilisation
+/// `u = max_i |τ_i| / τmax_i`, with `u` itself: the optimum is returned also when `u > 1`
+/// (overloaded; the margin `1/u` says by how much the load must shrink), since a caller
+/// sizing motors or scaling a trajectory needs the number. Use [`preloaded`] to have the
+/// ratings enforced, with or without a preload.
+///
+/// Every `Ok` balances the load to [`BALANCE_TOLERANCE`], as for [`distribute`].
+///
+/// # Errors
+/// As [`distribute`], and [`DistributionError::InvalidRating`] for a rating that is not a
+/// finite positive number.
+///
+/// # Example
+/// ```
+/// use kinegen::distribution::distribute_rated;
+/// use kinegen::nalgebra::{Vector2, Vector3};
+/// use kinegen::reference::R0;
+///
+/// let c = Vector2::new(200.0, 115.47005383792515); // mm
+/// let rated = distribute_rated(&R0, &c, &Vector2::new(1.0, 1.0), &Vector3::repeat(300.0))?;
+/// assert!(rated.utilisation < 0.5 && rated.margin() > 2.0); // F = [1, 1] N is light here
+/// # Ok::<(), kinegen::distribution::DistributionError>(())
+/// ```
+pub fn distribute_rated<R, const N: usize, const M: usize>(
+    robot: &R,
+    x: &SVector<f64, M>,
+    f: &SVector<f64, M>,
+    tau_max: &SVector<f64, N>,
+) -> Result<Rated<f64, N>, DistributionError>
+where
+    R: ParallelRobot<N, M> + ?Sized,
+    Const<M>: TaskDim,
+{
+    Limits::new(*tau_max).check()?;
+    if x.iter().chain(f.iter()).any(|v| !v.is_finite()) {
+        return Err(DistributionError::NonFiniteInput);
+    }
+    let j = checked_jacobian(robot, x)?;
+    let rated = rated_min_max(&j, f, tau_max);
+    let tau = error::balanced(&j, f, error::finite(rated.tau)?)?;
+    Ok(Rated { tau, utilisation: rated.utilisation })
 }
 
 /// `J` at the finite pose `x` after the pose and rank checks of [`distribute`].
