@@ -266,7 +266,7 @@ pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
     // Only a rated robot overrides the trait's `None`.
     let ratings = robot.chains.iter().map(|c| c.rating.as_ref()).collect::<Option<Vec<_>>>();
     let ratings = ratings.map(|r| {
-        let r = r.into_iter().map(|v| value(v));
+        let r = r.into_iter().map(value);
         quote! {
             fn ratings(&self) -> ::core::option::Option<#rt::nalgebra::SVector<f64, #nl>> {
                 ::core::option::Option::Some(#rt::nalgebra::SVector::<f64, #nl>::from([#(#r),*]))
