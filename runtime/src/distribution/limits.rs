@@ -10,7 +10,7 @@
 
 use nalgebra::{Const, SMatrix, SVector};
 
-use super::error::DistributionError;
+use super::error::{rank_measure, DistributionError};
 use super::linear::null_space_projector;
 use super::rated::{rated_min_max, utilisation, Rated};
 use super::task::TaskDim;
@@ -347,13 +347,15 @@ impl<'a, const N: usize> Admissible<'a, N> {
             return Err(DistributionError::NonFiniteInput);
         }
         limits.check()?;
+        // `J` alone carries no length scale for the pose task's measure: L = 1 mm here.
+        let rank_deficient = || DistributionError::RankDeficient { measure: rank_measure(j, 1.0) };
         let (basis, d) = null_basis(j);
         if d != N - M {
-            return Err(DistributionError::RankDeficient { measure: 0.0 });
+            return Err(rank_deficient());
         }
         let rated = rated_min_max(j, w, &limits.tau_max);
         if !rated.utilisation.is_finite() {
-            return Err(DistributionError::RankDeficient { measure: 0.0 });
+            return Err(rank_deficient());
         }
         Ok(Admissible { limits, base: rated.tau, load_margin: 1.0 / rated.utilisation, basis, d })
     }

@@ -71,7 +71,9 @@ const SEARCH_TOLERANCE: f64 = 1e-13;
 ///
 /// # Example
 /// ```
-/// use kinegen::distribution::{internal_force_signs, stiffest, Limits, StiffnessTarget};
+/// use kinegen::distribution::{
+///     internal_force_signs, preloaded, stiffest, Limits, StiffnessTarget,
+/// };
 /// use kinegen::nalgebra::{Vector2, Vector3};
 /// use kinegen::reference::R0;
 /// use kinegen::ParallelRobot;
@@ -79,10 +81,14 @@ const SEARCH_TOLERANCE: f64 = 1e-13;
 /// let x = Vector2::new(200.0, 115.47005383792515); // mm
 /// let f = Vector2::new(1.0, 1.0); // N
 /// let k = Vector3::repeat(1e3); // N·mm/rad
-/// let limits = Limits::new(Vector3::repeat(300.0)); // N·mm
+/// let [_, s] = internal_force_signs(&R0.jacobian(&x)).unwrap();
+/// // Ratings of 300 N·mm and a preload of 5 N·mm that keeps every torque negative.
+/// let limits = Limits::new(Vector3::repeat(300.0)).with_preload(s, Vector3::repeat(5.0));
 /// let best = stiffest(&R0, &x, &f, &k, &limits, StiffnessTarget::MinEigenvalue)?;
-/// let plain = stiffest(&R0, &x, &f, &k, &limits, StiffnessTarget::Direction(Vector2::zeros()))?;
-/// assert!(best.value >= plain.stiffness.symmetric_eigenvalues().min() - 1e-9);
+/// let least = preloaded(&R0.jacobian(&x), &f, &limits)?; // least utilisation instead
+/// let lambda = |tau| R0.stiffness(&x, tau, &k).symmetric_eigenvalues().min();
+/// assert!(best.value > lambda(&least.tau)); // N/mm: stiffer, same load, same limits
+/// assert!((best.value - lambda(&best.tau)).abs() < 1e-12);
 /// assert!((R0.jacobian(&x).transpose() * best.tau - f).norm() < 1e-9);
 /// # Ok::<(), kinegen::distribution::DistributionError>(())
 /// ```
