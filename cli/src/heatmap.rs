@@ -1,6 +1,8 @@
 //! SVG heatmaps of a scalar over a regular grid, with a colour bar (viridis). Unreachable cells
-//! stay blank, singular ones are grey. Equal-coloured neighbours in a row are merged into one
-//! rectangle so the SVG stays small.
+//! stay blank, singular ones are grey, and cells of a named category (a region where the scalar
+//! is not defined, e.g. where a load cannot be held) get that category's colour and a legend
+//! entry. Equal-coloured neighbours in a row are merged into one rectangle so the SVG stays
+//! small.
 
 use anyhow::Result;
 use plotters::prelude::*;
@@ -23,6 +25,8 @@ pub enum Value {
     Singular,
     /// A value to colour.
     Number(f64),
+    /// A cell of [`Heatmap::categories`]`[k]`, drawn in its colour.
+    Category(usize),
 }
 
 /// How values map to colours.
@@ -55,6 +59,9 @@ pub struct Heatmap<'a> {
     pub values: Vec<Value>,
     /// Points drawn as black squares on top (the base joints).
     pub bases: &'a [[f64; 2]],
+    /// The labels and colours of [`Value::Category`] cells, listed under the map (none: no
+    /// extra legend row, the layout of a plain heatmap).
+    pub categories: Vec<(String, RGBColor)>,
 }
 
 /// Viridis sampled at nine points (matplotlib's colour map).
@@ -179,14 +186,16 @@ pub fn render(h: &Heatmap<'_>) -> Result<String> {
 
     let (w, ht) = (h.x_range.1 - h.x_range.0, h.y_range.1 - h.y_range.0);
     let (left, bottom, top, bar_w) = (60u32, 45u32, 40u32, 140u32);
+    let legend_h = if h.categories.is_empty() { 0 } else { 22u32 };
     let plot_w = 560u32;
     let plot_h = ((plot_w as f64) * ht / w).round().max(50.0) as u32;
-    let size = (left + plot_w + 20 + bar_w, top + plot_h + bottom);
+    let size = (left + plot_w + 20 + bar_w, top + plot_h + bottom + legend_h);
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         root.fill(&WHITE).map_err(draw_error)?;
-        let (main, bar) = root.split_horizontally(left + plot_w + 20);
+        let (upper, legend) = root.split_vertically(top + plot_h + bottom);
+        let (main, bar) = upper.split_horizontally(left + plot_w + 20);
         let mut chart = ChartBuilder::on(&main)
             .caption(&h.title, (FONT, 16))
             .margin_top(10)
@@ -213,6 +222,7 @@ pub fn render(h: &Heatmap<'_>) -> Result<String> {
                 Value::Blank => None,
                 Value::Singular => Some(RGBColor(128, 128, 128)),
                 Value::Number(x) => Some(level_color(level(x))),
+                Value::Category(k) => h.categories.get(k).map(|c| c.1),
             };
             let mut ix = 0;
             while ix < h.nx {
@@ -277,6 +287,19 @@ pub fn render(h: &Heatmap<'_>) -> Result<String> {
             (FONT, 12).into_font(),
         ))
         .map_err(draw_error)?;
+        let mut x = left as i32;
+        for (name, colour) in &h.categories {
+            legend
+                .draw(&Rectangle::new([(x, 2), (x + 12, 14)], colour.filled()))
+                .map_err(draw_error)?;
+            legend
+                .draw(&Rectangle::new([(x, 2), (x + 12, 14)], BLACK.stroke_width(1)))
+                .map_err(draw_error)?;
+            legend
+                .draw(&Text::new(name.clone(), (x + 18, 2), (FONT, 12).into_font()))
+                .map_err(draw_error)?;
+            x += 40 + 6 * name.chars().count() as i32;
+        }
         root.present().map_err(draw_error)?;
     }
     Ok(svg)

@@ -28,6 +28,7 @@ mod map;
 mod output;
 mod paper;
 mod plot;
+mod ratings;
 mod robots;
 
 /// Closed-form kinematics and torque distribution for planar RRR parallel robots.

@@ -7,7 +7,16 @@
 //! `max_i |τ_i|` with the exact [`min_max`] distribution, for a load of the given magnitude
 //! (a pure force through `C` for a pose robot: `W = (F_x, F_y, 0)`). For a pose robot `cond(J)`
 //! is that of `J · diag(1, 1, 1/L)`, `L = rms |c_i|` (docs/model.md §9), since raw `J` mixes
-//! 1/mm and 1/1 columns. The grid is evaluated in parallel (rayon), one row per task.
+//! 1/mm and 1/1 columns.
+//!
+//! With the actuator rating `τmax` (the same on every actuator; docs/model.md §11) it also maps
+//! the exact inradius `ρ(x)` of the wrench capability `{Jᵀτ : |τ_i| ≤ τmax}` (for a pose robot
+//! of its force slice at `M_z = 0`) and the exact worst case it implies: the worst-case
+//! min-max torque for a load of magnitude `f` is `f τmax / ρ` (the rated min-max utilisation is
+//! the gauge of the capability, whose largest value on the unit circle is `1/ρ`). The sampled
+//! worst case can only be below it; the map reports by how much. With a load it maps where the
+//! rated min-max utilisation is at most 1, and with a preload where [`preloaded`] holds the load.
+//! The grid is evaluated in parallel (rayon), one row per task.
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -16,13 +25,18 @@ use std::time::{Duration, Instant};
 
 use anyhow::{bail, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use kinegen::distribution::{distribute, max_abs, min_max, DistributionError, Method, TaskDim};
+use kinegen::distribution::{
+    distribute, internal_force_signs, max_abs, min_max, preloaded, rated_min_max, wrench_inradius,
+    wrench_inradius_at_moment, DistributionError, Infeasibility, Method, TaskDim,
+};
 use kinegen::nalgebra::{Const, DMatrix, SMatrix, SVector, Vector2};
 use kinegen::{KinematicsError, ParallelRobot};
+use plotters::style::RGBColor;
 use rayon::prelude::*;
 
 use crate::heatmap::{self, Heatmap, Scale, Value};
 use crate::output::{self, File};
+use crate::ratings::{self, Load};
 use crate::robots::{centroid, Reference, R1, R2};
 
 /// The robots `kinegen map` knows.
@@ -67,6 +81,28 @@ pub struct Args {
     /// The platform orientation γ (degrees) a pose robot is mapped at; ignored for R0.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = parse_angle)]
     pub gamma: f64,
+    /// The rating τmax of every actuator (N·mm): |τ_i| ≤ τmax. Maps the inradius ρ (N) of the
+    /// wrench capability {Jᵀτ : |τ_i| ≤ τmax}, the largest force held in every direction (for a
+    /// pose robot together with M_z = 0), and the exact worst-case torque |F|·τmax/ρ beside the
+    /// sampled one (docs/model.md §11).
+    #[arg(long, default_value_t = 300.0, value_parser = ratings::parse_tau_max,
+          allow_negative_numbers = true)]
+    pub tau_max: f64,
+    /// A load FX,FY (N; a pose robot also takes FX,FY,MZ, MZ in N·mm about the platform point
+    /// C): maps where the rated min-max torques hold it, max_i |τ_i|/τmax ≤ 1.
+    #[arg(long, value_parser = ratings::parse_load, allow_hyphen_values = true)]
+    pub load: Option<Load>,
+    /// An anti-backlash preload P (N·mm, every actuator, needs --load): maps where the load can
+    /// be held with s_i τ_i ≥ P and |τ_i| ≤ τmax, s the robot's internal-force sign pattern at
+    /// each point (docs/model.md §11). Needs one actuator more than task coordinates (R0, R2).
+    #[arg(long, requires = "load", value_parser = ratings::parse_preload,
+          allow_negative_numbers = true)]
+    pub preload: Option<f64>,
+    /// Which internal-force sign pattern the preload keeps: 0, the one with s_1 = +1 (the
+    /// first actuator's torque positive), or 1, its opposite.
+    #[arg(long, default_value_t = 0, requires = "preload",
+          value_parser = clap::value_parser!(u8).range(0..=1))]
+    pub preload_signs: u8,
 }
 
 fn parse_angle(s: &str) -> Result<f64, String> {
@@ -93,14 +129,54 @@ pub enum Point {
     /// Reachable, but a chain is singular or `Jᵀ` rank-deficient there.
     Singular,
     /// Reachable and regular.
-    Regular {
-        /// `cond(J)`, the ratio of its singular values.
-        cond: f64,
-        /// `min_i |r_i|` (mm).
-        min_arm: f64,
-        /// `max` over the load directions of the min-max `max_i |τ_i|` (N·mm).
-        worst: f64,
-    },
+    Regular(Metrics),
+}
+
+/// The values of a regular grid point.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Metrics {
+    /// `cond(J)`, the ratio of its singular values.
+    pub cond: f64,
+    /// `min_i |r_i|` (mm).
+    pub min_arm: f64,
+    /// `max` over the sampled load directions of the min-max `max_i |τ_i|` (N·mm).
+    pub worst: f64,
+    /// The wrench capability's inradius `ρ` (N) with the ratings.
+    pub rho: f64,
+    /// The exact worst case over every load direction, `f τmax / ρ` (N·mm).
+    pub worst_exact: f64,
+    /// The rated min-max utilisation of the load, if one was given.
+    pub rated: Option<f64>,
+    /// Whether the preload, if one was given, holds the load.
+    pub preload: Option<PreloadCell>,
+}
+
+/// The outcome of [`preloaded`] at a grid point.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum PreloadCell {
+    /// Feasible, with the utilisation of the preloaded torques.
+    Feasible(f64),
+    /// Infeasible, for this reason.
+    Infeasible(Infeasibility),
+    /// No internal-force sign pattern (the null space of `Jᵀ` is not one-dimensional).
+    NoPattern,
+}
+
+/// What to evaluate at every grid point besides the geometry.
+pub struct Layers<const M: usize> {
+    /// The sampled load directions, scaled to the load magnitude (N).
+    pub directions: Vec<SVector<f64, M>>,
+    /// The load magnitude `f` of the directions (N).
+    pub force: f64,
+    /// The length `L` that scales the orientation column of `J` for `cond` (1 for a point
+    /// robot).
+    pub unit: f64,
+    /// The rating of every actuator (N·mm).
+    pub tau_max: f64,
+    /// The load of the rated-feasibility layer.
+    pub load: Option<SVector<f64, M>>,
+    /// The preload `P` (N·mm) and the sign pattern (0 or 1) of the preload layer.
+    pub preload: Option<(f64, usize)>,
 }
 
 /// The evaluated grid: `points[iy * nx + ix]` at the cell centre `(x(ix), y(iy))`.
@@ -193,18 +269,28 @@ fn wrench<const M: usize>(f: Vector2<f64>) -> SVector<f64, M> {
     SVector::from_fn(|i, _| [f.x, f.y, 0.0][i])
 }
 
-/// Evaluates one grid point of `robot` at `x`; `unit` is the length `L` that scales the
-/// orientation column of `J` for its condition number (ignored for the point task).
+/// `ρ` (N) at the pose of `j` with every rating `tau_max`: the inradius of the point task's
+/// wrench capability, or of a pose task's force slice at `M_z = 0`.
+fn inradius<const N: usize, const M: usize>(j: &SMatrix<f64, N, M>, tau_max: f64) -> f64 {
+    let ratings = SVector::<f64, N>::repeat(tau_max);
+    if M == 2 {
+        wrench_inradius(&SMatrix::<f64, N, 2>::from_fn(|r, c| j[(r, c)]), &ratings)
+    } else {
+        wrench_inradius_at_moment(&SMatrix::<f64, N, 3>::from_fn(|r, c| j[(r, c)]), &ratings, 0.0)
+    }
+}
+
+/// Evaluates one grid point of `robot` at `x`.
 fn evaluate<R, const N: usize, const M: usize>(
     robot: &R,
     x: &SVector<f64, M>,
-    directions: &[SVector<f64, M>],
-    unit: f64,
+    layers: &Layers<M>,
 ) -> Point
 where
     R: ParallelRobot<N, M>,
     Const<M>: TaskDim,
 {
+    let (directions, unit) = (&layers.directions, layers.unit);
     // The checked call classifies the pose (reach, singular chain, rank of Jᵀ) once.
     match distribute(robot, x, &directions[0], Method::MinMax) {
         Ok(_) => {}
@@ -221,8 +307,32 @@ where
     let cond = sv.max() / sv.min();
     let min_arm = robot.moment_arms(x).abs().min();
     let worst = directions.iter().map(|f| max_abs(&min_max(&j, f))).fold(0.0, f64::max);
-    if cond.is_finite() && worst.is_finite() {
-        Point::Regular { cond, min_arm, worst }
+    let rho = inradius(&j, layers.tau_max);
+    let worst_exact = layers.force * layers.tau_max / rho;
+    let tau_max = SVector::<f64, N>::repeat(layers.tau_max);
+    let rated = layers.load.map(|w| rated_min_max(&j, &w, &tau_max).utilisation);
+    let preload = match (layers.load, layers.preload) {
+        (Some(w), Some((p, pattern))) => Some(match internal_force_signs(&j) {
+            None => PreloadCell::NoPattern,
+            Some(signs) => {
+                match preloaded(&j, &w, &ratings::limits(layers.tau_max, signs[pattern], p)) {
+                    Ok(r) => PreloadCell::Feasible(r.utilisation),
+                    Err(DistributionError::Infeasible { cause, .. }) => {
+                        PreloadCell::Infeasible(cause)
+                    }
+                    Err(_) => PreloadCell::NoPattern,
+                }
+            }
+        }),
+        _ => None,
+    };
+    let finite = cond.is_finite()
+        && worst.is_finite()
+        && worst_exact.is_finite()
+        && rho > 0.0
+        && rated.is_none_or(f64::is_finite);
+    if finite {
+        Point::Regular(Metrics { cond, min_arm, worst, rho, worst_exact, rated, preload })
     } else {
         Point::Singular
     }
@@ -249,8 +359,23 @@ where
     (disks, if l > 0.0 { l } else { 1.0 })
 }
 
+/// The layers `args` asks for on `robot` at the orientation `gamma` (rad).
+fn layers<R, const N: usize, const M: usize>(robot: &R, gamma: f64, args: &Args) -> Layers<M>
+where
+    R: ParallelRobot<N, M>,
+{
+    Layers {
+        directions: loads(args).into_iter().map(wrench).collect(),
+        force: args.force,
+        unit: disks(robot, gamma).1,
+        tau_max: args.tau_max,
+        load: args.load.map(|l| l.wrench()),
+        preload: args.preload.map(|p| (p, usize::from(args.preload_signs))),
+    }
+}
+
 /// Evaluates the whole grid in parallel, with a progress bar on a terminal once the run has
-/// taken longer than a moment. `directions` must be at least 1.
+/// taken longer than a moment. `layers.directions` must not be empty.
 ///
 /// # Errors
 /// When the chains' reach disks have no common point.
@@ -258,14 +383,13 @@ pub fn evaluate_grid<R, const N: usize, const M: usize>(
     robot: &R,
     gamma: f64,
     resolution: usize,
-    force: f64,
-    directions: usize,
+    layers: &Layers<M>,
 ) -> Result<Grid>
 where
     R: ParallelRobot<N, M> + Sync,
     Const<M>: TaskDim,
 {
-    let (disks, unit) = disks(robot, gamma);
+    let (disks, _) = disks(robot, gamma);
     let Some((x_range, y_range)) = reach_box(&disks) else {
         bail!("the chains' reach disks do not overlap: the robot has no workspace");
     };
@@ -275,8 +399,6 @@ where
     } else {
         (((resolution as f64 * w / h).round() as usize).max(2), resolution)
     };
-    let loads: Vec<SVector<f64, M>> =
-        loads_for(force, directions).into_iter().map(wrench).collect();
     let mut grid = Grid { nx, ny, x_range, y_range, points: Vec::new() };
 
     let bar = ProgressBar::with_draw_target(Some(ny as u64), ProgressDrawTarget::hidden());
@@ -292,7 +414,7 @@ where
         .into_par_iter()
         .map(|iy| {
             let row = (0..nx)
-                .map(|ix| evaluate(robot, &pose(grid.centre(ix, iy), gamma), &loads, unit))
+                .map(|ix| evaluate(robot, &pose(grid.centre(ix, iy), gamma), layers))
                 .collect();
             bar.inc(1);
             if on_terminal
@@ -327,9 +449,21 @@ where
     Const<M>: TaskDim,
 {
     let start = Instant::now();
+    if let Some(load) = args.load {
+        if M == 2 && load.mz.is_some() {
+            bail!("--load takes FX,FY (N) for {}: it has no moment", args.robot.label());
+        }
+    }
+    if args.preload.is_some() && N != M + 1 {
+        bail!(
+            "--preload needs exactly one actuator more than task coordinates (R0, R2): {} has {N} \
+             actuators for {M} coordinates, no internal force to preload with",
+            args.robot.label()
+        );
+    }
     let gamma = args.gamma.to_radians();
-    let (resolution, directions) = (args.resolution as usize, args.directions as usize);
-    let grid = evaluate_grid(robot, gamma, resolution, args.force, directions)?;
+    let layers = layers(robot, gamma, args);
+    let grid = evaluate_grid(robot, gamma, args.resolution as usize, &layers)?;
     let evaluated = start.elapsed();
     let name = if M == 3 {
         format!("{} at γ = {}°", args.robot.label(), args.gamma)
@@ -338,14 +472,18 @@ where
     };
 
     let bases: Vec<[f64; 2]> = robot.chains().iter().map(|c| c.base).collect();
-    let figure = |title: String, bar: &str, scale, f: &dyn Fn(f64, f64, f64) -> f64| {
+    let figure = |title: String,
+                  bar: &str,
+                  scale,
+                  categories: &[(&str, RGBColor)],
+                  f: &dyn Fn(&Metrics) -> Value| {
         let values = grid
             .points
             .iter()
-            .map(|p| match *p {
+            .map(|p| match p {
                 Point::Unreachable => Value::Blank,
                 Point::Singular => Value::Singular,
-                Point::Regular { cond, min_arm, worst } => Value::Number(f(cond, min_arm, worst)),
+                Point::Regular(m) => f(m),
             })
             .collect();
         heatmap::render(&Heatmap {
@@ -358,13 +496,17 @@ where
             y_range: grid.y_range,
             values,
             bases: &bases,
+            categories: categories.iter().map(|(s, c)| (s.to_string(), *c)).collect(),
         })
     };
-    let files = vec![
+    let tau_max = args.tau_max;
+    let mut files = vec![
         File::text("map.csv", csv(&grid)),
         File::text(
             "map_cond.svg",
-            figure(format!("{name} workspace: cond(J)"), "cond(J)", Scale::Log10, &|c, _, _| c)?,
+            figure(format!("{name} workspace: cond(J)"), "cond(J)", Scale::Log10, &[], &|m| {
+                Value::Number(m.cond)
+            })?,
         ),
         File::text(
             "map_min_moment_arm.svg",
@@ -372,7 +514,8 @@ where
                 format!("{name} workspace: min_i |r_i|"),
                 "min |r_i| (mm)",
                 Scale::Linear,
-                &|_, r, _| r,
+                &[],
+                &|m| Value::Number(m.min_arm),
             )?,
         ),
         File::text(
@@ -384,10 +527,76 @@ where
                 ),
                 "worst-case max_i |τ_i| (N·mm)",
                 Scale::Log10,
-                &|_, _, w| w,
+                &[],
+                &|m| Value::Number(m.worst),
+            )?,
+        ),
+        File::text(
+            "map_inradius.svg",
+            figure(
+                format!("{name} workspace: wrench inradius ρ, τmax = {tau_max} N·mm each"),
+                "ρ (N), held in every direction",
+                Scale::Linear,
+                &[],
+                &|m| Value::Number(m.rho),
+            )?,
+        ),
+        File::text(
+            "map_worst_torque_gap.svg",
+            figure(
+                format!(
+                    "{name} workspace: sampled ({} directions) vs exact worst case |F|·τmax/ρ",
+                    args.directions
+                ),
+                "(exact − sampled) / exact (%)",
+                Scale::Linear,
+                &[],
+                &|m| Value::Number(100.0 * gap(m)),
             )?,
         ),
     ];
+    if let Some(load) = args.load {
+        files.push(File::text(
+            "map_rated_feasible.svg",
+            figure(
+                format!("{name} workspace: rated min-max for {load}, τmax = {tau_max} N·mm"),
+                "utilisation max_i |τ_i| / τmax",
+                Scale::Linear,
+                &[("u > 1: the load exceeds the ratings", OVERLOADED)],
+                &|m| match m.rated {
+                    Some(u) if u <= 1.0 => Value::Number(u),
+                    _ => Value::Category(0),
+                },
+            )?,
+        ));
+    }
+    if let (Some(load), Some(p)) = (args.load, args.preload) {
+        files.push(File::text(
+            "map_preload_feasible.svg",
+            figure(
+                format!(
+                    "{name}: preload {p} N·mm (signs {}) for {load}, τmax = {tau_max} N·mm",
+                    args.preload_signs
+                ),
+                "utilisation max_i |τ_i| / τmax",
+                Scale::Linear,
+                &[
+                    ("the preload cannot be met", PRELOAD_FAILS),
+                    ("the load exceeds the ratings", OVERLOADED),
+                    ("not both together", BOTH_FAIL),
+                ],
+                &|m| match m.preload {
+                    Some(PreloadCell::Feasible(u)) => Value::Number(u),
+                    Some(PreloadCell::Infeasible(Infeasibility::Preload)) => Value::Category(0),
+                    Some(PreloadCell::Infeasible(Infeasibility::Ratings)) => Value::Category(1),
+                    Some(PreloadCell::Infeasible(Infeasibility::PreloadAndRatings)) => {
+                        Value::Category(2)
+                    }
+                    Some(PreloadCell::NoPattern) | None => Value::Singular,
+                },
+            )?,
+        ));
+    }
     let written = output::write_all(&args.out, &files)?;
 
     print!("{}", summary(robot, &grid, args, &name));
@@ -401,6 +610,26 @@ where
         start.elapsed().as_secs_f64()
     );
     Ok(())
+}
+
+/// Colours of the regions where a load cannot be held.
+const OVERLOADED: RGBColor = RGBColor(232, 128, 128);
+const PRELOAD_FAILS: RGBColor = RGBColor(250, 196, 120);
+const BOTH_FAIL: RGBColor = RGBColor(196, 170, 220);
+
+/// `(exact − sampled) / exact` of the worst-case torque: `≥ 0`, since sampled directions can
+/// only miss the worst one.
+fn gap(m: &Metrics) -> f64 {
+    (m.worst_exact - m.worst) / m.worst_exact
+}
+
+/// `part` of `whole` in percent (0 for none).
+fn share(part: usize, whole: usize) -> f64 {
+    if whole == 0 {
+        0.0
+    } else {
+        100.0 * part as f64 / whole as f64
+    }
 }
 
 /// The counts and ranges of the map, and its values at R0's base centroid or a pose robot's
@@ -418,62 +647,138 @@ where
     let total = grid.points.len();
     let unreachable = grid.points.iter().filter(|p| **p == Point::Unreachable).count();
     let singular = grid.points.iter().filter(|p| **p == Point::Singular).count();
-    let regular = total - unreachable - singular;
+    let reachable = total - unreachable;
+    let regular = reachable - singular;
     let mut s = format!(
         "{name} workspace map: {} × {} grid over x {:.2}..{:.2} mm, y {:.2}..{:.2} mm\n\
          {regular} regular, {singular} singular, {unreachable} unreachable of {total} points\n",
         grid.nx, grid.ny, grid.x_range.0, grid.x_range.1, grid.y_range.0, grid.y_range.1
     );
-    let regular: Vec<(usize, f64, f64, f64)> = grid
+    let regular: Vec<(usize, &Metrics)> = grid
         .points
         .iter()
         .enumerate()
-        .filter_map(|(i, p)| match *p {
-            Point::Regular { cond, min_arm, worst } => Some((i, cond, min_arm, worst)),
+        .filter_map(|(i, p)| match p {
+            Point::Regular(m) => Some((i, m)),
             _ => None,
         })
         .collect();
-    let range = |f: fn(&(usize, f64, f64, f64)) -> f64| {
+    let range = |f: &dyn Fn(&Metrics) -> f64| {
         regular
             .iter()
-            .map(f)
+            .map(|(_, m)| f(m))
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)))
     };
+    let at = |i: usize| grid.centre(i % grid.nx, i / grid.nx);
     if !regular.is_empty() {
-        let (c0, c1) = range(|p| p.1);
-        let (r0, r1) = range(|p| p.2);
-        let (w0, w1) = range(|p| p.3);
+        let (c0, c1) = range(&|m| m.cond);
+        let (r0, r1) = range(&|m| m.min_arm);
+        let (w0, w1) = range(&|m| m.worst);
         s += &format!(
             "over the regular points: cond(J) {c0:.3} .. {c1:.3e}, min |r_i| {r0:.3} .. {r1:.2} mm, \
              worst-case min-max torque {w0:.2} .. {w1:.3e} N·mm (|F| = {} N)\n",
             args.force
         );
+        let (p0, p1) = range(&|m| m.rho);
+        let (e0, e1) = range(&|m| m.worst_exact);
+        let (g0, _) = range(&gap);
+        let (widest, worst_gap) = regular
+            .iter()
+            .map(|&(i, m)| (i, gap(m)))
+            .fold((0, f64::NEG_INFINITY), |b, (i, g)| if g > b.1 { (i, g) } else { b });
+        let p = at(widest);
+        s += &format!(
+            "with τmax = {} N·mm on every actuator: wrench inradius ρ {p0:.4} .. {p1:.4} N, \
+             exact worst-case torque |F|·τmax/ρ {e0:.2} .. {e1:.3e} N·mm\n\
+             sampled ({} directions) vs exact worst case: largest relative difference \
+             (exact − sampled)/exact = {:.4} % at ({:.2}, {:.2}) mm, smallest {:.2e} %\n",
+            args.tau_max,
+            args.directions,
+            100.0 * worst_gap,
+            p.x,
+            p.y,
+            100.0 * g0,
+        );
+        let over = regular.iter().filter(|(_, m)| m.worst > m.worst_exact * (1.0 + 1e-9)).count();
+        if over > 0 {
+            s += &format!(
+                "warning: the sampled worst case exceeds the exact one at {over} points\n"
+            );
+        }
+    }
+    if let Some(load) = args.load {
+        let feasible = regular.iter().filter(|(_, m)| m.rated.is_some_and(|u| u <= 1.0)).count();
+        s += &format!(
+            "rated-feasible for {load} (rated min-max max_i |τ_i|/τmax ≤ 1): {feasible} of \
+             {reachable} reachable points ({:.2} %)\n",
+            share(feasible, reachable)
+        );
+    }
+    if let (Some(load), Some(p)) = (args.load, args.preload) {
+        let count = |f: &dyn Fn(&PreloadCell) -> bool| {
+            regular.iter().filter(|(_, m)| m.preload.as_ref().is_some_and(f)).count()
+        };
+        let feasible = count(&|c| matches!(c, PreloadCell::Feasible(_)));
+        let cause = |k: Infeasibility| count(&|c| *c == PreloadCell::Infeasible(k));
+        s += &format!(
+            "preload {p} N·mm with sign pattern {} for {load}: feasible at {feasible} of \
+             {reachable} reachable points ({:.2} %); infeasible: {} the preload, {} the \
+             ratings, {} not both together\n",
+            args.preload_signs,
+            share(feasible, reachable),
+            cause(Infeasibility::Preload),
+            cause(Infeasibility::Ratings),
+            cause(Infeasibility::PreloadAndRatings),
+        );
     }
     let (c, place) =
         if M == 2 { (centroid(), "the base centroid") } else { (Vector2::zeros(), "home") };
-    let (_, unit) = disks(robot, args.gamma.to_radians());
-    let loads: Vec<SVector<f64, M>> = loads(args).into_iter().map(wrench).collect();
-    let x = pose::<M>(c, args.gamma.to_radians());
-    if let Point::Regular { cond, min_arm, worst } = evaluate(robot, &x, &loads, unit) {
+    let gamma = args.gamma.to_radians();
+    let x = pose::<M>(c, gamma);
+    if let Point::Regular(m) = evaluate(robot, &x, &layers(robot, gamma, args)) {
         s += &format!(
-            "at {place} C = ({:.2}, {:.2}) mm: cond(J) {cond:.4}, min |r_i| {min_arm:.2} mm, \
-             worst-case min-max torque {worst:.2} N·mm\n",
-            c.x, c.y
+            "at {place} C = ({:.2}, {:.2}) mm: cond(J) {:.4}, min |r_i| {:.2} mm, \
+             worst-case min-max torque {:.2} N·mm (exact {:.2}), ρ {:.4} N\n",
+            c.x, c.y, m.cond, m.min_arm, m.worst, m.worst_exact, m.rho
         );
     }
     s
 }
 
-/// One row per grid point; the numeric columns are empty where the point is not regular.
+/// One row per grid point; the numeric columns are empty where the point is not regular, the
+/// load and preload columns also when the layer was not asked for.
 fn csv(grid: &Grid) -> String {
-    let mut out = String::from("ix,iy,x_mm,y_mm,status,cond_j,min_abs_r_mm,worst_min_max_nmm\n");
+    let mut out = String::from(
+        "ix,iy,x_mm,y_mm,status,cond_j,min_abs_r_mm,worst_min_max_nmm,inradius_n,\
+         worst_exact_nmm,rated_utilisation,preload_status,preload_utilisation\n",
+    );
     for (i, p) in grid.points.iter().enumerate() {
         let (ix, iy) = (i % grid.nx, i / grid.nx);
         let x = grid.centre(ix, iy);
-        let tail = match *p {
-            Point::Unreachable => "unreachable,,,".to_string(),
-            Point::Singular => "singular,,,".to_string(),
-            Point::Regular { cond, min_arm, worst } => format!("regular,{cond},{min_arm},{worst}"),
+        let tail = match p {
+            Point::Unreachable => "unreachable,,,,,,,,".to_string(),
+            Point::Singular => "singular,,,,,,,,".to_string(),
+            Point::Regular(m) => {
+                let rated = m.rated.map(|u| u.to_string()).unwrap_or_default();
+                let (status, u) = match m.preload {
+                    None => (String::new(), String::new()),
+                    Some(PreloadCell::Feasible(u)) => ("feasible".to_string(), u.to_string()),
+                    Some(PreloadCell::Infeasible(k)) => (
+                        match k {
+                            Infeasibility::Preload => "preload",
+                            Infeasibility::Ratings => "ratings",
+                            Infeasibility::PreloadAndRatings => "preload_and_ratings",
+                        }
+                        .to_string(),
+                        String::new(),
+                    ),
+                    Some(PreloadCell::NoPattern) => ("no_pattern".to_string(), String::new()),
+                };
+                format!(
+                    "regular,{},{},{},{},{},{rated},{status},{u}",
+                    m.cond, m.min_arm, m.worst, m.rho, m.worst_exact
+                )
+            }
         };
         out += &format!("{ix},{iy},{},{},{tail}\n", x.x, x.y);
     }
