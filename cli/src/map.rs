@@ -85,22 +85,25 @@ pub struct Args {
     /// wrench capability {Jᵀτ : |τ_i| ≤ τmax}, the largest force held in every direction (for a
     /// pose robot together with M_z = 0), and the exact worst-case torque |F|·τmax/ρ beside the
     /// sampled one (docs/model.md §11).
-    #[arg(long, default_value_t = 300.0, value_parser = ratings::parse_tau_max,
+    #[arg(long, value_name = "V", default_value_t = 300.0, value_parser = ratings::parse_tau_max,
           allow_negative_numbers = true)]
     pub tau_max: f64,
     /// A load FX,FY (N; a pose robot also takes FX,FY,MZ, MZ in N·mm about the platform point
-    /// C): maps where the rated min-max torques hold it, max_i |τ_i|/τmax ≤ 1.
-    #[arg(long, value_parser = ratings::parse_load, allow_hyphen_values = true)]
+    /// C): maps where the rated min-max torques hold it, max_i |τ_i|/τmax ≤ 1 (docs/model.md
+    /// §11).
+    #[arg(long, value_name = "FX,FY", value_parser = ratings::parse_load,
+          allow_hyphen_values = true)]
     pub load: Option<Load>,
     /// An anti-backlash preload P (N·mm, every actuator, needs --load): maps where the load can
     /// be held with s_i τ_i ≥ P and |τ_i| ≤ τmax, s the robot's internal-force sign pattern at
     /// each point (docs/model.md §11). Needs one actuator more than task coordinates (R0, R2).
-    #[arg(long, requires = "load", value_parser = ratings::parse_preload,
+    #[arg(long, value_name = "P", requires = "load", value_parser = ratings::parse_preload,
           allow_negative_numbers = true)]
     pub preload: Option<f64>,
-    /// Which internal-force sign pattern the preload keeps: 0, the one with s_1 = +1 (the
-    /// first actuator's torque positive), or 1, its opposite.
-    #[arg(long, default_value_t = 0, requires = "preload",
+    /// Which internal-force sign pattern the preload keeps (the signs of the torques with which
+    /// the actuators push against each other without loading the end point): 0, the one with
+    /// s_1 = +1 (the first actuator's torque positive), or 1, its opposite.
+    #[arg(long, value_name = "0|1", default_value_t = 0, requires = "preload",
           value_parser = clap::value_parser!(u8).range(0..=1))]
     pub preload_signs: u8,
 }
@@ -451,7 +454,7 @@ where
     let start = Instant::now();
     if let Some(load) = args.load {
         if M == 2 && load.mz.is_some() {
-            bail!("--load takes FX,FY (N) for {}: it has no moment", args.robot.label());
+            bail!("--load takes FX,FY (N) for {}, a point robot: no moment", args.robot.label());
         }
     }
     if args.preload.is_some() && N != M + 1 {

@@ -18,9 +18,11 @@ use kinegen::nalgebra::{Matrix2, Vector2, Vector3};
 use kinegen::ParallelRobot;
 
 use crate::output::{self, File};
+use crate::ratings;
 use crate::robots::{centroid, Reference};
 
 mod figures;
+pub mod rated;
 pub mod speed;
 
 /// Arguments of `kinegen paper`.
@@ -39,6 +41,26 @@ pub struct Args {
     /// 1, 0.5 and 0.25 s, the load of motion added to the paper's (speed.csv, speed_*.svg).
     #[arg(long)]
     pub speed: bool,
+    /// Add the rated table: every actuator rated V = τmax (N·mm), per path and method the peak
+    /// utilisation max_i |τ_i|/V, the largest load scale carried along the whole path and the
+    /// largest torque step between samples, with rated min-max and preloaded rows, and the
+    /// numbers at the centroid (rated.csv; conventions: docs/model.md §11).
+    #[arg(long, value_name = "V", value_parser = ratings::parse_tau_max,
+          allow_negative_numbers = true)]
+    pub tau_max: Option<f64>,
+    /// The preload P (N·mm, every actuator) of the preloaded rows: s_i τ_i ≥ P with the
+    /// internal-force signs s (default: 10 % of --tau-max).
+    #[arg(long, value_name = "P", requires = "tau_max", value_parser = ratings::parse_preload,
+          allow_negative_numbers = true)]
+    pub preload: Option<f64>,
+    /// The internal-force sign pattern of the preloaded rows (the signs of the torques with
+    /// which the actuators push against each other without loading the end point), taken at the
+    /// centroid and kept along the paths: 0 (first actuator's torque positive) or 1 (its
+    /// opposite). Default: the one whose internal force raises the smallest eigenvalue of the
+    /// exact stiffness K at the centroid.
+    #[arg(long, value_name = "0|1", requires = "tau_max",
+          value_parser = clap::value_parser!(u8).range(0..=1))]
+    pub preload_signs: Option<u8>,
 }
 
 /// The methods in table order, with the labels the figures use.
@@ -265,6 +287,14 @@ pub fn run(args: &Args) -> Result<()> {
         files.push(File::text("speed.txt", speed_table.clone()));
         files.extend(speed::figures(&paths[0], &laps)?);
         table = format!("{table}\n{speed_table}");
+    }
+    if let Some(tau_max) = args.tau_max {
+        let settings = rated::Settings::new(tau_max, args.preload, args.preload_signs)?;
+        let report = rated::report(&paths, &solved, settings)?;
+        let rated_table = rated::table(&paths, &report)?;
+        files.push(File::text("rated.csv", rated::csv(&paths, &report)));
+        files.push(File::text("rated.txt", rated_table.clone()));
+        table = format!("{table}\n{rated_table}");
     }
     let computed = start.elapsed();
 
