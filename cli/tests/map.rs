@@ -3,8 +3,11 @@
 
 use std::process::Command;
 
-use kinegen::distribution::{distribute, max_abs, Method};
-use kinegen::nalgebra::Vector2;
+use kinegen::distribution::{
+    distribute, internal_force_signs, max_abs, preloaded, rated_min_max, wrench_inradius,
+    DistributionError, Limits, Method,
+};
+use kinegen::nalgebra::{Vector2, Vector3};
 use kinegen::{ParallelRobot, Robot};
 
 #[derive(Robot)]
@@ -27,7 +30,14 @@ fn map_at_low_resolution_writes_its_files() {
     assert!(output.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&output.stderr));
     assert!(stdout.contains("evaluated in"), "{stdout}");
 
-    for name in ["map.csv", "map_cond.svg", "map_min_moment_arm.svg", "map_worst_torque.svg"] {
+    for name in [
+        "map.csv",
+        "map_cond.svg",
+        "map_min_moment_arm.svg",
+        "map_worst_torque.svg",
+        "map_inradius.svg",
+        "map_worst_torque_gap.svg",
+    ] {
         let path = out.join(name);
         assert!(path.is_file(), "{name} missing");
         if name.ends_with(".svg") {
@@ -40,7 +50,8 @@ fn map_at_low_resolution_writes_its_files() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "ix,iy,x_mm,y_mm,status,cond_j,min_abs_r_mm,worst_min_max_nmm"
+        "ix,iy,x_mm,y_mm,status,cond_j,min_abs_r_mm,worst_min_max_nmm,inradius_n,\
+         worst_exact_nmm,rated_utilisation,preload_status,preload_utilisation"
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     // R0's reach box is 400 mm square, so the grid is 20 × 20.
@@ -86,4 +97,82 @@ fn map_accepts_a_pose_robot_at_a_fixed_orientation() {
         let text = std::fs::read_to_string(out.join(name)).unwrap();
         roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
     }
+}
+
+/// The exact layers: `ρ` and the rated and preloaded feasibility agree with the library at
+/// every regular point, the sampled worst case never exceeds the exact `|F| τmax / ρ` and is
+/// within 1 % of it (72 directions miss the worst one by at most 2.5°: a relative
+/// `1 − cos 2.5° ≈ 0.1 %`), and the summary prints the largest gap and the shares.
+#[test]
+fn map_exact_layers_bound_the_sampled_worst_case() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("map");
+    let output = Command::new(env!("CARGO_BIN_EXE_kinegen"))
+        .args(["map", "--resolution", "24", "--force", "2", "--tau-max", "250"])
+        .args(["--load", "1.5,-0.5", "--preload", "5", "--preload-signs", "1", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&output.stderr));
+    for name in ["map_inradius.svg", "map_worst_torque_gap.svg", "map_rated_feasible.svg"]
+        .into_iter()
+        .chain(["map_preload_feasible.svg"])
+    {
+        let text = std::fs::read_to_string(out.join(name)).unwrap();
+        roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(stdout.contains(name), "{name} not reported");
+    }
+
+    let csv = std::fs::read_to_string(out.join("map.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let reachable = rows.iter().filter(|r| r[4] != "unreachable").count();
+    let tau_max = Vector3::repeat(250.0);
+    let load = Vector2::new(1.5, -0.5);
+    let (mut largest_gap, mut rated_ok, mut preload_ok) = (0.0f64, 0, 0);
+    for r in rows.iter().filter(|r| r[4] == "regular") {
+        let v: Vec<f64> = r[5..11].iter().map(|s| s.parse().unwrap()).collect();
+        let (sampled, rho, exact, u) = (v[2], v[3], v[4], v[5]);
+        let x = Vector2::new(r[2].parse().unwrap(), r[3].parse().unwrap());
+        let j = R0.jacobian(&x);
+        let want = wrench_inradius(&j, &tau_max);
+        assert!((rho - want).abs() <= 1e-12 * want, "{r:?}: ρ {want}");
+        assert!((exact - 2.0 * 250.0 / rho).abs() <= 1e-12 * exact, "{r:?}");
+        assert!(sampled <= exact * (1.0 + 1e-12), "{r:?}: sampled above the exact worst case");
+        assert!(sampled >= exact * 0.99, "{r:?}: 72 directions within 1 %");
+        largest_gap = largest_gap.max((exact - sampled) / exact);
+        let want = rated_min_max(&j, &load, &tau_max).utilisation;
+        assert!((u - want).abs() <= 1e-12 * want, "{r:?}: u {want}");
+        rated_ok += usize::from(u <= 1.0);
+        let signs = internal_force_signs(&j).unwrap()[1];
+        let limits = Limits::new(tau_max).with_preload(signs, Vector3::repeat(5.0));
+        match preloaded(&j, &load, &limits) {
+            Ok(p) => {
+                assert_eq!(r[11], "feasible", "{r:?}");
+                let u: f64 = r[12].parse().unwrap();
+                assert!((u - p.utilisation).abs() <= 1e-12, "{r:?}");
+                preload_ok += 1;
+            }
+            Err(DistributionError::Infeasible { .. }) => {
+                assert!(["preload", "ratings", "preload_and_ratings"].contains(&r[11]), "{r:?}");
+                assert_eq!(r[12], "", "{r:?}");
+            }
+            Err(e) => panic!("{r:?}: {e}"),
+        }
+    }
+    assert!(largest_gap > 0.0 && largest_gap < 0.002, "largest gap {largest_gap}");
+    assert!(preload_ok > 0 && preload_ok < reachable, "the preload region is a proper part");
+    assert!(rated_ok > preload_ok, "a preload only shrinks the feasible region");
+
+    let printed = |needle: &str| -> f64 {
+        let tail = &stdout
+            [stdout.find(needle).unwrap_or_else(|| panic!("{needle}:\n{stdout}")) + needle.len()..];
+        tail.split_whitespace().next().unwrap().parse().unwrap()
+    };
+    let gap = printed("(exact − sampled)/exact = ");
+    assert!((gap - 100.0 * largest_gap).abs() < 1e-4, "{gap} vs {largest_gap}");
+    let share = |n: usize| format!("{n} of {reachable} reachable points");
+    assert!(stdout.contains("rated-feasible for F = (1.5, -0.5) N"), "{stdout}");
+    assert!(stdout.contains(&share(rated_ok)), "{} in\n{stdout}", share(rated_ok));
+    assert!(stdout.contains(&format!("feasible at {}", share(preload_ok))), "{stdout}");
 }

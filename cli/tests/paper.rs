@@ -3,9 +3,12 @@
 
 use std::process::Command;
 
-use kinegen::distribution::{distribute, max_abs, Method};
+use kinegen::distribution::{
+    distribute, internal_force_signs, max_abs, min_max, stiffest, wrench_inradius, Limits, Method,
+    StiffnessTarget,
+};
 use kinegen::nalgebra::{Vector2, Vector3};
-use kinegen::Robot;
+use kinegen::{ParallelRobot, Robot};
 
 /// R0 of docs/model.md §6, declared again so the test does not share the CLI's code.
 #[derive(Robot)]
@@ -129,6 +132,7 @@ fn paper_prints_the_library_numbers_and_writes_csv_and_svgs() {
         }
     }
     assert!(stdout.contains("21.28 %"), "the corrected paper ratio is shown:\n{stdout}");
+    assert!(!stdout.contains("Ratings"), "no rated table without --tau-max:\n{stdout}");
 
     // The CSV: expected columns, 360 + 400 rows, the torques of the library.
     let csv = std::fs::read_to_string(out.join("paper.csv")).unwrap();
@@ -288,4 +292,97 @@ fn docs_figures_are_current() {
         }
     }
     assert!(compared >= 6, "only {compared} figures compared");
+}
+
+/// `--tau-max`: the rated table's rows for every method against the test's own peaks, the
+/// continuity check, and the centroid block against the library.
+#[test]
+fn tau_max_prints_the_rated_table_and_the_centroid_block() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = Command::new(env!("CARGO_BIN_EXE_kinegen"))
+        .args(["paper", "--samples", "36", "--line-samples", "10", "--tau-max", "300", "--out"])
+        .arg(dir.path())
+        .output()
+        .expect("runs");
+    let stdout = String::from_utf8(out.stdout).expect("utf-8");
+    assert!(out.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(dir.path().join("rated.txt")).expect("rated.txt");
+    assert!(stdout.contains(&text), "rated.txt is what was printed");
+    assert!(text.contains("τmax = 300 N·mm on every actuator"), "{text}");
+    assert!(text.contains("docs/model.md §11"), "{text}");
+    let csv = std::fs::read_to_string(dir.path().join("rated.csv")).expect("rated.csv");
+    assert_eq!(csv.lines().count(), 1 + 36 + 40);
+
+    // The four methods: peak u = peak / 300 and load scale = 1 / peak u, on the test's own
+    // 36-sample circle.
+    let c = Vector2::new(200.0, 115.47005383792515);
+    let circle: Vec<Vector2<f64>> = (0..36)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / 36.0;
+            c + 50.0 * Vector2::new(a.cos(), a.sin())
+        })
+        .collect();
+    let row = |path: &str, label: &str| -> Vec<String> {
+        let line = text
+            .lines()
+            .find(|l| l.starts_with(&format!("{path:<7} {label} ")))
+            .unwrap_or_else(|| panic!("no {path} {label} row:\n{text}"));
+        line[8 + label.len()..].split_whitespace().map(str::to_string).collect()
+    };
+    for (m, method) in METHODS.iter().enumerate() {
+        let peak = circle
+            .iter()
+            .map(|x| max_abs(&distribute(&R0, x, &Vector2::new(1.0, 1.0), *method).unwrap()))
+            .fold(0.0, f64::max);
+        let r = row("circle", method.name());
+        let (u, scale): (f64, f64) = (r[0].parse().unwrap(), r[1].parse().unwrap());
+        assert!((u - peak / 300.0).abs() < 6e-5, "{method}: {u} vs {}", peak / 300.0);
+        assert!((scale - 300.0 / peak).abs() < 6e-5, "{method}: {scale}");
+        if m == 3 {
+            let rated = row("circle", "rated min-max");
+            assert_eq!(rated[..2], r[..2], "equal ratings: rated min-max is min-max");
+        }
+    }
+    // Rated min-max and preloaded are continuous: their steps shrink with 4× the samples
+    // (about 4× once the sampling resolves the path; this coarse run gets 2.9 to 4); the
+    // geometric method's jump does not.
+    for path in ["circle", "line"] {
+        for label in ["rated min-max", "preloaded (P = 30 N·mm)"] {
+            let shrink: f64 = row(path, label)[4].parse().unwrap();
+            assert!((2.5..4.5).contains(&shrink), "{path} {label}: {shrink}");
+        }
+    }
+    let shrink: f64 = row("circle", "geometric")[4].parse().unwrap();
+    assert!(shrink < 1.1, "the geometric method jumps: {shrink}");
+    assert!(text.contains("circle: geometric jumps by"), "{text}");
+
+    // The centroid block.
+    let j = R0.jacobian(&c);
+    let rho = wrench_inradius(&j, &Vector3::repeat(300.0));
+    assert!(text.contains(&format!("wrench inradius ρ = {rho:.4} N")), "{text}");
+    // n ∝ (1, 1, 1) at c, so τ_i − τ_j is the same for every solution: the min-max torques
+    // (z, −z, ·) leave 300 − 2z for a preload of either sign.
+    let z = max_abs(&min_max(&j, &Vector2::new(1.0, 1.0)));
+    let pmax = 300.0 - 2.0 * z;
+    let [s0, s1] = internal_force_signs(&j).unwrap();
+    assert!(text.contains(&format!("pattern 0 (+, +, +): 0 .. {pmax:.4} N·mm")), "{text}");
+    assert!(text.contains(&format!("pattern 1 (−, −, −): 0 .. {pmax:.4} N·mm")), "{text}");
+    assert_eq!((s0, s1), (Vector3::repeat(1.0), Vector3::repeat(-1.0)));
+    let k = Vector3::repeat(1e3);
+    let f = Vector2::new(1.0, 1.0);
+    let best = stiffest(
+        &R0,
+        &c,
+        &f,
+        &k,
+        &Limits::new(Vector3::repeat(300.0)),
+        StiffnessTarget::MinEigenvalue,
+    )
+    .unwrap();
+    assert!(text.contains(&format!("no preload): λ_min(K) = {:.6} N/mm", best.value)), "{text}");
+    let at_min_max = R0.stiffness(&c, &min_max(&j, &f), &k).symmetric_eigenvalues().min();
+    assert!(text.contains(&format!("at the min-max torques: {at_min_max:.6} N/mm")), "{text}");
+    assert!(best.value > at_min_max);
+    // The default pattern is the stiffening one, the default preload 10 % of τmax.
+    assert!(text.contains("s = (−, −, −) (internal-force pattern 1, the one whose"), "{text}");
 }
