@@ -59,8 +59,8 @@ pub struct Heatmap<'a> {
     pub values: Vec<Value>,
     /// Points drawn as black squares on top (the base joints).
     pub bases: &'a [[f64; 2]],
-    /// The labels and colours of [`Value::Category`] cells, listed under the map (none: no
-    /// extra legend row, the layout of a plain heatmap).
+    /// The labels and colours of [`Value::Category`] cells, those that occur listed under the
+    /// map (none: no extra legend row, the layout of a plain heatmap).
     pub categories: Vec<(String, RGBColor)>,
 }
 
@@ -186,7 +186,15 @@ pub fn render(h: &Heatmap<'_>) -> Result<String> {
 
     let (w, ht) = (h.x_range.1 - h.x_range.0, h.y_range.1 - h.y_range.0);
     let (left, bottom, top, bar_w) = (60u32, 45u32, 40u32, 140u32);
-    let legend_h = if h.categories.is_empty() { 0 } else { 22u32 };
+    // Only the categories some cell has get a legend entry.
+    let present: Vec<&(String, RGBColor)> = h
+        .categories
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| h.values.contains(&Value::Category(*k)))
+        .map(|(_, c)| c)
+        .collect();
+    let legend_h = if present.is_empty() { 0 } else { 22u32 };
     let plot_w = 560u32;
     let plot_h = ((plot_w as f64) * ht / w).round().max(50.0) as u32;
     let size = (left + plot_w + 20 + bar_w, top + plot_h + bottom + legend_h);
@@ -288,7 +296,7 @@ pub fn render(h: &Heatmap<'_>) -> Result<String> {
         ))
         .map_err(draw_error)?;
         let mut x = left as i32;
-        for (name, colour) in &h.categories {
+        for (name, colour) in present {
             legend
                 .draw(&Rectangle::new([(x, 2), (x + 12, 14)], colour.filled()))
                 .map_err(draw_error)?;

@@ -2,9 +2,11 @@
 //!
 //! - `kinegen paper` reproduces the paper's Table I and Figs. 5–6 on the reference robot R0
 //!   (docs/model.md §6) with the four torque-distribution methods, and writes a CSV and SVG
-//!   figures.
+//!   figures; `--tau-max` adds the same paths under actuator ratings (docs/model.md §11).
 //! - `kinegen map` maps R0's workspace: reachability, cond(J), min |r_i| and the worst-case
-//!   min-max torque over load directions, as SVG heatmaps and a CSV.
+//!   min-max torque over load directions, as SVG heatmaps and a CSV; with actuator ratings also
+//!   the exact wrench-capability inradius and where a load, with or without a preload, can be
+//!   held.
 //! - `kinegen forward --robot r1 --theta a,b,c` lists every assembly mode of a reference robot at
 //!   the measured actuator angles (docs/model.md §10), `--figure PATH.svg` draws them.
 //! - `kinegen generate ROBOT.toml` prints the code `build.rs` would generate (`--check FILE`
@@ -44,7 +46,7 @@ struct Cli {
 enum Command {
     /// Reproduce the paper's Table I and Figs. 5-6 on the reference robot R0.
     Paper(paper::Args),
-    /// Map R0's workspace: reachability, cond(J), min |r_i|, worst-case min-max torque.
+    /// Map R0's workspace: reachability, cond(J), min |r_i|, worst-case torque, rated capability.
     Map(map::Args),
     /// List (and draw) every assembly mode of a reference robot at measured actuator angles.
     Forward(forward::Args),

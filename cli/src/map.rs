@@ -539,7 +539,7 @@ where
             figure(
                 format!("{name} workspace: wrench inradius ρ, τmax = {tau_max} N·mm each"),
                 "ρ (N), held in every direction",
-                Scale::Linear,
+                Scale::Log10,
                 &[],
                 &|m| Value::Number(m.rho),
             )?,
@@ -578,7 +578,7 @@ where
             "map_preload_feasible.svg",
             figure(
                 format!(
-                    "{name}: preload {p} N·mm (signs {}) for {load}, τmax = {tau_max} N·mm",
+                    "{name}: preload {p} N·mm, sign pattern {}, {load}, τmax = {tau_max} N·mm",
                     args.preload_signs
                 ),
                 "utilisation max_i |τ_i| / τmax",
@@ -586,7 +586,7 @@ where
                 &[
                     ("the preload cannot be met", PRELOAD_FAILS),
                     ("the load exceeds the ratings", OVERLOADED),
-                    ("not both together", BOTH_FAIL),
+                    ("the preload and the ratings cannot be met together", BOTH_FAIL),
                 ],
                 &|m| match m.preload {
                     Some(PreloadCell::Feasible(u)) => Value::Number(u),

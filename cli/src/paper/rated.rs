@@ -288,8 +288,8 @@ pub fn table(paths: &[PathDef], report: &Report) -> Result<String> {
         writeln!(t, "Ratings: τmax = {v} N·mm on every actuator (conventions: docs/model.md §11)");
     let _ = writeln!(
         t,
-        "u = max_i |τ_i| / τmax; load scale = the largest factor on the path's loads that every \
-         sample carries within the ratings"
+        "u = max_i |τ_i| / τmax (peak over the samples a method holds); load scale = the largest \
+         factor on the path's loads that every sample carries within the ratings"
     );
     let _ = writeln!(
         t,
@@ -385,9 +385,9 @@ pub fn table(paths: &[PathDef], report: &Report) -> Result<String> {
         if !pre.infeasible.is_empty() {
             let count = |k: Infeasibility| pre.infeasible.iter().filter(|(_, c)| *c == k).count();
             notes.push(format!(
-                "{}: the preload is infeasible at {} of {} samples ({} the preload, {} the \
-                 ratings, {} not both together); the path's load must shrink to {:.4} of itself \
-                 (limited at sample {}); keeping the signs alone (P = 0) allows {:.4}.",
+                "{}: the preload is infeasible at {} of {} samples (by the preload {}, by the \
+                 ratings {}, by the two together {}); the path's load must shrink to {:.4} of \
+                 itself (limited at sample {}); keeping the signs alone (P = 0) allows {:.4}.",
                 p.key,
                 pre.infeasible.len(),
                 pre.tau.len(),
@@ -405,6 +405,24 @@ pub fn table(paths: &[PathDef], report: &Report) -> Result<String> {
                 p.key, st.pattern
             ));
         }
+    }
+    if report.rows.iter().any(|r| !r[5].infeasible.is_empty()) {
+        let spreads: Vec<String> = paths
+            .iter()
+            .zip(&report.rows)
+            .map(|(p, rows)| {
+                let spread =
+                    rows[3].tau.iter().flatten().map(|t| t.max() - t.min()).fold(0.0, f64::max);
+                format!("{spread:.1} N·mm on the {}", p.key)
+            })
+            .collect();
+        notes.push(format!(
+            "why: the internal force n has components of one sign (at c, n ∝ (1, 1, 1)), so it \
+             shifts every torque the same way and changes their spread max_i τ_i − min_i τ_i \
+             little (at c not at all); torques of one sign within the ratings need a spread of \
+             at most τmax − P, and the paper's loads spread the min-max torques by up to {}.",
+            spreads.join(" and ")
+        ));
     }
     let _ = writeln!(t, "\nNotes (ratings)");
     for note in &notes {
