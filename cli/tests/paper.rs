@@ -385,4 +385,15 @@ fn tau_max_prints_the_rated_table_and_the_centroid_block() {
     assert!(best.value > at_min_max);
     // The default pattern is the stiffening one, the default preload 10 % of τmax.
     assert!(text.contains("s = (−, −, −) (internal-force pattern 1, the one whose"), "{text}");
+
+    // Ratings too small for the load are a finding, not a failure.
+    let out = Command::new(env!("CARGO_BIN_EXE_kinegen"))
+        .args(["paper", "--samples", "8", "--line-samples", "3", "--tau-max", "1", "--out"])
+        .arg(dir.path())
+        .output()
+        .expect("runs");
+    let stdout = String::from_utf8(out.stdout).expect("utf-8");
+    assert!(out.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains("the load exceeds the ratings here"), "{stdout}");
+    assert!(stdout.contains("8 of 8"), "the preload is infeasible everywhere:\n{stdout}");
 }

@@ -406,7 +406,9 @@ pub fn table(paths: &[PathDef], report: &Report) -> Result<String> {
             ));
         }
     }
-    if report.rows.iter().any(|r| !r[5].infeasible.is_empty()) {
+    let both =
+        |r: &Vec<Row>| r[5].infeasible.iter().any(|(_, c)| *c == Infeasibility::PreloadAndRatings);
+    if report.rows.iter().any(both) {
         let spreads: Vec<String> = paths
             .iter()
             .zip(&report.rows)
@@ -465,6 +467,17 @@ pub fn centroid_block(st: &Settings) -> Result<String> {
     let lmin = |tau: &Vector3<f64>| eigenvalues(&Reference.stiffness(&c, tau, &kv))[0];
     let base = lmin(&min_max(&j, &f));
     let _ = writeln!(t, "  λ_min(K) at the min-max torques: {base:.6} N/mm");
+    let rated = rated_min_max(&j, &f, &ratings);
+    let _ = writeln!(
+        t,
+        "  rated min-max utilisation u = {:.4} (load margin {:.4})",
+        rated.utilisation,
+        rated.margin()
+    );
+    if rated.utilisation > 1.0 {
+        let _ = writeln!(t, "  the load exceeds the ratings here: no preload, no stiffest torques");
+        return Ok(t);
+    }
     let free =
         stiffest(&Reference, &c, &f, &kv, &Limits::new(ratings), StiffnessTarget::MinEigenvalue)
             .context("stiffest at c within the ratings")?;
