@@ -329,12 +329,8 @@ where
         }),
         _ => None,
     };
-    let finite = cond.is_finite()
-        && worst.is_finite()
-        && worst_exact.is_finite()
-        && rho > 0.0
-        && rated.is_none_or(f64::is_finite);
-    if finite {
+    // A non-finite utilisation (an overflowing load) is drawn as overloaded, not singular.
+    if cond.is_finite() && worst.is_finite() && worst_exact.is_finite() && rho > 0.0 {
         Point::Regular(Metrics { cond, min_arm, worst, rho, worst_exact, rated, preload })
     } else {
         Point::Singular

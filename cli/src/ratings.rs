@@ -43,11 +43,20 @@ impl Load {
 
 impl std::fmt::Display for Load {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "F = ({}, {}) N", self.fx, self.fy)?;
+        write!(f, "F = ({}, {}) N", number(self.fx), number(self.fy))?;
         if let Some(mz) = self.mz {
-            write!(f, ", M_z = {mz} N·mm")?;
+            write!(f, ", M_z = {} N·mm", number(mz))?;
         }
         Ok(())
+    }
+}
+
+/// `v` as typed for ordinary magnitudes, in scientific notation for very large or small ones.
+fn number(v: f64) -> String {
+    if v != 0.0 && !(1e-4..1e6).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
     }
 }
 
