@@ -20,6 +20,7 @@ use kinegen::simba::simd::{SimdValue, WideF64x4};
 use kinegen::ParallelRobot;
 use serde::Serialize;
 
+use crate::limits::LimitsInputs;
 use crate::robot::{self, LoadedR0, LoadedR1, Reference, R1};
 use crate::{diff, dual, hand};
 
@@ -211,6 +212,8 @@ pub struct Inputs {
     pub r1_motion: Vec<(Vector3<f64>, Vector3<f64>, Vector3<f64>)>,
     /// The same, four per element.
     pub r1_motion_lanes: Vec<(Vector3<Lanes>, Vector3<Lanes>, Vector3<Lanes>)>,
+    /// The robots, poses, loads and limits of the actuator-ratings benchmarks.
+    pub limits: LimitsInputs,
 }
 
 impl Default for Inputs {
@@ -308,6 +311,7 @@ impl Inputs {
             r1_forward,
             r1_forward_lanes,
             r1_thetas,
+            limits: LimitsInputs::new(),
         }
     }
 

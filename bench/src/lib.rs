@@ -16,13 +16,17 @@
 //! with central differences over the generated inverse kinematics as a reference alternative.
 //! Both tables also time forward kinematics (docs/model.md §10): the generated `forward_step` from
 //! the previous pose of the path, and `kinegen::forward::assembly_modes`.
+//! A third table ([`limits`]) times the actuator-ratings API of `kinegen::distribution`
+//! (docs/model.md §11) at one pose of R0, R2 and the five-chain [`robot::P5`], and compares
+//! solvers of the preload linear programme: kinegen's `preloaded`, microlp and clarabel on the
+//! natural formulation, in time and accuracy.
 //! The `kinegen-bench` binary ([`cli::main`]) prints [`run`]'s [`Report`].
 //!
 //! ```
 //! let report = kinegen_bench::run(&kinegen_bench::Options::quick());
 //! println!("{report}");           // the table
 //! let json = report.to_json();    // the same for machines
-//! assert!(json.contains("\"rows\"") && json.contains("\"r1\""));
+//! assert!(json.contains("\"rows\"") && json.contains("\"r1\"") && json.contains("\"limits\""));
 //! ```
 //!
 //! Every alternative computes the same numbers as the generated code (the crate's tests check
@@ -36,25 +40,42 @@ pub mod counts;
 pub mod diff;
 pub mod dual;
 pub mod hand;
+pub mod limits;
 mod report;
 pub mod robot;
 mod timing;
 
 pub use cases::{Function, Inputs, Method};
 pub use counts::{op_counts, OpCount};
-pub use report::{Build, Cell, Report, Row, Section};
-pub use timing::{measure, Measurement, Options};
+pub use limits::Solver;
+pub use report::{
+    BenchRobot, Build, Cell, LimitsCell, LimitsRow, LimitsSection, Report, Row, Section, SolverRow,
+};
+pub use timing::{measure, measure_sweeps, Measurement, Options, Sweep};
 
-/// Times every function by every method over R0's circle, and R1's `J`, `J+H` and `K` over its
-/// poses, in one round-robin run, and returns the report (a few seconds with the default
-/// [`Options`]).
+/// Times every function by every method over R0's circle, R1's `J`, `J+H` and `K` over its
+/// poses, and the ratings functions and preload solvers at their poses, in one round-robin run,
+/// and returns the report (a few seconds with the default [`Options`]). The solver
+/// comparison's accuracy is computed after the timing, untimed.
 pub fn run(options: &Options) -> Report {
     let inputs = Inputs::new();
     let r0 = cases::cases();
     let r1 = cases::r1_cases();
-    let all: Vec<_> = r0.iter().chain(&r1).copied().collect();
-    let measured = measure(&all, &inputs, options);
-    let (m0, m1) = measured.split_at(r0.len());
+    let lim = limits::limits_cases();
+    // kinegen's rows of the solver comparison are the `preloaded` cells, timed once.
+    let solvers: Vec<_> =
+        limits::solver_cases().into_iter().filter(|c| c.solver != Solver::Kinegen).collect();
+    let all: Vec<Sweep> = r0
+        .iter()
+        .chain(&r1)
+        .map(|c| Sweep { sweep: c.sweep, evaluations: inputs.evaluations() })
+        .chain(lim.iter().map(|c| Sweep { sweep: c.sweep, evaluations: limits::CALLS }))
+        .chain(solvers.iter().map(|c| Sweep { sweep: c.sweep, evaluations: limits::CALLS }))
+        .collect();
+    let measured = measure_sweeps(&all, &inputs, options);
+    let (m0, rest) = measured.split_at(r0.len());
+    let (m1, rest) = rest.split_at(r1.len());
+    let (ml, ms) = rest.split_at(lim.len());
     let rows = table(&Function::ALL, &r0, m0);
     Report {
         robot: "R0".to_string(),
@@ -73,6 +94,85 @@ pub fn run(options: &Options) -> Report {
             reference: vec![Method::CentralDiff],
             op_counts: counts::r1_op_counts(),
         },
+        limits: limits_section(&inputs, &lim, ml, &solvers, ms),
+    }
+}
+
+/// The ratings table from its measured cells, and the solver comparison from its measured
+/// rows (kinegen's taken from the `preloaded` cells) with each row's accuracy.
+fn limits_section(
+    inputs: &Inputs,
+    lim: &[limits::LimitsCase],
+    ml: &[Measurement],
+    solvers: &[limits::SolverCase],
+    ms: &[Measurement],
+) -> LimitsSection {
+    use limits::{Bench, LimitsFunction};
+    let rows = LimitsFunction::ALL
+        .into_iter()
+        .map(|function| LimitsRow {
+            function,
+            cells: Bench::ALL
+                .into_iter()
+                .filter_map(|robot| {
+                    let (_, m) = lim
+                        .iter()
+                        .zip(ml)
+                        .find(|(c, _)| c.function == function && c.robot == robot)?;
+                    let error = limits::cell_error(function, robot, &inputs.limits);
+                    Some(LimitsCell { robot, ns: m.median_ns, min_ns: m.min_ns, error })
+                })
+                .collect(),
+        })
+        .collect::<Vec<_>>();
+    let kinegen = |robot| {
+        let row = rows.iter().find(|r| r.function == limits::comparison_row(robot))?;
+        row.cell(robot).map(|c| (c.ns, c.min_ns))
+    };
+    let solver_rows = [Bench::R0, Bench::P5]
+        .into_iter()
+        .flat_map(|robot| {
+            let (kns, kmin) = kinegen(robot).unwrap_or((f64::NAN, f64::NAN));
+            let own = solvers.iter().zip(ms).filter(move |(c, _)| c.robot == robot);
+            core::iter::once((Solver::Kinegen, kns, kmin))
+                .chain(own.map(|(c, m)| (c.solver, m.median_ns, m.min_ns)))
+                .map(move |(solver, ns, min_ns)| SolverRow {
+                    robot,
+                    solver,
+                    ns,
+                    min_ns,
+                    ratio: ns / kns,
+                    accuracy: limits::solver_accuracy(robot, solver),
+                })
+        })
+        .collect();
+    LimitsSection {
+        tau_max: limits::TAU_MAX,
+        preload: limits::PRELOAD,
+        stiffness: limits::ACTUATOR_STIFFNESS,
+        robots: vec![
+            BenchRobot {
+                robot: Bench::R0,
+                setup: "R0 at c = (200, 115.47) mm, F = (1, 1) N, preload signs \
+                        internal_force_signs[0]"
+                    .to_string(),
+            },
+            BenchRobot {
+                robot: Bench::R2,
+                setup: "R2 at X = 0, W = (1, 1, 10) N, N, N·mm (M_z = 10 N·mm for \
+                        *_at_moment), preload signs internal_force_signs[0]"
+                    .to_string(),
+            },
+            BenchRobot {
+                robot: Bench::P5,
+                setup: "5 chains, bases on a pentagon of radius 230.9 mm about c, links 200 mm, \
+                        at c, F = (1, 1) N, preload signs sign(P·1) = +1"
+                    .to_string(),
+            },
+        ],
+        rows,
+        accuracy_poses: "c and the 360 circle poses c + 50 (cos t, sin t) mm".to_string(),
+        solvers: solver_rows,
     }
 }
 

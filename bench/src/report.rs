@@ -1,5 +1,6 @@
 //! The report: R0's timing table with ratios and the generator's operation counts, then R1's
-//! (task "pose") small table and counts ([`Section`]); shown as a text table
+//! (task "pose") small table and counts ([`Section`]), then the actuator-ratings table and the
+//! preload solver comparison ([`LimitsSection`]); shown as a text table
 //! ([`Display`](fmt::Display)) or JSON ([`Report::to_json`]).
 
 use std::fmt;
@@ -8,6 +9,7 @@ use serde::Serialize;
 
 use crate::cases::{Function, Method};
 use crate::counts::OpCount;
+use crate::limits::{Accuracy, Bench, LimitsFunction, Solver};
 
 /// One timed cell: a function computed by a method.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -117,6 +119,205 @@ pub struct Report {
     pub op_counts: Vec<OpCount>,
     /// R1's (task "pose") table and operation counts.
     pub r1: Section,
+    /// The actuator-ratings table and the preload solver comparison.
+    pub limits: LimitsSection,
+}
+
+/// One timed cell of the ratings table: a function on a robot.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LimitsCell {
+    /// The robot.
+    pub robot: Bench,
+    /// Median ns per call.
+    pub ns: f64,
+    /// Fastest sample, ns per call.
+    pub min_ns: f64,
+    /// The error the call returns, if any (marked `†` in the table): then `ns` times the
+    /// diagnosis.
+    pub error: Option<String>,
+}
+
+/// One function's row of the ratings table.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LimitsRow {
+    /// The function.
+    pub function: LimitsFunction,
+    /// Its cells, in [`Bench::ALL`] order, only the robots it applies to.
+    pub cells: Vec<LimitsCell>,
+}
+
+impl LimitsRow {
+    /// The cell of `robot`, if measured.
+    pub fn cell(&self, robot: Bench) -> Option<&LimitsCell> {
+        self.cells.iter().find(|c| c.robot == robot)
+    }
+}
+
+/// A robot of the ratings table and where it is benchmarked.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BenchRobot {
+    /// The robot.
+    pub robot: Bench,
+    /// Its pose and load, in words.
+    pub setup: String,
+}
+
+/// One row of the solver comparison: a solver on one robot's preload problem.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SolverRow {
+    /// The robot.
+    pub robot: Bench,
+    /// The solver.
+    pub solver: Solver,
+    /// Median ns per solve at the robot's timed pose (problem construction included).
+    pub ns: f64,
+    /// Fastest sample, ns per solve.
+    pub min_ns: f64,
+    /// `ns` over kinegen's `preloaded` on the same robot: above 1 the solver is slower.
+    pub ratio: f64,
+    /// Its answers against kinegen's over the accuracy poses.
+    pub accuracy: Accuracy,
+}
+
+/// The actuator-ratings table and the preload solver comparison, timed in the same
+/// round-robin run as the kinematics tables.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LimitsSection {
+    /// Every actuator's rating (N·mm).
+    pub tau_max: f64,
+    /// Every actuator's preload (N·mm).
+    pub preload: f64,
+    /// Every actuator's stiffness (N·mm/rad).
+    pub stiffness: f64,
+    /// The robots, in column order.
+    pub robots: Vec<BenchRobot>,
+    /// The timing table.
+    pub rows: Vec<LimitsRow>,
+    /// The accuracy poses of the solver comparison, in words.
+    pub accuracy_poses: String,
+    /// The solver comparison.
+    pub solvers: Vec<SolverRow>,
+}
+
+impl LimitsSection {
+    /// The row of `function`, if measured.
+    pub fn row(&self, function: LimitsFunction) -> Option<&LimitsRow> {
+        self.rows.iter().find(|r| r.function == function)
+    }
+
+    /// The comparison row of `solver` on `robot`, if measured.
+    pub fn solver(&self, robot: Bench, solver: Solver) -> Option<&SolverRow> {
+        self.solvers.iter().find(|r| r.robot == robot && r.solver == solver)
+    }
+}
+
+/// An error measure: `0` when exactly zero, else three significant digits.
+fn small(v: f64) -> String {
+    if v == 0.0 {
+        "0".to_string()
+    } else {
+        format!("{v:.2e}")
+    }
+}
+
+impl fmt::Display for LimitsSection {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "actuator ratings: τmax = {} N·mm, preload {} N·mm, k = {} N·mm/rad per actuator; \
+             ns per call (d = dimension of the null space)",
+            self.tau_max, self.preload, self.stiffness
+        )?;
+        for r in &self.robots {
+            writeln!(f, "  {}: {}", r.robot.label(), r.setup)?;
+        }
+        const NAME: usize = 26;
+        const COL: usize = 12;
+        write!(f, "{:<NAME$}", "function")?;
+        for b in Bench::ALL {
+            write!(f, "{:>COL$}", b.label())?;
+        }
+        writeln!(f)?;
+        for row in &self.rows {
+            write!(f, "{:<NAME$}", row.function.label())?;
+            for b in Bench::ALL {
+                let text = row.cell(b).map_or("—".to_string(), |c| {
+                    let mark = if c.error.is_some() { "†" } else { " " };
+                    format!("{:.1}{mark}", c.ns)
+                });
+                write!(f, "{text:>COL$}")?;
+            }
+            writeln!(f)?;
+        }
+        for row in &self.rows {
+            for c in row.cells.iter().filter(|c| c.error.is_some()) {
+                let e = c.error.as_deref().unwrap_or_default();
+                writeln!(f, "† {} on {}: Err: {e}", row.function.label(), c.robot.label())?;
+            }
+        }
+        writeln!(f)?;
+        writeln!(
+            f,
+            "preload LP: min u s.t. Jᵀτ = W, |τ_i| ≤ u τmax_i, s_i τ_i ≥ τpre_i; ns per solve at \
+             the timed pose, (×r) = time / kinegen preloaded;"
+        )?;
+        writeln!(
+            f,
+            "accuracy against kinegen, worst over {}: Δu = |u − u_kinegen|, resid = \
+             ‖Jᵀτ − W‖/‖W‖, viol = worst bound violation / τmax",
+            self.accuracy_poses
+        )?;
+        writeln!(
+            f,
+            "{:<10}{:<20}{:>20}{:>10}{:>10}{:>10}{:>10}{:>9}",
+            "robot", "solver", "ns/solve", "u", "max Δu", "resid", "viol", "not opt"
+        )?;
+        for r in &self.solvers {
+            let time = if r.solver == Solver::Kinegen {
+                format!("{:.1}", r.ns)
+            } else {
+                format!("{:.1} (×{:.1})", r.ns, r.ratio)
+            };
+            let a = &r.accuracy;
+            writeln!(
+                f,
+                "{:<10}{:<20}{:>20}{:>10.6}{:>10}{:>10}{:>10}{:>9}",
+                r.robot.label(),
+                r.solver.label(),
+                time,
+                a.u,
+                small(a.du),
+                small(a.residual),
+                small(a.violation),
+                format!("{}/{}", a.not_optimal, a.poses)
+            )?;
+        }
+        for robot in Bench::ALL {
+            let rows: Vec<&SolverRow> = self.solvers.iter().filter(|r| r.robot == robot).collect();
+            let Some(first) = rows.first() else { continue };
+            let a = &first.accuracy;
+            let Some(error) = &a.kinegen_error else { continue };
+            let found: Vec<String> = rows
+                .iter()
+                .filter(|r| r.accuracy.disagree > 0)
+                .map(|r| format!("{} at {}", r.solver.label(), r.accuracy.disagree))
+                .collect();
+            let others = if found.is_empty() {
+                "no other solver finds admissible torques there".to_string()
+            } else {
+                format!("admissible torques (u ≤ 1) found there by {}", found.join(", "))
+            };
+            writeln!(
+                f,
+                "{}: kinegen's preloaded returns Err at {} of {} poses (first: {error}), skipped; \
+                 {others}",
+                robot.label(),
+                a.skipped,
+                a.skipped + a.poses
+            )?;
+        }
+        Ok(())
+    }
 }
 
 impl Report {
@@ -215,6 +416,8 @@ impl fmt::Display for Report {
         write_table(f, &self.rows, &[])?;
         write_counts(f, &self.robot, &self.op_counts)?;
         writeln!(f)?;
-        write!(f, "{}", self.r1)
+        write!(f, "{}", self.r1)?;
+        writeln!(f)?;
+        write!(f, "{}", self.limits)
     }
 }

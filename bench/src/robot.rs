@@ -1,12 +1,12 @@
-//! The robots (the runtime's reference R0 and R1, with their declarations' source for the
-//! generator's operation counts) and the benchmark inputs: R0's circle poses, R1's poses and
-//! fixed torques and stiffnesses.
+//! The robots (the runtime's reference R0, R1 and R2, with their declarations' source for the
+//! generator's operation counts, and the five-chain P5 of the ratings benchmarks) and the
+//! benchmark inputs: R0's circle poses, R1's poses and fixed torques and stiffnesses.
 
 use kinegen::nalgebra::{Vector2, Vector3};
 
-/// R0 (docs/model.md §6) and R1 (docs/model.md §9), the runtime's public reference robots, and
+/// R0 (docs/model.md §6), R1 and R2 (docs/model.md §9), the runtime's public reference robots, and
 /// R0 with moving masses (docs/model.md §12).
-pub use kinegen::reference::{LoadedR0, R0 as Reference, R1};
+pub use kinegen::reference::{LoadedR0, R0 as Reference, R1, R2};
 
 /// R1 with moving masses, for the dynamics benchmarks: R1's geometry, 0.15 kg links with a rod's
 /// inertia (500 kg·mm²), rotors of 50 kg·mm², a 0.3 kg platform with its centre of mass 10 mm
@@ -17,6 +17,21 @@ pub use kinegen::reference::{LoadedR0, R0 as Reference, R1};
 #[chain(base = [-259.8076211353316, -150.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [-51.96152422706632, -30.0], proximal_mass = 0.15, proximal_inertia = 500.0, rotor_inertia = 50.0, distal_mass = 0.15, distal_inertia = 500.0)]
 #[chain(base = [259.8076211353316, -150.0], proximal = 200.0, distal = 200.0, elbow = "left", platform = [51.96152422706632, -30.0], proximal_mass = 0.15, proximal_inertia = 500.0, rotor_inertia = 50.0, distal_mass = 0.15, distal_inertia = 500.0)]
 pub struct LoadedR1;
+
+/// P5: a point robot with five chains, for the preload and stiffness problems whose null space
+/// has more than one dimension (here `5 − 2 = 3`: the linear-programme path of
+/// `kinegen::distribution`). Bases on a regular pentagon of radius 230.9 mm around R0's base
+/// centroid [`CENTRE`] (the first at 90°), links 200 mm, all elbows left: at the centre every
+/// chain stands as R0's do (base distance 230.9 mm, about R0's 230.94), so it is reachable and
+/// well conditioned there (the crate's tests check it).
+#[derive(kinegen::Robot, Debug, Clone, Copy, Default)]
+#[robot(task = "point")]
+#[chain(base = [200.0, 346.3700538379252], proximal = 200.0, distal = 200.0, elbow = "left")]
+#[chain(base = [-19.598949612550967, 186.82207783910053], proximal = 200.0, distal = 200.0, elbow = "left")]
+#[chain(base = [64.28038524566793, -71.33197016325019], proximal = 200.0, distal = 200.0, elbow = "left")]
+#[chain(base = [335.719614754332, -71.33197016325025], proximal = 200.0, distal = 200.0, elbow = "left")]
+#[chain(base = [419.598949612551, 186.82207783910047], proximal = 200.0, distal = 200.0, elbow = "left")]
+pub struct P5;
 
 /// The lap period of the dynamics benchmarks (s): both paths at one lap per second.
 pub const LAP: f64 = 1.0;

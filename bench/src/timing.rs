@@ -8,7 +8,7 @@ use crate::cases::{Case, Inputs};
 /// How long and how often to sample.
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct Options {
-    /// The target duration of one sample (a whole number of sweeps over the 360 poses).
+    /// The target duration of one sample (a whole number of sweeps).
     pub sample_time: Duration,
     /// Samples per case; the report gives their median.
     pub samples: usize,
@@ -41,23 +41,44 @@ pub struct Measurement {
     pub sweeps: u64,
 }
 
-fn time(case: &Case, inputs: &Inputs, sweeps: u64) -> Duration {
+/// One timed sweep: a function of the inputs and how many evaluations one call of it makes (the
+/// divisor of its time).
+#[derive(Copy, Clone, Debug)]
+pub struct Sweep {
+    /// The sweep.
+    pub sweep: fn(&Inputs),
+    /// Evaluations per sweep: 360 poses for the kinematics cases, a few calls at one pose for
+    /// the ratings and preload cases ([`crate::limits`]).
+    pub evaluations: usize,
+}
+
+fn time(sweep: fn(&Inputs), inputs: &Inputs, sweeps: u64) -> Duration {
     let start = Instant::now();
     for _ in 0..sweeps {
-        (case.sweep)(inputs);
+        sweep(inputs);
     }
     start.elapsed()
 }
 
 /// Times every case, in the order given.
 pub fn measure(cases: &[Case], inputs: &Inputs, options: &Options) -> Vec<Measurement> {
+    let sweeps: Vec<Sweep> = cases
+        .iter()
+        .map(|case| Sweep { sweep: case.sweep, evaluations: inputs.evaluations() })
+        .collect();
+    measure_sweeps(&sweeps, inputs, options)
+}
+
+/// Times every sweep, in the order given: each calibrated to the sample time, then all sampled
+/// round-robin; ns per evaluation.
+pub fn measure_sweeps(cases: &[Sweep], inputs: &Inputs, options: &Options) -> Vec<Measurement> {
     let sweeps: Vec<u64> = cases
         .iter()
         .map(|case| {
             // Warm up (caches, branch predictors, frequency), then size the sample.
             let mut n = 1u64;
             loop {
-                let t = time(case, inputs, n);
+                let t = time(case.sweep, inputs, n);
                 if t >= options.sample_time / 4 || n >= 1 << 30 {
                     let per = t.as_secs_f64() / n as f64;
                     break ((options.sample_time.as_secs_f64() / per).ceil() as u64).max(1);
@@ -68,11 +89,10 @@ pub fn measure(cases: &[Case], inputs: &Inputs, options: &Options) -> Vec<Measur
         .collect();
     let samples = options.samples.max(1);
     let mut ns: Vec<Vec<f64>> = vec![Vec::with_capacity(samples); cases.len()];
-    let evaluations = inputs.evaluations() as f64;
     for _ in 0..samples {
         for (i, case) in cases.iter().enumerate() {
-            let t = time(case, inputs, sweeps[i]);
-            ns[i].push(t.as_nanos() as f64 / (sweeps[i] as f64 * evaluations));
+            let t = time(case.sweep, inputs, sweeps[i]);
+            ns[i].push(t.as_nanos() as f64 / (sweeps[i] as f64 * case.evaluations as f64));
         }
     }
     ns.into_iter()
