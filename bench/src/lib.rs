@@ -69,7 +69,7 @@ pub fn run(options: &Options) -> Report {
         .iter()
         .chain(&r1)
         .map(|c| Sweep { sweep: c.sweep, evaluations: inputs.evaluations() })
-        .chain(lim.iter().map(|c| Sweep { sweep: c.sweep, evaluations: limits::CALLS }))
+        .chain(lim.iter().map(|c| Sweep { sweep: c.sweep, evaluations: c.calls }))
         .chain(solvers.iter().map(|c| Sweep { sweep: c.sweep, evaluations: limits::CALLS }))
         .collect();
     let measured = measure_sweeps(&all, &inputs, options);
@@ -120,7 +120,8 @@ fn limits_section(
                         .zip(ml)
                         .find(|(c, _)| c.function == function && c.robot == robot)?;
                     let error = limits::cell_error(function, robot, &inputs.limits);
-                    Some(LimitsCell { robot, ns: m.median_ns, min_ns: m.min_ns, error })
+                    let (ns, min_ns, samples) = (m.median_ns, m.min_ns, m.samples);
+                    Some(LimitsCell { robot, ns, min_ns, samples, error })
                 })
                 .collect(),
         })
@@ -133,20 +134,23 @@ fn limits_section(
         .into_iter()
         .flat_map(|robot| {
             let (kns, kmin) = kinegen(robot).unwrap_or((f64::NAN, f64::NAN));
+            let accuracy: Vec<_> =
+                Solver::ALL.into_iter().zip(limits::solver_accuracy(robot)).collect();
             let own = solvers.iter().zip(ms).filter(move |(c, _)| c.robot == robot);
             core::iter::once((Solver::Kinegen, kns, kmin))
                 .chain(own.map(|(c, m)| (c.solver, m.median_ns, m.min_ns)))
-                .map(move |(solver, ns, min_ns)| SolverRow {
-                    robot,
-                    solver,
-                    ns,
-                    min_ns,
-                    ratio: ns / kns,
-                    accuracy: limits::solver_accuracy(robot, solver),
+                .map(move |(solver, ns, min_ns)| {
+                    let accuracy = accuracy
+                        .iter()
+                        .find(|(s, _)| *s == solver)
+                        .map(|(_, a)| a.clone())
+                        .unwrap_or_default();
+                    SolverRow { robot, solver, ns, min_ns, ratio: ns / kns, accuracy }
                 })
         })
         .collect();
     LimitsSection {
+        samples: ml.iter().chain(ms).map(|m| m.samples).max().unwrap_or(0),
         tau_max: limits::TAU_MAX,
         preload: limits::PRELOAD,
         stiffness: limits::ACTUATOR_STIFFNESS,

@@ -61,6 +61,9 @@ pub const LIGHT: f64 = 0.1;
 /// Calls per timed sweep (the harness reports ns per call).
 pub const CALLS: usize = 8;
 
+/// Calls per sweep of the slow cell, P5's `stiffest` for `λ_min`.
+pub const SLOW_CALLS: usize = 1;
+
 /// One robot at one pose with its load, ratings, preload and stiffnesses.
 #[derive(Clone, Debug)]
 pub struct Setup<const N: usize, const M: usize> {
@@ -180,6 +183,15 @@ impl Bench {
     /// Every robot, in column order.
     pub const ALL: [Bench; 3] = [Bench::R0, Bench::R2, Bench::P5];
 
+    /// The short name (`r0`, `r2`, `p5`), the criterion bench's.
+    pub fn name(self) -> &'static str {
+        match self {
+            Bench::R0 => "r0",
+            Bench::R2 => "r2",
+            Bench::P5 => "p5",
+        }
+    }
+
     /// The column header.
     pub fn label(self) -> &'static str {
         match self {
@@ -231,6 +243,22 @@ impl LimitsFunction {
         LimitsFunction::StiffestDirection,
     ];
 
+    /// The short name, the criterion group's (`limits-rated`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            LimitsFunction::RatedMinMax => "rated",
+            LimitsFunction::Inradius => "inradius",
+            LimitsFunction::InradiusAtMoment => "inradius-moment",
+            LimitsFunction::Polygon => "polygon",
+            LimitsFunction::PolygonAtMoment => "polygon-moment",
+            LimitsFunction::Signs => "signs",
+            LimitsFunction::Preloaded => "preloaded",
+            LimitsFunction::PreloadedLight => "preloaded-light",
+            LimitsFunction::StiffestMinEigenvalue => "stiffest-min",
+            LimitsFunction::StiffestDirection => "stiffest-dir",
+        }
+    }
+
     /// What it computes, for the table.
     pub fn label(self) -> &'static str {
         match self {
@@ -269,6 +297,17 @@ impl Solver {
     /// Every solver, in table order.
     pub const ALL: [Solver; 4] =
         [Solver::Kinegen, Solver::Microlp, Solver::Clarabel, Solver::ClarabelTight];
+
+    /// The short name, the criterion bench's (`kinegen`, `microlp`, `clarabel`,
+    /// `clarabel-tight`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Solver::Kinegen => "kinegen",
+            Solver::Microlp => "microlp",
+            Solver::Clarabel => "clarabel",
+            Solver::ClarabelTight => "clarabel-tight",
+        }
+    }
 
     /// The row label.
     pub fn label(self) -> &'static str {
@@ -450,38 +489,51 @@ pub fn residual<const N: usize, const M: usize>(s: &Setup<N, M>, a: &Solved<N>) 
     (s.j.transpose() * a.tau - s.w).norm() / s.w.norm()
 }
 
-/// `solver` against kinegen over `setups`; the first is the timed pose. Poses where kinegen
-/// has no answer are skipped, but counted, and so is the solver's disagreement there.
-pub fn accuracy<const N: usize, const M: usize>(solver: Solver, setups: &[Setup<N, M>]) -> Accuracy
+/// Every solver of `solvers` against kinegen over `setups` (the first is the timed pose), in
+/// the order given. Poses where kinegen has no answer are skipped, but counted, and so is each
+/// solver's disagreement there.
+pub fn accuracy<const N: usize, const M: usize>(
+    solvers: &[Solver],
+    setups: &[Setup<N, M>],
+) -> Vec<Accuracy>
 where
     Const<M>: TaskDim,
 {
-    let mut acc = Accuracy { u: f64::NAN, ..Accuracy::default() };
+    let mut out = vec![Accuracy { u: f64::NAN, ..Accuracy::default() }; solvers.len()];
     for (n, s) in setups.iter().enumerate() {
-        let reference = match preloaded(&s.j, &s.w, &s.limits) {
-            Ok(r) => r,
-            Err(e) => {
-                acc.skipped += 1;
-                acc.kinegen_error.get_or_insert_with(|| e.to_string());
-                let found = solve(solver, s).is_some_and(|a| a.u <= 1.0 + 1e-9);
-                acc.disagree += usize::from(solver != Solver::Kinegen && found);
+        let reference = preloaded(&s.j, &s.w, &s.limits);
+        for (&solver, acc) in solvers.iter().zip(out.iter_mut()) {
+            let answer = match (&reference, solver) {
+                (Ok(r), Solver::Kinegen) => {
+                    Some(Solved { tau: r.tau, u: r.utilisation, optimal: true })
+                }
+                (Err(_), Solver::Kinegen) => None,
+                _ => solve(solver, s),
+            };
+            let reference = match &reference {
+                Ok(r) => r,
+                Err(e) => {
+                    acc.skipped += 1;
+                    acc.kinegen_error.get_or_insert_with(|| e.to_string());
+                    acc.disagree += usize::from(answer.is_some_and(|a| a.u <= 1.0 + 1e-9));
+                    continue;
+                }
+            };
+            acc.poses += 1;
+            let Some(a) = answer else {
+                acc.not_optimal += 1;
                 continue;
+            };
+            if n == 0 {
+                acc.u = a.u;
             }
-        };
-        acc.poses += 1;
-        let Some(a) = solve(solver, s) else {
-            acc.not_optimal += 1;
-            continue;
-        };
-        if n == 0 {
-            acc.u = a.u;
+            acc.not_optimal += usize::from(!a.optimal);
+            acc.du = acc.du.max((a.u - reference.utilisation).abs());
+            acc.residual = acc.residual.max(residual(s, &a));
+            acc.violation = acc.violation.max(violation(s, &a));
         }
-        acc.not_optimal += usize::from(!a.optimal);
-        acc.du = acc.du.max((a.u - reference.utilisation).abs());
-        acc.residual = acc.residual.max(residual(s, &a));
-        acc.violation = acc.violation.max(violation(s, &a));
     }
-    acc
+    out
 }
 
 /// The accuracy poses of a point robot: the timed pose (`c`) and R0's 360 circle poses, each
@@ -498,20 +550,23 @@ pub fn circle_setups<const N: usize>(
         .collect()
 }
 
-/// Sweeps of [`CALLS`] calls on one robot's [`Setup`], black-boxing input and output.
+/// Sweeps of `$calls` calls ([`CALLS`] unless given) on one robot's [`Setup`], black-boxing
+/// input and output.
 macro_rules! limit_sweeps {
-    ($($(#[$doc:meta])* $name:ident: $robot:ident => |$s:ident| $call:expr;)*) => {
+    ($($(#[$doc:meta])* $name:ident: $robot:ident $(* $calls:expr)? => |$s:ident| $call:expr;)*) => {
         $(
             $(#[$doc])*
             #[inline(never)]
             pub fn $name(inp: &Inputs) {
-                for _ in 0..CALLS {
+                for _ in 0..limit_sweeps!(@calls $($calls)?) {
                     let $s = black_box(&inp.limits.$robot);
                     let _ = black_box($call);
                 }
             }
         )*
     };
+    (@calls) => { CALLS };
+    (@calls $calls:expr) => { $calls };
 }
 
 limit_sweeps! {
@@ -554,7 +609,8 @@ limit_sweeps! {
     /// R2's `stiffest` for `λ_min(K)`.
     stiffest_min_r2: r2 => |s| stiffest(&R2, &s.x, &s.w, &s.k, &s.ratings, StiffnessTarget::MinEigenvalue).ok();
     /// P5's `stiffest` for `λ_min(K)`.
-    stiffest_min_p5: p5 => |s| stiffest(&P5, &s.x, &s.w, &s.k, &s.ratings, StiffnessTarget::MinEigenvalue).ok();
+    /// One call per sweep: Kelley's cutting planes take about 0.1 s.
+    stiffest_min_p5: p5 * SLOW_CALLS => |s| stiffest(&P5, &s.x, &s.w, &s.k, &s.ratings, StiffnessTarget::MinEigenvalue).ok();
     /// R0's `stiffest` along x.
     stiffest_dir_r0: r0 => |s| stiffest(&Reference, &s.x, &s.w, &s.k, &s.ratings, StiffnessTarget::Direction(s.direction)).ok();
     /// R2's `stiffest` along x.
@@ -631,15 +687,17 @@ pub struct LimitsCase {
     pub function: LimitsFunction,
     /// On which robot.
     pub robot: Bench,
-    /// [`CALLS`] calls.
+    /// `calls` calls.
     pub sweep: fn(&Inputs),
+    /// Calls per sweep: [`CALLS`], or [`SLOW_CALLS`] for the slow cell.
+    pub calls: usize,
 }
 
 /// Every cell of the ratings table, in table order.
 pub fn limits_cases() -> Vec<LimitsCase> {
     use Bench::{P5 as Q5, R0 as Q0, R2 as Q2};
     use LimitsFunction as F;
-    let case = |function, robot, sweep| LimitsCase { function, robot, sweep };
+    let case = |function, robot, sweep| LimitsCase { function, robot, sweep, calls: CALLS };
     vec![
         case(F::RatedMinMax, Q0, rated_r0 as fn(&Inputs)),
         case(F::RatedMinMax, Q2, rated_r2),
@@ -660,7 +718,7 @@ pub fn limits_cases() -> Vec<LimitsCase> {
         case(F::PreloadedLight, Q5, preloaded_light_p5),
         case(F::StiffestMinEigenvalue, Q0, stiffest_min_r0),
         case(F::StiffestMinEigenvalue, Q2, stiffest_min_r2),
-        case(F::StiffestMinEigenvalue, Q5, stiffest_min_p5),
+        LimitsCase { calls: SLOW_CALLS, ..case(F::StiffestMinEigenvalue, Q5, stiffest_min_p5) },
         case(F::StiffestDirection, Q0, stiffest_dir_r0),
         case(F::StiffestDirection, Q2, stiffest_dir_r2),
         case(F::StiffestDirection, Q5, stiffest_dir_p5),
@@ -703,14 +761,16 @@ pub fn comparison_row(robot: Bench) -> LimitsFunction {
     }
 }
 
-/// The accuracy of `solver` on `robot`'s preload problem of the comparison over its accuracy
-/// poses ([`circle_setups`]; R2, not in the comparison, at its one pose).
-pub fn solver_accuracy(robot: Bench, solver: Solver) -> Accuracy {
+/// The accuracy of every solver ([`Solver::ALL`], in that order) on `robot`'s preload problem
+/// of the comparison over its accuracy poses ([`circle_setups`]; R2, not in the comparison, at
+/// its one pose under the light load).
+pub fn solver_accuracy(robot: Bench) -> Vec<Accuracy> {
+    let all = &Solver::ALL;
     match robot {
-        Bench::R0 => accuracy(solver, &circle_setups(&Reference, LIGHT, first_signs)),
-        Bench::P5 => accuracy(solver, &circle_setups(&P5, 1.0, projected_signs)),
+        Bench::R0 => accuracy(all, &circle_setups(&Reference, LIGHT, first_signs)),
+        Bench::P5 => accuracy(all, &circle_setups(&P5, 1.0, projected_signs)),
         Bench::R2 => accuracy(
-            solver,
+            all,
             &[Setup::new(&R2, Vector3::zeros(), Vector3::from(R2_WRENCH) * LIGHT, first_signs)],
         ),
     }

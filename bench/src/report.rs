@@ -132,6 +132,8 @@ pub struct LimitsCell {
     pub ns: f64,
     /// Fastest sample, ns per call.
     pub min_ns: f64,
+    /// Samples of the median: the report's, or fewer for a slow cell (marked `‡`).
+    pub samples: usize,
     /// The error the call returns, if any (marked `†` in the table): then `ns` times the
     /// diagnosis.
     pub error: Option<String>,
@@ -183,6 +185,8 @@ pub struct SolverRow {
 /// round-robin run as the kinematics tables.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct LimitsSection {
+    /// Samples per cell (the median is reported), as the kinematics tables'.
+    pub samples: usize,
     /// Every actuator's rating (N·mm).
     pub tau_max: f64,
     /// Every actuator's preload (N·mm).
@@ -242,7 +246,11 @@ impl fmt::Display for LimitsSection {
             write!(f, "{:<NAME$}", row.function.label())?;
             for b in Bench::ALL {
                 let text = row.cell(b).map_or("—".to_string(), |c| {
-                    let mark = if c.error.is_some() { "†" } else { " " };
+                    let mark = match (&c.error, c.samples < self.samples) {
+                        (Some(_), _) => "†",
+                        (None, true) => "‡",
+                        _ => " ",
+                    };
                     format!("{:.1}{mark}", c.ns)
                 });
                 write!(f, "{text:>COL$}")?;
@@ -253,6 +261,10 @@ impl fmt::Display for LimitsSection {
             for c in row.cells.iter().filter(|c| c.error.is_some()) {
                 let e = c.error.as_deref().unwrap_or_default();
                 writeln!(f, "† {} on {}: Err: {e}", row.function.label(), c.robot.label())?;
+            }
+            for c in row.cells.iter().filter(|c| c.error.is_none() && c.samples < self.samples) {
+                let (name, robot) = (row.function.label(), c.robot.label());
+                writeln!(f, "‡ {name} on {robot}: median of {} samples of one call", c.samples)?;
             }
         }
         writeln!(f)?;

@@ -30,6 +30,13 @@ impl Options {
     }
 }
 
+/// The time a case slower than the sample time is sampled for, at most (but see
+/// [`MIN_SAMPLES`]).
+pub const SLOW_BUDGET: Duration = Duration::from_millis(500);
+
+/// The fewest samples of any case (fewer only if [`Options::samples`] asks for fewer).
+pub const MIN_SAMPLES: usize = 5;
+
 /// The measured time of one case.
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct Measurement {
@@ -39,6 +46,8 @@ pub struct Measurement {
     pub min_ns: f64,
     /// Sweeps per sample.
     pub sweeps: u64,
+    /// Samples taken: [`Options::samples`], fewer for a slow case ([`SLOW_BUDGET`]).
+    pub samples: usize,
 }
 
 /// One timed sweep: a function of the inputs and how many evaluations one call of it makes (the
@@ -70,9 +79,11 @@ pub fn measure(cases: &[Case], inputs: &Inputs, options: &Options) -> Vec<Measur
 }
 
 /// Times every sweep, in the order given: each calibrated to the sample time, then all sampled
-/// round-robin; ns per evaluation.
+/// round-robin; ns per evaluation. A sweep longer than the sample time takes one sweep per
+/// sample and only as many samples as fit in [`SLOW_BUDGET`] (at least [`MIN_SAMPLES`]).
 pub fn measure_sweeps(cases: &[Sweep], inputs: &Inputs, options: &Options) -> Vec<Measurement> {
-    let sweeps: Vec<u64> = cases
+    // Per case: sweeps per sample, and the calibrated time of one sweep (s).
+    let (sweeps, calibration): (Vec<u64>, Vec<f64>) = cases
         .iter()
         .map(|case| {
             // Warm up (caches, branch predictors, frequency), then size the sample.
@@ -81,16 +92,36 @@ pub fn measure_sweeps(cases: &[Sweep], inputs: &Inputs, options: &Options) -> Ve
                 let t = time(case.sweep, inputs, n);
                 if t >= options.sample_time / 4 || n >= 1 << 30 {
                     let per = t.as_secs_f64() / n as f64;
-                    break ((options.sample_time.as_secs_f64() / per).ceil() as u64).max(1);
+                    let sweeps = (options.sample_time.as_secs_f64() / per).ceil() as u64;
+                    break (sweeps.max(1), per);
                 }
                 n *= 2;
             }
         })
-        .collect();
+        .unzip();
     let samples = options.samples.max(1);
+    // A case slower than the sample time (one sweep per sample) is sampled only until it has
+    // spent SLOW_BUDGET, but at least MIN_SAMPLES times, so that one slow case cannot stretch
+    // the run.
+    let budget: Vec<usize> = sweeps
+        .iter()
+        .zip(&calibration)
+        .map(|(&n, &per)| {
+            let sample = per * n as f64;
+            if sample <= options.sample_time.as_secs_f64() * 2.0 {
+                samples
+            } else {
+                let fit = (SLOW_BUDGET.as_secs_f64() / sample).ceil() as usize;
+                samples.min(fit.max(MIN_SAMPLES))
+            }
+        })
+        .collect();
     let mut ns: Vec<Vec<f64>> = vec![Vec::with_capacity(samples); cases.len()];
-    for _ in 0..samples {
+    for round in 0..samples {
         for (i, case) in cases.iter().enumerate() {
+            if round >= budget[i] {
+                continue;
+            }
             let t = time(case.sweep, inputs, sweeps[i]);
             ns[i].push(t.as_nanos() as f64 / (sweeps[i] as f64 * case.evaluations as f64));
         }
@@ -104,7 +135,7 @@ pub fn measure_sweeps(cases: &[Sweep], inputs: &Inputs, options: &Options) -> Ve
             } else {
                 0.5 * (v[v.len() / 2 - 1] + v[v.len() / 2])
             };
-            Measurement { median_ns: median, min_ns: v[0], sweeps }
+            Measurement { median_ns: median, min_ns: v[0], sweeps, samples: v.len() }
         })
         .collect()
 }
