@@ -9,8 +9,9 @@ use crate::{counts, Build, Options};
 
 /// Times kinegen's generated code against num-dual, central differences and hand-written code.
 ///
-/// Sweeps the reference robots R0 and R1 (about two seconds) and prints ns per evaluation,
-/// ratios to the generated code and the generator's operation counts. Run it with
+/// Sweeps the reference robots R0 and R1 and times the actuator-ratings functions and preload
+/// solvers (about eight seconds), and prints ns per evaluation, ratios to the generated code,
+/// the generator's operation counts, and the solvers' accuracy. Run it with
 /// `cargo run --release -p kinegen-bench`: a debug build's numbers mean little.
 #[derive(Parser, Debug, Clone, PartialEq, Eq)]
 #[command(name = "kinegen-bench", version)]

@@ -51,11 +51,11 @@ pub use limits::Solver;
 pub use report::{
     BenchRobot, Build, Cell, LimitsCell, LimitsRow, LimitsSection, Report, Row, Section, SolverRow,
 };
-pub use timing::{measure, measure_sweeps, Measurement, Options, Sweep};
+pub use timing::{measure, measure_sweeps, Measurement, Options, Sweep, MIN_SAMPLES, SLOW_BUDGET};
 
 /// Times every function by every method over R0's circle, R1's `J`, `J+H` and `K` over its
 /// poses, and the ratings functions and preload solvers at their poses, in one round-robin run,
-/// and returns the report (a few seconds with the default [`Options`]). The solver
+/// and returns the report (about eight seconds with the default [`Options`]). The solver
 /// comparison's accuracy is computed after the timing, untimed.
 pub fn run(options: &Options) -> Report {
     let inputs = Inputs::new();

@@ -15,7 +15,7 @@ pub struct Options {
 }
 
 impl Default for Options {
-    /// 2 ms samples, 51 of them: about two seconds for the whole table. Short samples, many of
+    /// 2 ms samples, 51 of them: about eight seconds for all the tables. Short samples, many of
     /// them, round-robin: a time slice lost to another process spoils a few samples, which the
     /// median ignores, instead of one case's whole measurement.
     fn default() -> Self {
