@@ -61,7 +61,8 @@ pub const LIGHT: f64 = 0.1;
 /// Calls per timed sweep (the harness reports ns per call).
 pub const CALLS: usize = 8;
 
-/// Calls per sweep of the slow cell, P5's `stiffest` for `λ_min`.
+/// Calls per sweep of the slowest cell, P5's `stiffest` for `λ_min` (Kelley's cutting planes:
+/// a few hundred µs a call).
 pub const SLOW_CALLS: usize = 1;
 
 /// One robot at one pose with its load, ratings, preload and stiffnesses.
@@ -609,7 +610,7 @@ limit_sweeps! {
     /// R2's `stiffest` for `λ_min(K)`.
     stiffest_min_r2: r2 => |s| stiffest(&R2, &s.x, &s.w, &s.k, &s.ratings, StiffnessTarget::MinEigenvalue).ok();
     /// P5's `stiffest` for `λ_min(K)`.
-    /// One call per sweep: Kelley's cutting planes take about 0.1 s.
+    /// One call per sweep: Kelley's cutting planes, a linear programme per cut.
     stiffest_min_p5: p5 * SLOW_CALLS => |s| stiffest(&P5, &s.x, &s.w, &s.k, &s.ratings, StiffnessTarget::MinEigenvalue).ok();
     /// R0's `stiffest` along x.
     stiffest_dir_r0: r0 => |s| stiffest(&Reference, &s.x, &s.w, &s.k, &s.ratings, StiffnessTarget::Direction(s.direction)).ok();

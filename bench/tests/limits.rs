@@ -123,12 +123,10 @@ fn r0_comparison_accuracy_holds_over_the_circle() {
 }
 
 /// Every circle pose of P5's comparison that the direct solvers find feasible (`u ≤ 1`),
-/// kinegen's `preloaded` should solve too. At the time of writing it returns
-/// `Err(SolverFailed)` at 52 of the 361 poses: microlp gives up on the null-space rows, whose
-/// entries include rounding-level coefficients where the exact basis has zeros (a constraint
-/// spanning ~1e18 in magnitude).
+/// kinegen's `preloaded` solves too. A formulation in null-space coordinates failed at 52 of the
+/// 361 poses (microlp gave up on rows whose rounding-level coefficients stood where the exact
+/// basis has zeros); this keeps it from coming back.
 #[test]
-#[ignore = "runtime: preloaded returns SolverFailed at 52 feasible P5 circle poses"]
 fn preloaded_solves_every_feasible_p5_circle_pose() {
     let setups = circle_setups(&P5, 1.0, projected_signs);
     let failures: Vec<usize> = setups

@@ -276,10 +276,11 @@ pub(super) fn largest_scale(bounds: &[Bound]) -> Option<f64> {
 /// Without a preload it is [`rated_min_max`] with the ratings enforced. With one, `τ` is the
 /// rated min-max torque moved along the null space just far enough to meet the preload: for
 /// a one-dimensional (or zero-dimensional) null space that is the clamp of one scalar to an
-/// interval, closed-form and allocation-free; for `N − M ≥ 2` a linear programme in the
-/// null-space coordinates, solved by the simplex method of the `microlp` crate (feature `lp`,
-/// on by default). Equilibrium holds to rounding in both (the null-space form cannot break
-/// it), and every bound to `1e-9 · τmax_i`.
+/// interval, closed-form and allocation-free (equilibrium holds to rounding: the null-space
+/// form cannot break it); for `N − M ≥ 2` a linear programme in the torques (the ratings and
+/// the preload as variable bounds, `Jᵀτ = W` as equality rows), solved by the simplex method of
+/// the `microlp` crate (feature `lp`, on by default), whose vertex solution balances the load
+/// to rounding after one minimum-norm correction. Every bound holds to `1e-9 · τmax_i`.
 ///
 /// # Errors
 /// [`DistributionError::NonFiniteInput`] for a non-finite entry of `j` or `w`;
@@ -313,15 +314,18 @@ pub fn preloaded<const N: usize, const M: usize>(
 where
     Const<M>: TaskDim,
 {
-    let space = Admissible::new(j, w, limits)?;
-    let t = space.least_utilisation()?;
-    Ok(space.at(&t))
+    Admissible::new(j, w, limits)?.least_utilisation()
 }
 
 /// The admissible set `{τ_r + B t}` of [`preloaded`] at one pose and load, shared with
 /// [`stiffest`](super::stiffest).
-pub(super) struct Admissible<'a, const N: usize> {
+pub(super) struct Admissible<'a, const N: usize, const M: usize> {
     pub(super) limits: &'a Limits<N>,
+    /// `J` and the load `W`, for the linear programmes, which work on the torques directly.
+    #[cfg_attr(not(feature = "lp"), allow(dead_code))]
+    pub(super) j: SMatrix<f64, N, M>,
+    #[cfg_attr(not(feature = "lp"), allow(dead_code))]
+    pub(super) w: SVector<f64, M>,
     /// `τ_r`, the rated min-max torques (N·mm).
     pub(super) base: SVector<f64, N>,
     /// `1 / u*` of `τ_r`.
@@ -334,15 +338,15 @@ pub(super) struct Admissible<'a, const N: usize> {
 /// A point of the null-space coordinates `t` (only the first `d` entries are used).
 pub(super) type Coords<const N: usize> = SVector<f64, N>;
 
-impl<'a, const N: usize> Admissible<'a, N> {
-    pub(super) fn new<const M: usize>(
+impl<'a, const N: usize, const M: usize> Admissible<'a, N, M>
+where
+    Const<M>: TaskDim,
+{
+    pub(super) fn new(
         j: &SMatrix<f64, N, M>,
         w: &SVector<f64, M>,
         limits: &'a Limits<N>,
-    ) -> Result<Self, DistributionError>
-    where
-        Const<M>: TaskDim,
-    {
+    ) -> Result<Self, DistributionError> {
         if j.iter().chain(w.iter()).any(|v| !v.is_finite()) {
             return Err(DistributionError::NonFiniteInput);
         }
@@ -357,7 +361,15 @@ impl<'a, const N: usize> Admissible<'a, N> {
         if !rated.utilisation.is_finite() {
             return Err(rank_deficient());
         }
-        Ok(Admissible { limits, base: rated.tau, load_margin: 1.0 / rated.utilisation, basis, d })
+        Ok(Admissible {
+            limits,
+            j: *j,
+            w: *w,
+            base: rated.tau,
+            load_margin: 1.0 / rated.utilisation,
+            basis,
+            d,
+        })
     }
 
     /// `τ = τ_r + B t` and its utilisation.
@@ -409,21 +421,26 @@ impl<'a, const N: usize> Admissible<'a, N> {
         DistributionError::Infeasible { cause, preload_scale, load_margin: self.load_margin }
     }
 
-    /// The admissible `t` of least utilisation.
-    fn least_utilisation(&self) -> Result<Coords<N>, DistributionError> {
+    /// The admissible torques of least utilisation.
+    pub(super) fn least_utilisation(&self) -> Result<Rated<f64, N>, DistributionError> {
         let mut t = Coords::<N>::zeros();
         if self.d <= 1 {
             // u is convex in t with its minimum at t = 0 (the rated min-max), so over an
             // interval the minimum is at the clamp of 0.
             let (lo, hi) = self.line_interval()?;
             t[0] = 0.0f64.clamp(lo, hi);
-            return Ok(t);
+            return Ok(self.at(&t));
         }
         if self.limits.preload.is_none() {
             // Without a preload the rated min-max is the optimum; only its utilisation can fail.
-            return if self.load_margin >= 1.0 { Ok(t) } else { Err(self.infeasible(true, 0.0)) };
+            return if self.load_margin >= 1.0 {
+                Ok(self.at(&t))
+            } else {
+                Err(self.infeasible(true, 0.0))
+            };
         }
-        super::lp::least_utilisation(self)
+        let tau = super::lp::least_utilisation(self)?;
+        Ok(Rated { utilisation: utilisation(&tau, &self.limits.tau_max), tau })
     }
 }
 

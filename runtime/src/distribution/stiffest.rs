@@ -4,6 +4,7 @@
 use nalgebra::{ComplexField, Const, Matrix2, Matrix3, SMatrix, SVector, SymmetricEigen};
 
 use super::limits::{Admissible, Coords, Limits};
+use super::lp::TorqueFamily;
 use super::task::TaskDim;
 use super::{checked_jacobian, length_scale, DistributionError};
 use crate::ParallelRobot;
@@ -57,8 +58,11 @@ const SEARCH_TOLERANCE: f64 = 1e-13;
 /// - one-dimensional null space, pose task: a golden-section search of the concave `λ_min` of
 ///   the 3×3 family over the interval, to a relative `1e-13` of its width;
 /// - the direction target: the end of the interval that the slope points to;
-/// - larger null spaces (feature `lp`): a linear programme for the direction target and a
-///   cutting-plane method over linear programmes (Kelley's) for `λ_min`, to `1e-9` of `|K|`.
+/// - larger null spaces (feature `lp`): with `K(τ) = K(0) + Σ_i τ_i (K(e_i) − K(0))` in the
+///   torques, a linear programme for the direction target and a cutting-plane method over
+///   linear programmes (Kelley's) for `λ_min`, to `1e-9` of the size of `K` over the
+///   admissible set. That costs tens of milliseconds for five chains (the bench measures it):
+///   plan with it, do not call it per control tick.
 ///
 /// Where the objective is flat along the admissible set (the direction target when `vᵀKv` does
 /// not depend on the null space) the least-utilisation torques of
@@ -130,22 +134,14 @@ where
             1.0
         }
     });
-    let family = Family {
-        k0: robot.stiffness(x, &space.base, k),
-        dk: core::array::from_fn(|jj| {
-            if jj < space.d {
-                robot.stiffness(x, &(space.base + space.basis[jj]), k)
-                    - robot.stiffness(x, &space.base, k)
-            } else {
-                SMatrix::zeros()
-            }
-        }),
-        d: space.d,
-    };
-    let t = if space.d <= 1 {
+    let tau = if space.d <= 1 {
         let (lo, hi) = space.line_interval()?;
+        // K along the line τ_r + t b_0 (b_0 = 0 without a null space).
+        let dir = if space.d == 1 { space.basis[0] } else { SVector::zeros() };
+        let at_base = robot.stiffness(x, &space.base, k);
+        let slope = robot.stiffness(x, &(space.base + dir), k) - at_base;
+        let (k0, k1) = (d * at_base * d, d * slope * d);
         let mut t = Coords::<N>::zeros();
-        let (k0, k1) = (d * family.k0 * d, d * family.dk[0] * d);
         t[0] = match target {
             StiffnessTarget::Direction(v) => {
                 let slope = (v.transpose() * k1 * v)[0];
@@ -160,36 +156,24 @@ where
             _ if M == 2 => max_min_eigenvalue_2(&k0, &k1).clamp(lo, hi),
             _ => golden_section(|t| min_eigenvalue(&(k0 + k1 * t)), lo, hi),
         };
-        t
+        space.at(&t).tau
     } else {
-        super::lp::stiffest(&space, &family, &d, &target)?
+        let zero = robot.stiffness(x, &SVector::zeros(), k);
+        let torque_family = TorqueFamily {
+            k0: zero,
+            a: core::array::from_fn(|i| {
+                robot.stiffness(x, &SVector::from_fn(|r, _| f64::from(u8::from(r == i))), k) - zero
+            }),
+        };
+        super::lp::stiffest(&space, &torque_family, &d, &target)?
     };
-    let rated = space.at(&t);
-    let stiffness = robot.stiffness(x, &rated.tau, k);
+    let rated_u = super::rated::utilisation(&tau, &limits.tau_max);
+    let stiffness = robot.stiffness(x, &tau, k);
     let value = match target {
         StiffnessTarget::Direction(v) => (v.transpose() * stiffness * v)[0],
         _ => min_eigenvalue(&(d * stiffness * d)),
     };
-    Ok(Stiffest { tau: rated.tau, utilisation: rated.utilisation, stiffness, value })
-}
-
-/// `K(t) = k0 + Σ_j t_j dk_j` over the first `d` null-space coordinates.
-pub(super) struct Family<const N: usize, const M: usize> {
-    pub(super) k0: SMatrix<f64, M, M>,
-    pub(super) dk: [SMatrix<f64, M, M>; N],
-    #[cfg_attr(not(feature = "lp"), allow(dead_code))]
-    pub(super) d: usize,
-}
-
-impl<const N: usize, const M: usize> Family<N, M> {
-    #[cfg_attr(not(feature = "lp"), allow(dead_code))]
-    pub(super) fn at(&self, t: &Coords<N>) -> SMatrix<f64, M, M> {
-        let mut k = self.k0;
-        for j in 0..self.d {
-            k += self.dk[j] * t[j];
-        }
-        k
-    }
+    Ok(Stiffest { tau, utilisation: rated_u, stiffness, value })
 }
 
 /// `λ_min` of a symmetric `M×M` matrix.
