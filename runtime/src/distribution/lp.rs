@@ -18,6 +18,7 @@ use super::task::TaskDim;
 use super::DistributionError;
 
 /// `K(τ) = k0 + Σ_i τ_i a_i`: the stiffness as an affine function of the torques.
+#[cfg_attr(not(feature = "lp"), allow(dead_code))]
 pub(super) struct TorqueFamily<const N: usize, const M: usize> {
     pub(super) k0: SMatrix<f64, M, M>,
     pub(super) a: [SMatrix<f64, M, M>; N],
