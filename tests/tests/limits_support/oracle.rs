@@ -63,17 +63,44 @@ pub struct Polyhedron {
     pub n: usize,
     pub g: Vec<Point>,
     pub h: Vec<f64>,
+    /// For a bound on one actuator's torque: `(actuator, sign, rating)`, the row bounding
+    /// `sign · τ_i` from above (a rating) or from below (a preload).
+    pub tag: Vec<Option<(usize, f64, bool)>>,
+}
+
+/// Whether two bounds of one actuator cannot both be active at a vertex that matters: a
+/// rating from above and from below (`τ_i = u τmax_i = −u τmax_i` needs `u = 0`, or
+/// `τmax_i = −τmax_i`), or a preload `s τ_i ≥ α τpre_i` with the rating on the other side
+/// (`s τ_i = −u τmax_i`, so `u = 0` or `α τpre_i < 0`). Callers handle `u* = 0` themselves and
+/// clamp `α` at 0, so skipping these pairs loses no optimum, and halves the enumeration.
+fn exclusive(a: Option<(usize, f64, bool)>, b: Option<(usize, f64, bool)>) -> bool {
+    match (a, b) {
+        (Some((i, sa, ra)), Some((k, sb, rb))) if i == k => match (ra, rb) {
+            (true, true) => sa != sb,
+            (true, false) | (false, true) => sa == -sb,
+            (false, false) => false,
+        },
+        _ => false,
+    }
 }
 
 impl Polyhedron {
     pub fn new(n: usize) -> Self {
         assert!(n >= 1 && n <= MAXV);
-        Polyhedron { n, g: Vec::new(), h: Vec::new() }
+        Polyhedron { n, g: Vec::new(), h: Vec::new(), tag: Vec::new() }
     }
 
     pub fn push(&mut self, g: Point, h: f64) {
         self.g.push(g);
         self.h.push(h);
+        self.tag.push(None);
+    }
+
+    /// A bound on actuator `i`: `sign · τ_i ≤ …` (`rating`) or `sign · τ_i ≥ …` (a preload).
+    pub fn push_bound(&mut self, g: Point, h: f64, i: usize, sign: f64, rating: bool) {
+        self.g.push(g);
+        self.h.push(h);
+        self.tag.push(Some((i, sign, rating)));
     }
 
     /// Whether `x` meets every row, to a relative `1e-10` of the row's terms (the rows here are
@@ -113,7 +140,8 @@ impl Polyhedron {
         }
         let mut reduced = [[0.0; MAXV + 1]; MAXV];
         let mut pivots = [0usize; MAXV];
-        self.descend(0, 0, &scale, &mut reduced, &mut pivots, keep, visit);
+        let mut chosen = [0usize; MAXV];
+        self.descend(0, 0, &scale, &mut reduced, &mut pivots, &mut chosen, keep, visit);
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -124,6 +152,7 @@ impl Polyhedron {
         scale: &Point,
         reduced: &mut [[f64; MAXV + 1]; MAXV],
         pivots: &mut [usize; MAXV],
+        chosen: &mut [usize; MAXV],
         keep: &mut dyn FnMut(&Point) -> bool,
         visit: &mut dyn FnMut(&Point),
     ) {
@@ -148,6 +177,9 @@ impl Polyhedron {
         }
         let rows = self.g.len();
         for r in from..rows + depth + 1 - n {
+            if chosen[..depth].iter().any(|&q| exclusive(self.tag[q], self.tag[r])) {
+                continue;
+            }
             let mut row = [0.0; MAXV + 1];
             for k in 0..n {
                 row[k] = self.g[r][k] / scale[k];
@@ -175,7 +207,8 @@ impl Polyhedron {
             }
             reduced[depth] = row;
             pivots[depth] = pc;
-            self.descend(depth + 1, r + 1, scale, reduced, pivots, keep, visit);
+            chosen[depth] = r;
+            self.descend(depth + 1, r + 1, scale, reduced, pivots, chosen, keep, visit);
         }
     }
 
@@ -351,7 +384,7 @@ fn utilisation_lp<const N: usize>(aff: &Affine<N>, spec: &Spec<N>, preload: bool
         for sign in [1.0, -1.0] {
             let (mut g, c) = torque_row(aff, &spec.tau_max, i, sign);
             g[aff.d] = -1.0;
-            p.push(g, -c);
+            p.push_bound(g, -c, i, sign, true);
         }
     }
     if preload {
@@ -359,7 +392,7 @@ fn utilisation_lp<const N: usize>(aff: &Affine<N>, spec: &Spec<N>, preload: bool
             for i in 0..N {
                 // s_i τ_i ≥ τpre_i  ⇔  −s_i τ_i / m_i ≤ −τpre_i / m_i
                 let (g, c) = torque_row(aff, &spec.tau_max, i, -s[i]);
-                p.push(g, -pre[i] / spec.tau_max[i] - c);
+                p.push_bound(g, -pre[i] / spec.tau_max[i] - c, i, s[i], false);
             }
         }
     }
@@ -374,6 +407,9 @@ fn unit(k: usize) -> Point {
 
 /// The rated min-max optimum `u* = min max_i |τ_i| / τmax_i` over `Jᵀτ = W`, and its torques.
 pub fn rated<const N: usize>(aff: &Affine<N>, spec: &Spec<N>) -> (f64, SVector<f64, N>) {
+    if aff.a.iter().all(|&v| v == 0.0) {
+        return (0.0, SVector::zeros()); // no load: τ = 0 (the enumeration skips u = 0)
+    }
     let lp = utilisation_lp(aff, spec, false);
     let (v, x) = lp.maximise(&unit(aff.d).map(|v| -v)).expect("the rated programme is bounded");
     (-v, aff.tau(&x))
@@ -385,6 +421,10 @@ pub fn preloaded<const N: usize>(
     aff: &Affine<N>,
     spec: &Spec<N>,
 ) -> Option<(f64, SVector<f64, N>)> {
+    let no_preload = spec.preload.is_none_or(|(_, p)| p.iter().all(|&v| v == 0.0));
+    if aff.a.iter().all(|&v| v == 0.0) && no_preload {
+        return Some((0.0, SVector::zeros())); // τ = 0 (the enumeration skips u = 0)
+    }
     let lp = utilisation_lp(aff, spec, true);
     lp.maximise(&unit(aff.d).map(|v| -v)).map(|(v, x)| (-v, aff.tau(&x)))
 }
@@ -464,11 +504,11 @@ pub fn preload_scale<const N: usize>(aff: &Affine<N>, spec: &Spec<N>) -> f64 {
     for i in 0..N {
         for sign in [1.0, -1.0] {
             let (g, c) = torque_row(aff, m, i, sign);
-            p.push(g, 1.0 - c);
+            p.push_bound(g, 1.0 - c, i, sign, true);
         }
         let (mut g, c) = torque_row(aff, m, i, -s[i]);
         g[aff.d] = pre[i] / m[i];
-        p.push(g, -c);
+        p.push_bound(g, -c, i, s[i], false);
     }
     p.push(unit(aff.d), 1.0);
     p.maximise(&unit(aff.d)).map_or(0.0, |(v, _)| v.max(0.0))
@@ -489,11 +529,11 @@ pub fn admissible_set<const N: usize>(aff: &Affine<N>, spec: &Spec<N>) -> Polyhe
     for i in 0..N {
         for sign in [1.0, -1.0] {
             let (g, c) = torque_row(aff, m, i, sign);
-            p.push(g, 1.0 - c);
+            p.push_bound(g, 1.0 - c, i, sign, true);
         }
         if let Some((s, pre)) = &spec.preload {
             let (g, c) = torque_row(aff, m, i, -s[i]);
-            p.push(g, -pre[i] / m[i] - c);
+            p.push_bound(g, -pre[i] / m[i] - c, i, s[i], false);
         }
     }
     p
@@ -515,7 +555,7 @@ pub fn ray<const N: usize>(
         for sign in [1.0, -1.0] {
             let (mut g, c) = torque_row(&aff, tau_max, i, sign);
             g[aff.d] = sign * a1[i] / tau_max[i];
-            p.push(g, 1.0 - c);
+            p.push_bound(g, 1.0 - c, i, sign, true);
         }
     }
     p.maximise(&unit(aff.d)).map(|(r, _)| r)
