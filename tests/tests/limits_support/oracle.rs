@@ -2,9 +2,12 @@
 //! sharing nothing with the runtime: the equilibrium set `{τ : Jᵀτ = W}` is parametrised by
 //! pivoting on the best-conditioned `M×M` block of `J` (not by the runtime's QR null space), and
 //! every programme is solved by enumerating the vertices of its polyhedron. The problems have at
-//! most four unknowns and seventeen rows, so enumeration is cheap and obviously correct: each
+//! most four unknowns and sixteen rows, so enumeration is cheap and obviously correct: each
 //! polyhedron here is pointed (its rows span the space of unknowns), so a bounded optimum sits
 //! on a vertex, and a vertex is a feasible solution of `n` linearly independent active rows.
+
+// Dense elimination on tiny fixed arrays reads best with explicit indices.
+#![allow(clippy::needless_range_loop)]
 
 use kinegen::nalgebra::{SMatrix, SVector};
 
@@ -34,7 +37,8 @@ pub fn gauss(a: &mut [[f64; MAXV]; MAXV], b: &mut Point, n: usize) -> bool {
                 p = r;
             }
         }
-        if !(a[p][col].abs() > 1e-13 * scale) {
+        let pivot = a[p][col].abs();
+        if pivot.is_nan() || pivot <= 1e-13 * scale {
             return false;
         }
         a.swap(p, col);
@@ -86,7 +90,7 @@ fn exclusive(a: Option<(usize, f64, bool)>, b: Option<(usize, f64, bool)>) -> bo
 
 impl Polyhedron {
     pub fn new(n: usize) -> Self {
-        assert!(n >= 1 && n <= MAXV);
+        assert!((1..=MAXV).contains(&n));
         Polyhedron { n, g: Vec::new(), h: Vec::new(), tag: Vec::new() }
     }
 
@@ -202,7 +206,7 @@ impl Polyhedron {
                     pc = c;
                 }
             }
-            if !(best > 1e-12 * size) {
+            if size.is_nan() || best <= 1e-12 * size {
                 continue;
             }
             reduced[depth] = row;
@@ -291,7 +295,7 @@ impl<const N: usize> Affine<N> {
             }
         }
         walk(j, 0, 0, &mut subset, &mut best);
-        if !(best.0 > 1e-12) {
+        if best.0 <= 1e-12 {
             return None;
         }
         let pivots = best.1;
@@ -472,7 +476,7 @@ pub fn preload_margin<const N: usize, const M: usize>(
     for (r, rows, rounding) in rays {
         for z in [r, -r] {
             let size: f64 = (0..N).map(|i| m[i] * rowv(i).dot(&z).abs()).sum();
-            if !(size > 0.0) {
+            if size.is_nan() || size <= 0.0 {
                 continue;
             }
             // In the cone: the defining rows are on its boundary exactly; the others to
