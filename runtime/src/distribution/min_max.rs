@@ -57,8 +57,18 @@ where
 /// `max_i |J_i × F| / Σ_j |J_i × J_j|` (ties: the lowest index), selected without a branch.
 #[inline(always)]
 fn select_dual<T: Real, const N: usize>(j: &SMatrix<T, N, 2>, f: &SVector<T, 2>) -> (T, T, T) {
-    let mut best = -T::one();
-    let (mut sx, mut sy) = (T::zero(), T::zero());
+    select_duals(j, f).0
+}
+
+/// The best dual vertex `(z*, J_i*)` as [`select_dual`], and the runner-up `(z₂, J_i₂)` (the
+/// largest ratio among the other rows; `(−1, 0, 0)` if there is none).
+#[inline(always)]
+fn select_duals<T: Real, const N: usize>(
+    j: &SMatrix<T, N, 2>,
+    f: &SVector<T, 2>,
+) -> ((T, T, T), (T, T, T)) {
+    let mut best = (-T::one(), T::zero(), T::zero());
+    let mut second = best;
     for i in 0..N {
         let (x, y) = (j[(i, 0)], j[(i, 1)]);
         let mut den = T::zero();
@@ -67,12 +77,17 @@ fn select_dual<T: Real, const N: usize>(j: &SMatrix<T, N, 2>, f: &SVector<T, 2>)
         }
         let q = cross(x, y, f[0], f[1]).simd_abs() / den;
         // Strictly greater: a tie keeps the earlier row; a NaN ratio never wins.
-        let better = q.simd_gt(best);
-        best = q.select(better, best);
-        sx = x.select(better, sx);
-        sy = y.select(better, sy);
+        let better = q.simd_gt(best.0);
+        let runner_up = !better & q.simd_gt(second.0);
+        // The old best becomes the runner-up where a row beats it.
+        second = (
+            best.0.select(better, q.select(runner_up, second.0)),
+            best.1.select(better, x.select(runner_up, second.1)),
+            best.2.select(better, y.select(runner_up, second.2)),
+        );
+        best = (q.select(better, best.0), x.select(better, best.1), y.select(better, best.2));
     }
-    (best, sx, sy)
+    (best, second)
 }
 
 /// The exact min-max torques: `τ* = argmin max_i |τ_i|` subject to `Jᵀτ = F`, the quantity the
@@ -192,12 +207,49 @@ where
 /// The 2-D closed form of [`min_max`] (docs/model.md §5), also the lower-dimensional solve of the
 /// 3-D degenerate case. Rows of zeros are ignored (their ratio is `0/0`, they add nothing to the
 /// sums), and their own entries of the result are meaningless.
+///
+/// The torques are built from the best dual vertex and, as well, from the runner-up with the
+/// same `z*`, and the candidate with the smaller `max|τ|` is kept (lane by lane). The two differ
+/// only where the runner-up's ratio ties `z*` to rounding: at a load on the boundary where two
+/// edges of the capability zonotope meet, and with nearly parallel rows, where the vertex that
+/// rounding picks can be the wrong one and the torques built from it overshoot `z*` by the
+/// rounding divided by the sine of the rows' angle (a relative `1e-7` seen in the tests).
 #[inline(always)]
 pub(super) fn min_max2<T: Real, const N: usize>(
     j: &SMatrix<T, N, 2>,
     f: &SVector<T, 2>,
 ) -> SVector<T, N> {
-    let (z, sx, sy) = select_dual(j, f);
+    let ((z, sx, sy), (_, sx2, sy2)) = select_duals(j, f);
+    let a = primal2(j, f, z, sx, sy);
+    let b = primal2(j, f, z, sx2, sy2);
+    let (ua, ub) = (abs_max(&a), abs_max(&b));
+    // Strictly smaller: without a tie (or with NaN) the best vertex's torques stand.
+    let take_b = ub.simd_lt(ua);
+    SVector::<T, N>::from_fn(|k, _| b[k].select(take_b, a[k]))
+}
+
+/// `max_i |τ_i|` without the NaN poisoning of [`max_abs`](super::max_abs) (a NaN entry makes it
+/// NaN through the comparison of [`min_max2`], which then keeps the other candidate).
+#[inline(always)]
+pub(super) fn abs_max<T: Real, const N: usize>(tau: &SVector<T, N>) -> T {
+    let mut m = T::zero();
+    for i in 0..N {
+        m = m.simd_max(tau[i].simd_abs());
+    }
+    m + super::task::poison(tau)
+}
+
+/// The torques of the 2-D closed form for the dual vertex `y* ∝ perp(s)` with value `z`: the
+/// rows not parallel to `s` saturated at `±z`, the parallel ones (`s` itself among them) sharing
+/// the rest (see [`min_max`]).
+#[inline(always)]
+fn primal2<T: Real, const N: usize>(
+    j: &SMatrix<T, N, 2>,
+    f: &SVector<T, 2>,
+    z: T,
+    sx: T,
+    sy: T,
+) -> SVector<T, N> {
     let one = T::one();
     let sine = c::<T>(PARALLEL_ULPS) * T::simd_default_epsilon();
     let sel2 = sx * sx + sy * sy;

@@ -3,7 +3,7 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use super::min_max::{min_max2, PARALLEL_ULPS};
+use super::min_max::{abs_max, min_max2, PARALLEL_ULPS};
 use crate::__private::c;
 use crate::Real;
 
@@ -59,6 +59,7 @@ fn pick<T: Real>(a: V3<T>, cond: T::SimdBool, b: V3<T>) -> V3<T> {
 
 /// The optimal dual vertex, selected lane by lane: `z*`, the unoriented normal
 /// `y = J_i* × J_j*`, the two rows of `S* = {i*, j*}` and their indices (as `T`, for lane masks).
+#[derive(Copy, Clone)]
 pub(super) struct Dual<T> {
     /// `z* = |W · y| / Σ_k |J_k · y|`.
     pub(super) z: T,
@@ -83,10 +84,29 @@ pub(super) fn select_dual<T: Real, const N: usize>(
     j: &SMatrix<T, N, 3>,
     w: &SVector<T, 3>,
 ) -> Dual<T> {
+    select_duals(j, w).0
+}
+
+/// The best dual vertex as [`select_dual`], and the runner-up (the largest ratio among the other
+/// pairs; `z = −1` and zero rows if there is none), each with its accurate normal and ratio.
+#[inline(always)]
+fn select_duals<T: Real, const N: usize>(
+    j: &SMatrix<T, N, 3>,
+    w: &SVector<T, 3>,
+) -> (Dual<T>, Dual<T>) {
     let zero = [T::zero(); 3];
     let mut d = Dual { z: -T::one(), y: zero, ji: zero, jj: zero, i: T::zero(), j: T::zero() };
-    let w = [w[0], w[1], w[2]];
+    let mut second = d;
+    let wv = [w[0], w[1], w[2]];
     let tol = c::<T>(PARALLEL_ULPS) * T::simd_default_epsilon();
+    let pick_dual = |a: Dual<T>, cond: T::SimdBool, b: Dual<T>| Dual {
+        z: a.z.select(cond, b.z),
+        y: pick(a.y, cond, b.y),
+        ji: pick(a.ji, cond, b.ji),
+        jj: pick(a.jj, cond, b.jj),
+        i: a.i.select(cond, b.i),
+        j: a.j.select(cond, b.j),
+    };
     for a in 0..N {
         let ja = row(j, a);
         for b in a + 1..N {
@@ -96,38 +116,59 @@ pub(super) fn select_dual<T: Real, const N: usize>(
             for k in 0..N {
                 den += dot(row(j, k), y).simd_abs();
             }
-            let q = dot(w, y).simd_abs() / den;
+            let q = dot(wv, y).simd_abs() / den;
             let vertex = dot(y, y).simd_gt(tol * tol * dot(ja, ja) * dot(jb, jb));
             // Strictly greater: a tie keeps the earlier pair; a NaN ratio never wins.
             let better = q.simd_gt(d.z) & vertex;
-            d.z = q.select(better, d.z);
-            d.y = pick(y, better, d.y);
-            d.ji = pick(ja, better, d.ji);
-            d.jj = pick(jb, better, d.jj);
-            d.i = c::<T>(a as f64).select(better, d.i);
-            d.j = c::<T>(b as f64).select(better, d.j);
+            let runner_up = !better & q.simd_gt(second.z) & vertex;
+            let here = Dual { z: q, y, ji: ja, jj: jb, i: c::<T>(a as f64), j: c::<T>(b as f64) };
+            // The old best becomes the runner-up where a pair beats it.
+            second = pick_dual(d, better, pick_dual(here, runner_up, second));
+            d = pick_dual(here, better, d);
         }
     }
-    // The selected vertex once more with an accurate normal, so that z*, y* and the forced
+    // The selected vertices once more with accurate normals, so that z*, y* and the forced
     // torques agree to rounding even for a nearly parallel pair.
-    d.y = cross_accurate(d.ji, d.jj);
-    let mut den = T::zero();
-    for k in 0..N {
-        den += dot(row(j, k), d.y).simd_abs();
-    }
-    d.z = dot(w, d.y).simd_abs() / den;
-    d
+    let accurate = |mut d: Dual<T>| {
+        d.y = cross_accurate(d.ji, d.jj);
+        let mut den = T::zero();
+        for k in 0..N {
+            den += dot(row(j, k), d.y).simd_abs();
+        }
+        d.z = dot(wv, d.y).simd_abs() / den;
+        d
+    };
+    (accurate(d), accurate(second))
 }
 
 /// [`min_max`](super::min_max) for `M = 3`; the algorithm and its degenerate case are documented
 /// there. Straight-line: the free set `P` (the rows of `S*` and every row coplanar with them) is
 /// a lane mask, and the 2-D solve on the projections runs for every input, with the rows outside
 /// `P` zeroed (which [`min_max2`] ignores).
+///
+/// As in [`min_max2`], the torques are built from the best dual vertex and from the runner-up
+/// (with the best's `z*`), and the candidate with the smaller `max|τ|` is kept: the two differ
+/// only where the runner-up ties `z*` to rounding, where rounding may have picked the vertex
+/// whose torques overshoot.
 pub(super) fn min_max3<T: Real, const N: usize>(
     j: &SMatrix<T, N, 3>,
     w: &SVector<T, 3>,
 ) -> SVector<T, N> {
-    let d = select_dual(j, w);
+    let (d, mut second) = select_duals(j, w);
+    second.z = d.z;
+    let a = primal3(j, w, &d);
+    let b = primal3(j, w, &second);
+    let take_b = abs_max(&b).simd_lt(abs_max(&a));
+    SVector::<T, N>::from_fn(|k, _| b[k].select(take_b, a[k]))
+}
+
+/// The torques of the 3-D closed form for the dual vertex `d` (see [`min_max`](super::min_max)).
+#[inline(always)]
+fn primal3<T: Real, const N: usize>(
+    j: &SMatrix<T, N, 3>,
+    w: &SVector<T, 3>,
+    d: &Dual<T>,
+) -> SVector<T, N> {
     let one = T::one();
     let tol = c::<T>(PARALLEL_ULPS) * T::simd_default_epsilon();
     let wv = [w[0], w[1], w[2]];

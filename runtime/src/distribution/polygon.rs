@@ -117,8 +117,13 @@ fn clip(planes: &[HalfPlane], bound: f64) -> WrenchPolygon {
     if vertices.len() < 3 {
         vertices.clear();
     }
-    // Counter-clockwise already (the box is, and clipping keeps the orientation); start at the
-    // smallest polar angle ≥ 0.
+    // Counter-clockwise already (the box is, and clipping keeps the orientation).
+    start_at_smallest_angle(&mut vertices);
+    WrenchPolygon { vertices }
+}
+
+/// Rotates `vertices` so that the first has the smallest polar angle in `[0, 2π)`.
+fn start_at_smallest_angle(vertices: &mut [Vector2<f64>]) {
     let angle = |v: &Vector2<f64>| {
         let a = RealField::atan2(v.y, v.x);
         if a < 0.0 {
@@ -132,7 +137,6 @@ fn clip(planes: &[HalfPlane], bound: f64) -> WrenchPolygon {
     {
         vertices.rotate_left(first);
     }
-    WrenchPolygon { vertices }
 }
 
 /// The point task's wrench capability `Z = {Jᵀτ : |τ_i| ≤ τmax_i}` (N): the exact set of forces
@@ -141,9 +145,11 @@ fn clip(planes: &[HalfPlane], bound: f64) -> WrenchPolygon {
 /// `2N` vertices, counter-clockwise from the smallest polar angle `≥ 0` (docs/model.md §11).
 ///
 /// Its inradius is [`wrench_inradius`](super::wrench_inradius); a force can be held iff the
-/// polygon contains it, iff [`rated_min_max`](super::rated_min_max) has `u* ≤ 1`. Built as
-/// the intersection of the strips `|perp(J_j) · F| ≤ Σ_i τmax_i |J_i × J_j|` (one per row,
-/// rows of zeros skipped). Empty for non-finite input.
+/// polygon contains it, iff [`rated_min_max`](super::rated_min_max) has `u* ≤ 1`. Built from
+/// the generators: with each `g_i = τmax_i J_i` turned into the upper half-plane and sorted by
+/// angle, vertex `k` is `Σ_{i<k} g_i − Σ_{i≥k} g_i` (and its mirror image), exact to the
+/// rounding of one sum however nearly parallel two rows are; a vertex between exactly parallel
+/// generators, in the middle of an edge, is dropped. Empty for non-finite input.
 ///
 /// # Example
 /// ```
@@ -164,21 +170,46 @@ pub fn wrench_polygon<const N: usize>(
     if j.iter().chain(tau_max.iter()).any(|v| !v.is_finite()) {
         return WrenchPolygon { vertices: Vec::new() };
     }
-    let g: [Vector2<f64>; N] =
-        core::array::from_fn(|i| Vector2::new(j[(i, 0)], j[(i, 1)]) * tau_max[i]);
-    let bound = g.iter().map(|g| g.x.abs() + g.y.abs()).sum::<f64>() * 1.5 + f64::MIN_POSITIVE;
-    let mut planes = Vec::with_capacity(2 * N);
-    for gj in &g {
-        let norm = gj.norm();
-        if norm == 0.0 {
-            continue;
-        }
-        let n = Vector2::new(-gj.y, gj.x) / norm;
-        let h: f64 = g.iter().map(|gi| n.dot(gi).abs()).sum();
-        planes.push(HalfPlane { n, h });
-        planes.push(HalfPlane { n: -n, h });
+    // Each generator turned into the upper half-plane (Z is symmetric in each), zero rows
+    // dropped, in order of angle: walking from −Σ g along 2 g in that order traces half of Z
+    // counter-clockwise, and the other half is its mirror image.
+    let angle = |g: &Vector2<f64>| RealField::atan2(g.y, g.x);
+    let mut g: Vec<Vector2<f64>> = (0..N)
+        .map(|i| Vector2::new(j[(i, 0)], j[(i, 1)]) * tau_max[i])
+        .filter(|g| g.x != 0.0 || g.y != 0.0)
+        .map(|g| if g.y < 0.0 || (g.y == 0.0 && g.x < 0.0) { -g } else { g })
+        .collect();
+    g.sort_by(|a, b| angle(a).total_cmp(&angle(b)));
+    // Vertex k = Σ_{i<k} g_i − Σ_{i≥k} g_i, each summed from the generators (not as a running
+    // sum), so that every vertex is exact to the rounding of one sum of N terms.
+    let half: Vec<Vector2<f64>> = (0..g.len())
+        .map(|k| {
+            g.iter()
+                .enumerate()
+                .fold(Vector2::zeros(), |acc, (i, gi)| if i < k { acc + gi } else { acc - gi })
+        })
+        .collect();
+    let mut vertices: Vec<Vector2<f64>> =
+        half.iter().copied().chain(half.iter().map(|v| -v)).collect();
+    // Exactly parallel generators give a vertex in the middle of an edge: drop it.
+    let n = vertices.len();
+    let keep: Vec<bool> = (0..n)
+        .map(|k| {
+            let (p, v, q) = (vertices[(k + n - 1) % n], vertices[k], vertices[(k + 1) % n]);
+            let (a, b) = (v - p, q - v);
+            a.x * b.y - a.y * b.x != 0.0
+        })
+        .collect();
+    let mut k = 0;
+    vertices.retain(|_| {
+        k += 1;
+        keep[k - 1]
+    });
+    if vertices.len() < 3 {
+        vertices.clear();
     }
-    clip(&planes, bound)
+    start_at_smallest_angle(&mut vertices);
+    WrenchPolygon { vertices }
 }
 
 /// The pose task's force slice of the wrench capability at the moment `mz` (N·mm, about `C`):
@@ -242,5 +273,45 @@ pub fn wrench_polygon_at_moment<const N: usize>(
             planes.push(HalfPlane { n: -planar, h: h + y.z * mz });
         }
     }
-    clip(&planes, bound)
+    let mut slice = clip(&planes, bound);
+    for v in slice.vertices.iter_mut() {
+        if let Some(exact) = on_an_edge(j, tau_max, &g, *v, mz, bound) {
+            *v = exact;
+        }
+    }
+    slice
+}
+
+/// The slice vertex near `v` recomputed from the generators: a vertex of the slice is where the
+/// plane `M_z = mz` crosses an edge of the 3-D zonotope, the segment
+/// `Σ_{i≠a} σ_i g_i + t g_a, |t| ≤ 1`. The rated min-max torques at `(v, mz)` give the signs `σ`
+/// (all but the edge's own entry are saturated); each choice of `a` gives `t` from the moment,
+/// and the point nearest `v` with `|t| ≤ 1` is kept. Such a point is a combination of the
+/// generators with coefficients in `[−1, 1]`, so it lies in the zonotope whatever the rounding,
+/// and on its boundary to the rounding of one sum, where the clipping that found `v` loses
+/// accuracy with every nearly parallel cut. `None` (keep `v`) if no choice lands within
+/// `1e-6` of the polygon's size.
+fn on_an_edge<const N: usize>(
+    j: &SMatrix<f64, N, 3>,
+    tau_max: &SVector<f64, N>,
+    g: &[SVector<f64, 3>; N],
+    v: Vector2<f64>,
+    mz: f64,
+    bound: f64,
+) -> Option<Vector2<f64>> {
+    let w = SVector::<f64, 3>::new(v.x, v.y, mz);
+    let unit = super::rated_min_max(j, &w, tau_max).tau.component_div(tau_max);
+    (0..N)
+        .filter_map(|a| {
+            let fixed = (0..N)
+                .filter(|&i| i != a)
+                .fold(SVector::<f64, 3>::zeros(), |acc, i| acc + g[i] * unit[i].signum());
+            let t = (mz - fixed.z) / g[a].z;
+            let exact = fixed + g[a] * t;
+            let exact = Vector2::new(exact.x, exact.y);
+            (t.is_finite() && t.abs() <= 1.0).then_some((exact, (exact - v).norm()))
+        })
+        .min_by(|p, q| p.1.total_cmp(&q.1))
+        .filter(|(_, d)| *d <= 1e-6 * bound)
+        .map(|(p, _)| p)
 }
