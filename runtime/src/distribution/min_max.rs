@@ -156,6 +156,14 @@ fn select_duals<T: Real, const N: usize>(
 /// the two paths agree; the code always takes the general one, so there is no branch.
 ///
 /// In both dimensions the optimum is then not unique: compare `max|τ|` and feasibility, not `τ`.
+///
+/// # Ties between dual vertices
+/// Where two dual vertices tie (a load on the boundary of the set that `max|τ| ≤ z*` can hold,
+/// where two of its faces meet) rounding decides which one the arg-max picks, and with nearly
+/// parallel rows the torques built from the other could be the better ones: those from the
+/// picked vertex overshoot `z*` by the rounding divided by the sine of the rows' angle. So the
+/// torques are built from the best and from the runner-up vertex, and the ones with the
+/// smaller `max|τ|` are kept (a lane-wise select; it roughly doubles the cost of building them).
 /// For `N = M` every optimum is the unique `J⁻ᵀF`.
 ///
 /// Branch-free (`simd_gt`/`select`/`copysign`; the arg-max is a running selection, the free set a
