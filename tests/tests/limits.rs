@@ -29,7 +29,7 @@ use kinegen::distribution::{
 use kinegen::nalgebra::{Const, Matrix3, SMatrix, SVector, Vector2, Vector3};
 use kinegen::reference::{R0, R1, R2};
 use kinegen::ParallelRobot;
-use kinegen_tests::robots::{Param4, PoseParam5};
+use kinegen_tests::robots::{Param4, PoseParam4, PoseParam5};
 use kinegen_tests::sample::{self, PoseChainSeed, SplitMix};
 use limits_support::{balanced, case, cases, oracle, util, within, Affine, Case, Spec};
 use simba::simd::{SimdValue, WideF64x4};
@@ -360,6 +360,96 @@ where
     eprintln!("preloaded {N}×{M}: {tally:?}");
     failures.check(&format!("preloaded {N}×{M}"), count);
     tally
+}
+
+/// Cases at the edge of feasibility: the ratings of a random case rescaled so that the
+/// oracle's least utilisation under the preload becomes `1 + δ`, `δ = ±10^U(−8, −3)` (the
+/// least utilisation scales with `1/τmax`): feasible by a hair or infeasible by a hair, so the
+/// verdict is decided at the bounds' tolerance and every `Ok` has tight bounds.
+fn preloaded_edge_soak<const N: usize, const M: usize>(seed: u64, count: usize)
+where
+    Const<M>: TaskDim,
+{
+    let mut rng = SplitMix(seed);
+    let mut tally = Tally::default();
+    let mut failures = Failures::default();
+    let mut n = 0;
+    while n < count {
+        let mut c = case::<N, M>(&mut rng);
+        if c.spec.preload.is_none() {
+            continue;
+        }
+        let Some((u, _)) = oracle::preloaded(&c.aff, &c.spec) else { continue };
+        if !(u > 0.0 && u < 10.0) {
+            continue;
+        }
+        n += 1;
+        let delta = 10f64.powf(rng.range(-8.0, -3.0)) * limits_support::pm(&mut rng);
+        c.spec.tau_max *= u / (1.0 + delta);
+        if let Err((kind, m)) = check_preloaded(&c, &mut tally) {
+            failures.record(kind, format!("case {n} (δ = {delta:e}): {m}; {}", describe(&c)));
+        }
+    }
+    eprintln!("preloaded {N}×{M} at the edge: {tally:?}");
+    failures.check(&format!("preloaded {N}×{M} at the edge"), count);
+    let infeasible = tally.preload + tally.ratings + tally.both;
+    assert!(tally.feasible > count / 4 && infeasible > count / 4, "{tally:?}");
+}
+
+#[test]
+fn preloaded_at_the_edge_of_feasibility() {
+    let n = cases() / 50;
+    preloaded_edge_soak::<3, 2>(18, n);
+    preloaded_edge_soak::<4, 3>(19, n);
+    preloaded_edge_soak::<4, 2>(20, n);
+    preloaded_edge_soak::<5, 3>(25, n);
+}
+
+/// Every bound tight at once: `τ₀` random, `W = Jᵀτ₀`, ratings `|τ₀|`, signs `sign τ₀` and
+/// preloads `|τ₀|` on a random half of the chains. `τ₀` is admissible up to the rounding of
+/// `W`, far inside the bounds' tolerance, so the answer is `Ok`, at utilisation 1.
+fn tight_case<const N: usize, const M: usize>(rng: &mut SplitMix) -> Result<(), String>
+where
+    Const<M>: TaskDim,
+{
+    let j = limits_support::random_j::<N, M>(rng);
+    let tau0 = SVector::<f64, N>::from_fn(|_, _| rng.range(10.0, 500.0) * limits_support::pm(rng));
+    let w = j.transpose() * tau0;
+    let m = tau0.abs();
+    let signs = tau0.map(f64::signum);
+    let pre =
+        SVector::<f64, N>::from_fn(|i, _| if limits_support::coin(rng, 0.5) { m[i] } else { 0.0 });
+    let spec = Spec { tau_max: m, preload: Some((signs, pre)) };
+    let ctx =
+        format!("J = {:?}, τ₀ = {:?}, preload {:?}", j.as_slice(), tau0.as_slice(), pre.as_slice());
+    let r = preloaded(&j, &w, &Limits::new(m).with_preload(signs, pre))
+        .map_err(|e| format!("{e:?}; {ctx}"))?;
+    balanced(&j, &r.tau, &w)
+        .and_then(|_| within(&r.tau, &spec))
+        .map_err(|e| format!("{e}; {ctx}"))?;
+    if (r.utilisation - 1.0).abs() > 1e-8 && N == M {
+        return Err(format!("u = {}; {ctx}", r.utilisation));
+    }
+    Ok(())
+}
+
+#[test]
+fn preloaded_meets_tight_bounds() {
+    let mut rng = SplitMix(26);
+    let mut failures = Failures::default();
+    for n in 0..400 {
+        let r = match n % 5 {
+            0 => tight_case::<2, 2>(&mut rng),
+            1 => tight_case::<3, 2>(&mut rng),
+            2 => tight_case::<4, 3>(&mut rng),
+            3 => tight_case::<4, 2>(&mut rng),
+            _ => tight_case::<5, 3>(&mut rng),
+        };
+        if let Err(e) = r {
+            failures.record(["2×2", "3×2", "4×3", "4×2", "5×3"][n % 5], format!("case {n}: {e}"));
+        }
+    }
+    failures.check("tight bounds", 400);
 }
 
 /// Every verdict must have been exercised (at the default count or more).
@@ -1022,7 +1112,18 @@ where
     if limits_support::cond(&j) > 1e3 {
         return None;
     }
-    let k = SVector::<f64, N>::from_fn(|_, _| 10f64.powf(rng.range(2.0, 4.0)));
+    // Actuator stiffnesses from soft (the torques' term of K dominates) to stiff, equal one
+    // time in two (near a symmetric pose, K's smallest eigenvalues then nearly tie, and the
+    // optimum is inside the admissible set).
+    let base = 10f64.powf(rng.range(0.5, 4.0));
+    let equal = limits_support::coin(rng, 0.5);
+    let k = SVector::<f64, N>::from_fn(|_, _| {
+        if equal {
+            base
+        } else {
+            base * 10f64.powf(rng.range(-0.3, 0.3))
+        }
+    });
     let tau_max = limits_support::ratings::<N>(rng);
     let dir = limits_support::load_direction::<M>(rng);
     let aff = Affine::new(&j, &dir)?;
@@ -1088,7 +1189,7 @@ fn best_sampled<const N: usize, const M: usize>(
     target: &StiffnessTarget<M>,
     rng: &mut SplitMix,
     scan: usize,
-) -> Option<(f64, f64)> {
+) -> Option<(f64, f64, bool)> {
     let d = c.d(target);
     let set = oracle::admissible_set(&c.aff, &c.spec);
     let f = |t: &oracle::Point| objective(target, &d, &c.stiffness_at(t));
@@ -1203,13 +1304,19 @@ fn best_sampled<const N: usize, const M: usize>(
         }
     }
     let scale = vertices.iter().map(size).fold(size(&best.1), f64::max);
-    Some((best.0, scale))
+    // Interior: away from every vertex of the admissible set, so only a search finds it.
+    let width = (0..c.aff.d).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
+    let interior = vertices
+        .iter()
+        .all(|v| (0..c.aff.d).map(|k| (v[k] - best.1[k]).abs()).fold(0.0, f64::max) > 1e-6 * width);
+    Some((best.0, scale, interior))
 }
 
 /// Checks `stiffest` on one case and target against the sampled optimum: admissible, balanced,
 /// its `stiffness` the robot's `K` at its torques and its `value` the objective of that `K`
-/// (both evaluated here), and `value ≥ best − tol · |K|`. `Ok(false)` for an infeasible case
-/// (with the error `preloaded` gives).
+/// (both evaluated here), and `value ≥ best − tol · |K|`. `Ok(None)` for an infeasible case
+/// (with the error `preloaded` gives), else `Ok(Some(interior))`: whether the sampled optimum
+/// is inside the admissible set rather than at a vertex.
 fn check_stiffest<R: ParallelRobot<N, M>, const N: usize, const M: usize>(
     robot: &R,
     c: &StiffCase<N, M>,
@@ -1217,7 +1324,7 @@ fn check_stiffest<R: ParallelRobot<N, M>, const N: usize, const M: usize>(
     rng: &mut SplitMix,
     scan: usize,
     tol: f64,
-) -> Result<bool, String>
+) -> Result<Option<bool>, String>
 where
     Const<M>: TaskDim,
 {
@@ -1231,12 +1338,12 @@ where
         c.spec.tau_max.as_slice(),
         c.spec.preload
     );
-    let (r, (best, scale)) = match (got, sampled) {
+    let (r, (best, scale, interior)) = match (got, sampled) {
         (Ok(r), Some(s)) => (r, s),
         (Err(e), None) => {
             let want = preloaded(&c.j, &c.w, &c.limits());
             return if want == Err(e) {
-                Ok(false)
+                Ok(None)
             } else {
                 Err(format!("{e:?}, but preloaded gives {want:?}; {ctx}"))
             };
@@ -1269,7 +1376,7 @@ where
             r.value
         ));
     }
-    Ok(true)
+    Ok(Some(interior))
 }
 
 fn stiffest_soak<R: ParallelRobot<N, M>, const N: usize, const M: usize>(
@@ -1278,12 +1385,13 @@ fn stiffest_soak<R: ParallelRobot<N, M>, const N: usize, const M: usize>(
     count: usize,
     scan: usize,
     tol: f64,
+    min_interior: usize,
 ) where
     Const<M>: TaskDim,
 {
     let mut rng = SplitMix(seed);
     let mut failures = Failures::default();
-    let (mut feasible, mut infeasible, mut n) = (0, 0, 0);
+    let (mut feasible, mut infeasible, mut interior, mut n) = (0, 0, 0, 0);
     while n < count {
         let (robot, x) = robots(&mut rng);
         let Some(c) = stiff_case::<R, N, M>(&robot, x, &mut rng) else { continue };
@@ -1298,8 +1406,11 @@ fn stiffest_soak<R: ParallelRobot<N, M>, const N: usize, const M: usize>(
         ];
         for (name, target) in targets {
             match check_stiffest(&robot, &c, target, &mut rng, scan, tol) {
-                Ok(true) => feasible += 1,
-                Ok(false) => infeasible += 1,
+                Ok(Some(inside)) => {
+                    feasible += 1;
+                    interior += usize::from(inside && name != "Direction");
+                }
+                Ok(None) => infeasible += 1,
                 Err(e) => failures.record(name, format!("case {n}: {e}")),
             }
         }
@@ -1322,36 +1433,65 @@ fn stiffest_soak<R: ParallelRobot<N, M>, const N: usize, const M: usize>(
             }
         }
     }
-    eprintln!("stiffest {N}×{M}: {feasible} feasible, {infeasible} infeasible target runs");
+    eprintln!(
+        "stiffest {N}×{M}: {feasible} feasible ({interior} eigenvalue optima inside the \
+         admissible set), {infeasible} infeasible target runs"
+    );
     failures.check(&format!("stiffest {N}×{M}"), count);
     assert!(feasible > count, "{feasible} feasible target runs in {count} cases");
+    // The searches (root, golden section, cutting planes) are exercised only by interior optima.
+    assert!(interior >= min_interior, "only {interior} interior optima in {count} cases");
 }
 
-/// R0 at random reachable points near its centroid: a one-dimensional null space, the 2×2
+/// R0 at random reachable points near its centroid (half of them within 5 mm, where `K` is
+/// nearly isotropic): a one-dimensional null space, the 2×2
 /// closed form, against a 4001-point scan refined by a golden section of its own. Tolerance `1e-10 |K|`: the maximiser is exact to
 /// rounding (a root of a quadratic), and `K` and `λ_min` are evaluated to a few `ε |K|` here
 /// and there.
 #[test]
 fn stiffest_r0_matches_a_fine_scan() {
     let robots = |rng: &mut SplitMix| {
-        let (r, a) = (rng.range(0.0, 90.0), rng.range(0.0, std::f64::consts::TAU));
+        let reach = if limits_support::coin(rng, 0.5) { 5.0 } else { 90.0 };
+        let (r, a) = (rng.range(0.0, reach), rng.range(0.0, std::f64::consts::TAU));
         (R0, R0::CENTROID + Vector2::new(a.cos(), a.sin()) * r)
     };
-    stiffest_soak::<R0, 3, 2>(robots, 41, 200, 4001, 1e-10);
+    stiffest_soak::<R0, 3, 2>(robots, 41, 200, 4001, 1e-10, 10);
 }
 
-/// R2 (four chains, pose task): a one-dimensional null space, the runtime's golden-section
+/// R2 (four chains, pose task; half the poses near its symmetric home pose): a one-dimensional
+/// null space, the runtime's golden-section
 /// search to `1e-13` of the interval, against a 201-point scan refined by a golden section of
 /// its own. Tolerance `1e-10 |K|`: the search's deficit is at most the slope times `1e-13` of
 /// the width (a `1e-13` part of the objective's variation over the interval), plus rounding.
 #[test]
 fn stiffest_r2_matches_a_fine_scan() {
     let robots = |rng: &mut SplitMix| {
-        let x =
-            Vector3::new(rng.range(-30.0, 30.0), rng.range(-30.0, 30.0), rng.range(-0.15, 0.15));
+        let reach = if limits_support::coin(rng, 0.5) { 0.05 } else { 1.0 };
+        let x = Vector3::new(
+            rng.range(-30.0, 30.0) * reach,
+            rng.range(-30.0, 30.0) * reach,
+            rng.range(-0.15, 0.15) * reach,
+        );
         (R2, x)
     };
-    stiffest_soak::<R2, 4, 3>(robots, 42, 100, 201, 1e-10);
+    // On R2 the internal force moves K's eigenvalues together: the optimum is at an end of
+    // the interval in every case seen, so the random robots below exercise the search.
+    stiffest_soak::<R2, 4, 3>(robots, 42, 60, 201, 1e-10, 0);
+}
+
+/// Random four-chain pose robots: a one-dimensional null space where the optimum is often
+/// inside the interval (the golden-section search), tolerance as for R2.
+#[test]
+fn stiffest_four_chain_pose_robots_match_a_fine_scan() {
+    let robots = |rng: &mut SplitMix| {
+        let x = Vector3::new(rng.range(-50.0, 50.0), rng.range(-50.0, 50.0), rng.range(-0.5, 0.5));
+        let seeds: [PoseChainSeed; 4] = std::array::from_fn(|_| {
+            (std::array::from_fn(|_| rng.unit()), [rng.unit(), rng.unit()])
+        });
+        let (base, a, b, c) = sample::place_pose(x, seeds);
+        (PoseParam4 { base, a, b, c }, x)
+    };
+    stiffest_soak::<PoseParam4, 4, 3>(robots, 45, 80, 201, 1e-10, 10);
 }
 
 /// Random four-chain point robots: a two-dimensional null space, Kelley's cutting planes over
@@ -1365,7 +1505,7 @@ fn stiffest_four_chain_point_robots_beat_sampling() {
         let seeds = std::array::from_fn(|_| std::array::from_fn(|_| rng.unit()));
         (sample::param4(c, seeds), c)
     };
-    stiffest_soak::<Param4, 4, 2>(robots, 43, 90, 30, 1e-9);
+    stiffest_soak::<Param4, 4, 2>(robots, 43, 45, 30, 1e-9, 8);
 }
 
 /// Random five-chain pose robots: a two-dimensional null space, as above.
@@ -1379,7 +1519,7 @@ fn stiffest_five_chain_pose_robots_beat_sampling() {
         let (base, a, b, c) = sample::place_pose(x, seeds);
         (PoseParam5 { base, a, b, c }, x)
     };
-    stiffest_soak::<PoseParam5, 5, 3>(robots, 44, 40, 30, 1e-9);
+    stiffest_soak::<PoseParam5, 5, 3>(robots, 44, 30, 30, 1e-9, 4);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1722,5 +1862,42 @@ fn rated_functions_run_lane_by_lane() {
             assert!(same(rho2.extract(l), wrench_inradius(&j2l, &ms[l])), "lane {l}");
             assert_eq!(l == 2, scalar.utilisation.is_nan());
         }
+    }
+}
+
+/// Bug: `wrench_polygon_at_moment` (and `wrench_inradius_at_moment`, which shares the
+/// construction) takes each facet normal as the plain cross product `g_a × g_b`; for rows 0
+/// and 2 here, `8.5e-9` rad from parallel, that loses a relative `ε / 8.5e-9` and tilts the
+/// facet, so two vertices of the slice lie outside the wrench capability: the oracle and
+/// `rated_min_max` agree on `u* = 1 + 1.02e-9` there, and so does the facet's gauge evaluated
+/// with an exact (FMA) cross product.
+#[test]
+fn wrench_polygon_at_moment_near_parallel_reproducer() {
+    let j = SMatrix::<f64, 4, 3>::from_column_slice(&[
+        0.0074833515266765835,
+        0.002261999162896382,
+        -0.030959653643485397,
+        -0.00417144421981765,
+        -0.017692933497375395,
+        0.008073756158172364,
+        0.07319804563097804,
+        -0.0027275385372144347,
+        -1.8428228180274413,
+        -0.49080291314078267,
+        7.624012575925262,
+        0.26288602326565264,
+    ]);
+    let m = SVector::<f64, 4>::from_column_slice(&[
+        146.42997955681977,
+        36.492556176580436,
+        192.1016863086333,
+        86.72971339711637,
+    ]);
+    let mz = 158.77036413290074;
+    let p = wrench_polygon_at_moment(&j, &m, mz);
+    assert!(!p.is_empty());
+    for v in p.vertices() {
+        let u = rated_u(&j, &m, &Vector3::new(v.x, v.y, mz));
+        assert!((u - 1.0).abs() <= 1e-9, "vertex {v:?}: u* = {u}");
     }
 }

@@ -58,7 +58,8 @@ pub fn row<const M: usize>(rng: &mut SplitMix) -> SVector<f64, M> {
 }
 
 /// A random `J` with `cond ≤ 1e4`; a quarter of them have two rows `10^U(−9, −5)` (relative)
-/// from parallel or antiparallel, with a length ratio in `[0.2, 5]`.
+/// from parallel or antiparallel, with a length ratio in `[0.2, 5]`, and for the pose task a
+/// quarter have two rows with no (or almost no) moment.
 pub fn random_j<const N: usize, const M: usize>(rng: &mut SplitMix) -> SMatrix<f64, N, M> {
     loop {
         let mut j = SMatrix::<f64, N, M>::zeros();
@@ -76,6 +77,15 @@ pub fn random_j<const N: usize, const M: usize>(rng: &mut SplitMix) -> SMatrix<f
             let u = u.normalize();
             let jq = (jp + u * (delta * jp.norm())) * lambda;
             j.set_row(q, &jq.transpose());
+        }
+        if M == 3 && N >= 2 && coin(rng, 0.25) {
+            // Two lines through C (no moment arm, exactly or nearly): the zonotope then has
+            // facets whose normal is along M_z, parallel to every force slice.
+            let p = below(rng, N);
+            let q = (p + 1 + below(rng, N - 1)) % N;
+            let small = if coin(rng, 0.5) { 0.0 } else { rng.range(-0.5, 0.5) };
+            j[(p, M - 1)] = 0.0;
+            j[(q, M - 1)] *= small / 100.0;
         }
         if cond(&j) <= 1e4 {
             return j;
