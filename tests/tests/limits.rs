@@ -921,7 +921,13 @@ fn slice_case<const N: usize>(rng: &mut SplitMix) -> Result<usize, String> {
     let m = limits_support::ratings::<N>(rng);
     // The largest moment of Z (its support in the direction of M_z).
     let reach: f64 = (0..N).map(|i| m[i] * j[(i, 2)].abs()).sum();
-    let mz = reach * rng.range(-1.15, 1.15);
+    // A third of the slices near the top of Z, where the facets with normals close to M_z
+    // (rows with little moment) bound them.
+    let mz = if limits_support::coin(rng, 0.3) {
+        reach * (1.0 - 10f64.powf(rng.range(-5.0, -1.0))) * limits_support::pm(rng)
+    } else {
+        reach * rng.range(-1.15, 1.15)
+    };
     let ctx = format!("J = {:?}, τmax = {:?}, mz = {mz}", j.as_slice(), m.as_slice());
     let p = wrench_polygon_at_moment(&j, &m, mz);
     let rho = wrench_inradius_at_moment(&j, &m, mz);
