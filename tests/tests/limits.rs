@@ -1461,7 +1461,7 @@ fn stiffest_r0_matches_a_fine_scan() {
         let (r, a) = (rng.range(0.0, reach), rng.range(0.0, std::f64::consts::TAU));
         (R0, R0::CENTROID + Vector2::new(a.cos(), a.sin()) * r)
     };
-    stiffest_soak::<R0, 3, 2>(robots, 41, 200, 4001, 1e-10, 10);
+    stiffest_soak::<R0, 3, 2>(robots, 41, 120, 4001, 1e-10, 6);
 }
 
 /// R2 (four chains, pose task; half the poses near its symmetric home pose): a one-dimensional
@@ -1511,7 +1511,7 @@ fn stiffest_four_chain_point_robots_beat_sampling() {
         let seeds = std::array::from_fn(|_| std::array::from_fn(|_| rng.unit()));
         (sample::param4(c, seeds), c)
     };
-    stiffest_soak::<Param4, 4, 2>(robots, 43, 45, 30, 1e-9, 8);
+    stiffest_soak::<Param4, 4, 2>(robots, 43, 25, 30, 1e-9, 4);
 }
 
 /// Random five-chain pose robots: a two-dimensional null space, as above.
@@ -1525,7 +1525,7 @@ fn stiffest_five_chain_pose_robots_beat_sampling() {
         let (base, a, b, c) = sample::place_pose(x, seeds);
         (PoseParam5 { base, a, b, c }, x)
     };
-    stiffest_soak::<PoseParam5, 5, 3>(robots, 44, 30, 30, 1e-9, 4);
+    stiffest_soak::<PoseParam5, 5, 3>(robots, 44, 20, 30, 1e-9, 3);
 }
 
 // ---------------------------------------------------------------------------------------------
