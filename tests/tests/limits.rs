@@ -26,7 +26,7 @@ use kinegen::distribution::{
     wrench_polygon, wrench_polygon_at_moment, DistributionError, Infeasibility, Limits,
     StiffnessTarget, TaskDim, WrenchPolygon,
 };
-use kinegen::nalgebra::{Const, Matrix3, SMatrix, SVector, Vector2, Vector3};
+use kinegen::nalgebra::{Const, Matrix2, Matrix3, SMatrix, SVector, Vector2, Vector3};
 use kinegen::reference::{R0, R1, R2};
 use kinegen::ParallelRobot;
 use kinegen_tests::robots::{Param4, PoseParam4, PoseParam5};
@@ -1049,6 +1049,36 @@ fn lambda_min<const M: usize>(k: &SMatrix<f64, M, M>) -> f64 {
     }
 }
 
+/// `λ_min` of a symmetric 3×3 matrix without an eigensolver, to check nalgebra's (which the
+/// runtime uses too): the largest `λ` with `K − λI` positive definite (Sylvester's leading
+/// minors), by bisection between Gershgorin's bound and the least diagonal entry.
+fn lambda_min_bisected(k: &Matrix3<f64>) -> f64 {
+    let definite = |l: f64| {
+        let a = |r: usize, c: usize| k[(r, c)] - if r == c { l } else { 0.0 };
+        let m2 = a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0);
+        let m3 = a(0, 0) * (a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1))
+            - a(0, 1) * (a(1, 0) * a(2, 2) - a(1, 2) * a(2, 0))
+            + a(0, 2) * (a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0));
+        a(0, 0) > 0.0 && m2 > 0.0 && m3 > 0.0
+    };
+    let mut lo = (0..3)
+        .map(|r| k[(r, r)] - (0..3).filter(|&c| c != r).map(|c| k[(r, c)].abs()).sum::<f64>())
+        .fold(f64::INFINITY, f64::min);
+    let mut hi = (0..3).map(|r| k[(r, r)]).fold(f64::INFINITY, f64::min);
+    for _ in 0..200 {
+        let mid = (lo + hi) / 2.0;
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if definite(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    (lo + hi) / 2.0
+}
+
 /// The objective of a target, evaluated here from `K`.
 fn objective<const M: usize>(
     target: &StiffnessTarget<M>,
@@ -1374,6 +1404,19 @@ where
     let value = objective(&target, &c.d(&target), &k);
     if (r.value - value).abs() > 1e-12 * scale {
         return Err(format!("value {} but the objective of its K is {value}; {ctx}", r.value));
+    }
+    // The eigenvalue two ways: the 2×2 closed form against nalgebra's solver, nalgebra's 3×3
+    // solver (the runtime's too) against a bisection.
+    if !matches!(target, StiffnessTarget::Direction(_)) {
+        let dkd = c.d(&target) * k * c.d(&target);
+        let other = if M == 2 {
+            Matrix2::from_fn(|p, q| dkd[(p, q)]).symmetric_eigenvalues().min()
+        } else {
+            lambda_min_bisected(&Matrix3::from_fn(|p, q| dkd[(p, q)]))
+        };
+        if (other - value).abs() > 1e-11 * scale {
+            return Err(format!("λ_min {value} here, {other} the other way; {ctx}"));
+        }
     }
     if r.value < best - tol * scale {
         let by = (best - r.value) / scale;
