@@ -314,12 +314,21 @@ where
             if !margin_ok {
                 return fail("wrong load margin", format!("{got:?}"));
             }
-            let want_scale = match c.spec.preload {
-                Some(_) => oracle::preload_scale(&c.aff, &c.spec),
-                None => 0.0,
+            // The scale must be at least the exact one and at most the one the bounds'
+            // tolerance (1e-9 τmax) allows: where the admissible set is thin, that tolerance
+            // moves α by far more than 1e-9.
+            let (exact, relaxed) = match c.spec.preload {
+                Some(_) => (
+                    oracle::preload_scale(&c.aff, &c.spec, 0.0),
+                    oracle::preload_scale(&c.aff, &c.spec, 1e-9),
+                ),
+                None => (0.0, 0.0),
             };
-            if (preload_scale - want_scale).abs() > 1e-8 {
-                return fail("wrong preload scale", format!("{got:?}, oracle α = {want_scale}"));
+            if *preload_scale < exact - 1e-8 || *preload_scale > relaxed + 1e-8 {
+                return fail(
+                    "wrong preload scale",
+                    format!("{got:?}, oracle α = {exact} (with the tolerance {relaxed})"),
+                );
             }
             let want_cause = match sigma {
                 Some(s) if s < 0.0 => Infeasibility::Preload,

@@ -444,7 +444,7 @@ pub fn preloaded<const N: usize>(
 /// `C = {z : s_i J_i · z ≥ 0 ∀i}` and `φ(z) = Σ_i τpre_i s_i J_i · z − W · z`. `φ` is linear, so
 /// its maximum over the section of the cone `C` sits on an extreme ray: for `M = 2` a
 /// direction `±perp(J_i)`, for `M = 3` a direction `±J_a × J_b`; `C = {0}` (the `s_i J_i`
-/// positively span) gives `σ* = 1`.
+/// positively span) gives `σ* = 1`. 0 (ambiguous) where rounding decides the cone.
 pub fn preload_margin<const N: usize, const M: usize>(
     j: &SMatrix<f64, N, M>,
     w: &SVector<f64, M>,
@@ -472,47 +472,59 @@ pub fn preload_margin<const N: usize, const M: usize>(
             }
         }
     }
-    let mut best = f64::NEG_INFINITY;
-    for (r, rows, rounding) in rays {
-        for z in [r, -r] {
-            let size: f64 = (0..N).map(|i| m[i] * rowv(i).dot(&z).abs()).sum();
-            if size.is_nan() || size <= 0.0 {
-                continue;
-            }
-            // In the cone: the defining rows are on its boundary exactly; the others to
-            // rounding of the products.
-            let inside = (0..N).all(|i| {
-                rows.contains(&i) || s[i] * rowv(i).dot(&z) >= -1e-13 * rowv(i).norm() * rounding
-            });
-            if inside {
-                let phi = (0..N)
-                    .filter(|i| !rows.contains(i))
-                    .map(|i| pre[i] * s[i] * rowv(i).dot(&z))
-                    .sum::<f64>()
-                    - w.dot(&z);
-                best = best.max(phi / size);
+    // Twice: with the rows a hair outside the cone counted in (`band < 0`) and those a hair
+    // inside counted out (`band > 0`); the hair, 1e-14 of the products' size, is some 50
+    // roundings. Where the two disagree on the sign, the geometry (rows nearly parallel, the
+    // cone nearly empty) decides feasibility below rounding: 0, ambiguous.
+    let margin = |band: f64| {
+        let mut best = f64::NEG_INFINITY;
+        for (r, rows, rounding) in &rays {
+            for z in [*r, -*r] {
+                let size: f64 = (0..N).map(|i| m[i] * rowv(i).dot(&z).abs()).sum();
+                if size.is_nan() || size <= 0.0 {
+                    continue;
+                }
+                // The defining rows are on the cone's boundary exactly.
+                let inside = (0..N).all(|i| {
+                    rows.contains(&i) || s[i] * rowv(i).dot(&z) >= band * rowv(i).norm() * rounding
+                });
+                if inside {
+                    let phi = (0..N)
+                        .filter(|i| !rows.contains(i))
+                        .map(|i| pre[i] * s[i] * rowv(i).dot(&z))
+                        .sum::<f64>()
+                        - w.dot(&z);
+                    best = best.max(phi / size);
+                }
             }
         }
+        (-best).min(1.0)
+    };
+    let (lenient, strict) = (margin(-1e-14), margin(1e-14));
+    if (lenient > 0.0) == (strict > 0.0) {
+        lenient
+    } else {
+        0.0
     }
-    (-best).min(1.0)
 }
 
 /// The largest `α ∈ [0, 1]` with `|τ_i| ≤ τmax_i` and `s_i τ_i ≥ α τpre_i`; 0 if there is none.
 ///
 /// The feasible `α` form an interval unbounded below (a smaller preload is easier, `τpre ≥ 0`),
 /// so the answer is `min(α_hi, 1)` of the programme with only `α ≤ 1`, or 0 if `α_hi < 0`.
-pub fn preload_scale<const N: usize>(aff: &Affine<N>, spec: &Spec<N>) -> f64 {
+/// `slack` relaxes every bound by `slack · τmax_i` (the tolerance a result may use).
+pub fn preload_scale<const N: usize>(aff: &Affine<N>, spec: &Spec<N>, slack: f64) -> f64 {
     let (s, pre) = spec.preload.expect("a preload");
     let m = &spec.tau_max;
     let mut p = Polyhedron::new(aff.d + 1);
     for i in 0..N {
         for sign in [1.0, -1.0] {
             let (g, c) = torque_row(aff, m, i, sign);
-            p.push_bound(g, 1.0 - c, i, sign, true);
+            p.push_bound(g, 1.0 + slack - c, i, sign, true);
         }
         let (mut g, c) = torque_row(aff, m, i, -s[i]);
         g[aff.d] = pre[i] / m[i];
-        p.push_bound(g, -c, i, s[i], false);
+        p.push_bound(g, slack - c, i, s[i], false);
     }
     p.push(unit(aff.d), 1.0);
     p.maximise(&unit(aff.d)).map_or(0.0, |(v, _)| v.max(0.0))
