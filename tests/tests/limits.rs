@@ -1062,13 +1062,18 @@ fn lambda_min<const M: usize>(k: &SMatrix<f64, M, M>) -> f64 {
 /// runtime uses too): the largest `λ` with `K − λI` positive definite (Sylvester's leading
 /// minors), by bisection between Gershgorin's bound and the least diagonal entry.
 fn lambda_min_bisected(k: &Matrix3<f64>) -> f64 {
+    // Positive definiteness from the pivots of an LDLᵀ factorisation of K − l I (Sylvester's
+    // criterion in the form that stays accurate where eigenvalues nearly coincide, as they do at
+    // the stiffest torques: the minors themselves lose ε‖K‖³ / (gap products) there).
     let definite = |l: f64| {
         let a = |r: usize, c: usize| k[(r, c)] - if r == c { l } else { 0.0 };
-        let m2 = a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0);
-        let m3 = a(0, 0) * (a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1))
-            - a(0, 1) * (a(1, 0) * a(2, 2) - a(1, 2) * a(2, 0))
-            + a(0, 2) * (a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0));
-        a(0, 0) > 0.0 && m2 > 0.0 && m3 > 0.0
+        let d1 = a(0, 0);
+        let l10 = a(1, 0) / d1;
+        let l20 = a(2, 0) / d1;
+        let d2 = a(1, 1) - l10 * a(1, 0);
+        let l21 = (a(2, 1) - l20 * a(1, 0)) / d2;
+        let d3 = a(2, 2) - l20 * a(2, 0) - l21 * l21 * d2;
+        d1 > 0.0 && d2 > 0.0 && d3 > 0.0
     };
     let mut lo = (0..3)
         .map(|r| k[(r, r)] - (0..3).filter(|&c| c != r).map(|c| k[(r, c)].abs()).sum::<f64>())

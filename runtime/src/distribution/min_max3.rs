@@ -30,7 +30,7 @@ fn cross<T: Real>(a: V3<T>, b: V3<T>) -> V3<T> {
 /// cross product of nearly parallel rows (a relative `ε / sin θ`), which would leave a residual
 /// of that size in `Jᵀτ = W` when such a pair is the optimal vertex (docs/model.md §9).
 #[inline(always)]
-fn cross_accurate<T: Real>(a: V3<T>, b: V3<T>) -> V3<T> {
+pub(super) fn cross_accurate<T: Real>(a: V3<T>, b: V3<T>) -> V3<T> {
     let det = |x1: T, y2: T, x2: T, y1: T| {
         let (p, e) = two_product(x1, y2);
         let (q, f) = two_product(x2, y1);

@@ -253,7 +253,12 @@ pub fn wrench_polygon_at_moment<const N: usize>(
     let mut planes = Vec::with_capacity(N * N);
     for a in 0..N {
         for b in a + 1..N {
-            let y = g[a].cross(&g[b]);
+            // Accurate to a few ulps of itself (the plain product tilts the facet of nearly
+            // parallel generators by ε / sin θ).
+            let y = SVector::<f64, 3>::from(super::min_max3::cross_accurate(
+                [g[a].x, g[a].y, g[a].z],
+                [g[b].x, g[b].y, g[b].z],
+            ));
             let scale = y.norm();
             if scale <= 1e-14 * g[a].norm() * g[b].norm() {
                 continue; // parallel generators: no facet

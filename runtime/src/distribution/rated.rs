@@ -5,6 +5,7 @@
 use nalgebra::{Const, SMatrix, SVector};
 
 use super::min_max::min_max;
+use super::min_max3::cross_accurate;
 use super::task::{poison, TaskDim};
 use crate::__private::c;
 use crate::Real;
@@ -154,11 +155,9 @@ pub fn wrench_inradius_at_moment<T: Real, const N: usize>(
         let ga = g(a);
         for b in a + 1..N {
             let gb = g(b);
-            let y = [
-                ga[1] * gb[2] - ga[2] * gb[1],
-                ga[2] * gb[0] - ga[0] * gb[2],
-                ga[0] * gb[1] - ga[1] * gb[0],
-            ];
+            // Accurate to a few ulps of itself: the plain cross product of nearly parallel
+            // generators tilts the facet by ε / sin θ, and the slice's edges with it.
+            let y = cross_accurate(ga, gb);
             let mut h = zero;
             for k in 0..N {
                 let gk = g(k);
