@@ -6,7 +6,8 @@
 //! `B` an orthonormal basis of the null space of `Jᵀ` (`d = N − M` columns) and `t ∈ ℝᵈ`. So
 //! equilibrium holds to rounding whatever `t` is, and each bound is linear in `t`. For `d ≤ 1`
 //! (the 3-RRR point robot, the 4-RRR pose robot) the set is an interval of one scalar and
-//! everything is closed-form; for `d ≥ 2` a linear programme (the `lp` feature, on by default).
+//! everything is closed-form. For `d ≥ 2` it is a linear programme, which [`super::lp`] poses in
+//! the torques themselves (the `lp` feature, on by default).
 
 use nalgebra::{Const, SMatrix, SVector};
 
