@@ -21,8 +21,10 @@ use crate::output::{self, File};
 use crate::ratings;
 use crate::robots::{centroid, Reference};
 
+pub mod active;
 mod figures;
 pub mod rated;
+pub mod search;
 pub mod speed;
 
 /// Arguments of `kinegen paper`.
@@ -61,6 +63,15 @@ pub struct Args {
     #[arg(long, value_name = "0|1", requires = "tau_max",
           value_parser = clap::value_parser!(u8).range(0..=1))]
     pub preload_signs: Option<u8>,
+    /// Also sample N random robots of R0's family (equilateral base of side 250–600 mm, a_i = b_i
+    /// of 100–350 mm per chain, random elbows, path centre within ±40 mm of the base centroid,
+    /// cond J ≤ 10 on both paths) and report how often the exact optimum (min-max) reaches the
+    /// paper's stated gains over min-norm and weighted on both of its paths.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    pub search: Option<u32>,
+    /// The seed of --search (the same seed gives the same robots and numbers).
+    #[arg(long, value_name = "S", default_value_t = 1, requires = "search")]
+    pub seed: u64,
 }
 
 /// The methods in table order, with the labels the figures use.
@@ -268,7 +279,11 @@ pub fn run(args: &Args) -> Result<()> {
     let paths = [circle(args.samples as usize), repeated_line(args.line_samples as usize)];
     let solved = paths.iter().map(solve).collect::<Result<Vec<_>>>()?;
     let stiff = stiffness(&paths[0], &solved[0])?;
-    let table = table(&paths, &solved, &stiff);
+    let mut table = table(&paths, &solved, &stiff);
+    table += &active::ceiling(&paths, &solved);
+    for note in active::notes(&paths[0], &solved[0])? {
+        table += &wrap(&note, 100);
+    }
 
     let mut files =
         vec![File::text("paper.csv", csv(&paths, &solved)), File::text("table.txt", table.clone())];
@@ -276,7 +291,9 @@ pub fn run(args: &Args) -> Result<()> {
         files.extend(figures::path_figures(path, solved)?);
     }
     files.push(File::text("stiffness_circle.svg", figures::stiffness(&paths[0], &stiff)?));
-    let mut table = table;
+    if let Some(n) = args.search {
+        table = format!("{table}\n{}", search::run(n, args.seed, &paths)?);
+    }
     if args.speed {
         let laps = speed::PERIODS
             .iter()
