@@ -135,7 +135,8 @@ fn evaluate(draw: &Draw, paths: &[PathDef]) -> Option<Peaks> {
     for (peaks, path) in out.iter_mut().zip(paths) {
         for sample in &path.samples {
             let j = draw.jacobian(&(sample.x + shift))?;
-            if !(cond(&j) <= MAX_COND) {
+            let k = cond(&j);
+            if k.is_nan() || k > MAX_COND {
                 return None;
             }
             let taus =
