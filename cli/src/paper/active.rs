@@ -133,11 +133,11 @@ pub fn notes(path: &PathDef, solved: &Solved) -> Result<Vec<String>> {
         format!(
             "internal torque τ_l (τ_l,i = r_i·f, equal forces f along the distal lines, which the \
              paper takes to lie in the null space of Jᵀ): on the {} {:.1} % of it lies outside \
-             (mean; max {:.1} %), {:.1e} % at the centroid, where the distal lines are 120° apart.",
+             (mean; max {:.1} %), a fraction {:.0e} at the centroid, where the distal lines are 120° apart.",
             path.key,
             100.0 * om,
             100.0 * ox,
-            100.0 * centre_off
+            centre_off
         ),
     ])
 }
