@@ -21,8 +21,10 @@ use crate::output::{self, File};
 use crate::ratings;
 use crate::robots::{centroid, Reference};
 
+mod fig3;
 mod figures;
 pub mod rated;
+pub mod readings;
 pub mod speed;
 
 /// Arguments of `kinegen paper`.
@@ -268,7 +270,12 @@ pub fn run(args: &Args) -> Result<()> {
     let paths = [circle(args.samples as usize), repeated_line(args.line_samples as usize)];
     let solved = paths.iter().map(solve).collect::<Result<Vec<_>>>()?;
     let stiff = stiffness(&paths[0], &solved[0])?;
-    let table = table(&paths, &solved, &stiff);
+    let reading_peaks = paths.iter().map(readings::peaks).collect::<Result<Vec<_>>>()?;
+    let table = format!(
+        "{}\n{}",
+        table(&paths, &solved, &stiff),
+        readings::table(&paths, &solved, &reading_peaks)
+    );
 
     let mut files =
         vec![File::text("paper.csv", csv(&paths, &solved)), File::text("table.txt", table.clone())];
@@ -276,6 +283,7 @@ pub fn run(args: &Args) -> Result<()> {
         files.extend(figures::path_figures(path, solved)?);
     }
     files.push(File::text("stiffness_circle.svg", figures::stiffness(&paths[0], &stiff)?));
+    files.extend(fig3::figures(&paths)?);
     let mut table = table;
     if args.speed {
         let laps = speed::PERIODS

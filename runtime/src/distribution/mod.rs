@@ -55,7 +55,7 @@ use crate::ParallelRobot;
 
 pub(crate) use error::rank_measure;
 pub use error::{DistributionError, BALANCE_TOLERANCE, RANK_TOLERANCE};
-pub use geometric::geometric;
+pub use geometric::{geometric, geometric_reading, geometric_selection, GeometricReading};
 pub use limits::{internal_force_signs, preloaded, Infeasibility, Limits, Preload};
 pub use linear::{
     max_abs, min_norm, null_space_basis, null_space_projector, null_vector, paper_weighted,
