@@ -13,9 +13,9 @@
 //! itself is tested up to the rank threshold in `equilibrium.rs` and `distribution_oracles.rs`.
 
 use kinegen::distribution::{
-    distribute, distribute_weighted, geometric, max_abs, min_max, min_max_value, min_norm,
-    null_space_basis, null_space_projector, null_vector, paper_weighted, weighted_pseudo_inverse,
-    DistributionError, Method, BALANCE_TOLERANCE,
+    distribute, distribute_weighted, geometric, geometric_reading, max_abs, min_max, min_max_value,
+    min_norm, null_space_basis, null_space_projector, null_vector, paper_weighted,
+    weighted_pseudo_inverse, DistributionError, GeometricReading, Method, BALANCE_TOLERANCE,
 };
 use kinegen::nalgebra::{Matrix2, SMatrix, SVector, Vector2};
 use kinegen::{KinematicsError, ParallelRobot};
@@ -596,4 +596,106 @@ fn reference_paths() {
             );
         }
     }
+}
+
+/// The two chains the geometric method selects, recomputed: largest and smallest
+/// `ψ_i = π − |φ_i|`, ties to the lowest index.
+fn selected(phi: &SVector<f64, 3>) -> (usize, usize) {
+    let psi: Vec<f64> = phi.iter().map(|p| PI - p.abs()).collect();
+    let mut high = 0;
+    let mut low = 0;
+    for (i, &p) in psi.iter().enumerate() {
+        if p > psi[high] {
+            high = i;
+        }
+        if p < psi[low] {
+            low = i;
+        }
+    }
+    (high, low)
+}
+
+/// Every reading of the geometric method recomputed from its definition with explicit
+/// pseudo-inverses (`J (JᵀJ)⁻¹`), not the runtime's QR factors.
+fn reading_by_definition(c: &Case<3>, reading: GeometricReading) -> SVector<f64, 3> {
+    let pinv = |j: &SMatrix<f64, 3, 2>| j * (j.transpose() * j).try_inverse().unwrap();
+    let tau_m = pinv(&c.j) * c.f;
+    let projector = SMatrix::<f64, 3, 3>::identity() - pinv(&c.j) * c.j.transpose();
+    let (h, l) = selected(&c.phi);
+    let psi = |i: usize| PI - c.phi[i].abs();
+    let psi_v = 0.5 * (psi(h) + psi(l));
+    let phi_v = |i: usize| (PI - psi_v) * c.phi[i].signum();
+    let z = match reading {
+        GeometricReading::A | GeometricReading::AllChains => {
+            let mut jv = c.j;
+            for i in 0..3 {
+                if reading == GeometricReading::AllChains || i == h || i == l {
+                    let s = rot(c.u[i], phi_v(i));
+                    let r = c.a[i] * phi_v(i).sin();
+                    jv.set_row(i, &(s / r).transpose());
+                }
+            }
+            pinv(&jv) * c.f
+        }
+        GeometricReading::LineForces | GeometricReading::MeanArm => {
+            let r: Vec<f64> = (0..3).map(|i| c.a[i] * c.phi[i].sin()).collect();
+            let mut z = tau_m;
+            for i in [h, l] {
+                let line_force = tau_m[i] / r[i];
+                let r_v = if reading == GeometricReading::LineForces {
+                    c.a[i] * phi_v(i).sin()
+                } else {
+                    r[i].signum() * 0.5 * (r[h].abs() + r[l].abs())
+                };
+                z[i] = line_force * r_v;
+            }
+            z
+        }
+    };
+    tau_m + projector * z
+}
+
+/// Each reading balances the load, equals its definition recomputed at poses on both of the
+/// paper's paths, and is minimum norm where all `ψ_i` are equal (R0's centroid).
+#[test]
+fn geometric_readings_balance_match_their_definitions_and_reduce_to_min_norm() {
+    let c0 = centroid();
+    let poses = [
+        c0 + 50.0 * Vector2::new(0.3f64.cos(), 0.3f64.sin()),
+        c0 + 50.0 * Vector2::new(1.7f64.cos(), 1.7f64.sin()),
+        c0 + 50.0 * Vector2::new(4.0f64.cos(), 4.0f64.sin()),
+        Vector2::new(150.0, c0.y),
+        Vector2::new(230.0, c0.y),
+    ];
+    let loads = [Vector2::new(1.0, 1.0), Vector2::new(0.0, -1.0), Vector2::new(-0.4, 2.0)];
+    for reading in GeometricReading::ALL {
+        for x in &poses {
+            for f in &loads {
+                let c = Case::from_robot(&Reference, x, *f);
+                let got = geometric_reading(&c.j, f, &c.phi, &c.u, &c.a, reading);
+                assert!(rel_residual(&c.j, &got, f) <= BALANCE_TOLERANCE, "{reading:?} at {x}");
+                let want = reading_by_definition(&c, reading);
+                assert!(
+                    (got - want).norm() <= 1e-9 * (1.0 + want.norm()),
+                    "{reading:?} at {x}, F = {f}: {got} vs {want}"
+                );
+                // A reading that changes nothing would not test its definition.
+                if reading != GeometricReading::A {
+                    let a = geometric_reading(&c.j, f, &c.phi, &c.u, &c.a, GeometricReading::A);
+                    assert!((got - a).norm() > 1e-6, "{reading:?} at {x} is reading A");
+                }
+            }
+        }
+        let f = Vector2::new(0.3, -1.7);
+        let c = Case::from_robot(&Reference, &c0, f);
+        let got = geometric_reading(&c.j, &f, &c.phi, &c.u, &c.a, reading);
+        let m = min_norm(&c.j, &f);
+        assert!((got - m).norm() <= 1e-12 * m.norm(), "{reading:?}: {got} vs {m}");
+    }
+    let c = Case::from_robot(&Reference, &poses[1], Vector2::new(1.0, 1.0));
+    assert_eq!(
+        geometric(&c.j, &c.f, &c.phi, &c.u, &c.a),
+        geometric_reading(&c.j, &c.f, &c.phi, &c.u, &c.a, GeometricReading::A),
+        "geometric is reading A"
+    );
 }
