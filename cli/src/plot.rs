@@ -186,7 +186,40 @@ pub fn robot_over_path<R: ParallelRobot<3, 2>>(
         .map(|c| (c.base[0], c.base[1]))
         .chain(path.iter().chain(poses.iter().map(|(x, _)| x)).map(|p| (p.x, p.y)))
         .chain(elbows.iter().flatten().map(|p| (p.x, p.y)));
-    let (x_range, y_range) = bounds(all);
+    robot_chart(title, all, |chart| {
+        draw_base(chart, &chains)?;
+        for (k, ((x, label), b)) in poses.iter().zip(&elbows).enumerate() {
+            let color = PALETTE[k % PALETTE.len()];
+            draw_pose(chart, &chains, x, b, color)?;
+            chart
+                .draw_series([Circle::new((x.x, x.y), 5, color.filled())])
+                .map_err(draw_error)?
+                .label(label.as_str())
+                .legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 18, y)], color.stroke_width(3))
+                });
+        }
+        chart
+            .draw_series(LineSeries::new(path.iter().map(|p| (p.x, p.y)), BLACK.stroke_width(3)))
+            .map_err(draw_error)?
+            .label("path")
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 18, y)], BLACK.stroke_width(3)));
+        Ok(())
+    })
+}
+
+/// A figure in true proportions (mm on both axes) over the bounding box of `extent` (mm),
+/// padded: the title, the axes and mesh, whatever `draw` puts on the chart, and the legend of
+/// the labelled series (lower left).
+///
+/// # Errors
+/// A plotters drawing error, or the first error of `draw`.
+pub fn robot_chart(
+    title: &str,
+    extent: impl Iterator<Item = (f64, f64)>,
+    draw: impl FnOnce(&mut RobotChart<'_, '_>) -> Result<()>,
+) -> Result<String> {
+    let (x_range, y_range) = bounds(extent);
     let (x_range, y_range) = (pad(x_range, 0.06), pad(y_range, 0.06));
     let (left, bottom, top, right) = (56u32, 40u32, 60u32, 20u32);
     let plot_w = 560u32;
@@ -214,23 +247,7 @@ pub fn robot_over_path<R: ParallelRobot<3, 2>>(
             .axis_desc_style((FONT, 13))
             .draw()
             .map_err(draw_error)?;
-        draw_base(&mut chart, &chains)?;
-        for (k, ((x, label), b)) in poses.iter().zip(&elbows).enumerate() {
-            let color = PALETTE[k % PALETTE.len()];
-            draw_pose(&mut chart, &chains, x, b, color)?;
-            chart
-                .draw_series([Circle::new((x.x, x.y), 5, color.filled())])
-                .map_err(draw_error)?
-                .label(label.as_str())
-                .legend(move |(x, y)| {
-                    PathElement::new([(x, y), (x + 18, y)], color.stroke_width(3))
-                });
-        }
-        chart
-            .draw_series(LineSeries::new(path.iter().map(|p| (p.x, p.y)), BLACK.stroke_width(3)))
-            .map_err(draw_error)?
-            .label("path")
-            .legend(|(x, y)| PathElement::new([(x, y), (x + 18, y)], BLACK.stroke_width(3)));
+        draw(&mut chart)?;
         chart
             .configure_series_labels()
             .position(SeriesLabelPosition::LowerLeft)
@@ -271,7 +288,12 @@ pub fn draw_base(chart: &mut RobotChart<'_, '_>, chains: &[ChainGeometry]) -> Re
     Ok(())
 }
 
-fn draw_pose(
+/// One pose of the robot in `color`: proximal links solid from `A_i` to the elbows `b` (mm),
+/// distal links dashed from the elbows to the end point `x` (mm), the elbows as dots.
+///
+/// # Errors
+/// A plotters drawing error.
+pub fn draw_pose(
     chart: &mut RobotChart<'_, '_>,
     chains: &[ChainGeometry],
     x: &Vector2<f64>,

@@ -397,3 +397,32 @@ fn tau_max_prints_the_rated_table_and_the_centroid_block() {
     assert!(stdout.contains("the load exceeds the ratings here"), "{stdout}");
     assert!(stdout.contains("8 of 8"), "the preload is infeasible everywhere:\n{stdout}");
 }
+
+/// The readings table: the peaks of the three alternative readings of the geometric method on
+/// R0 (N·mm, ±0.01), regression values of this project (the paper publishes none).
+#[test]
+fn readings_table_pins_the_alternative_readings() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = Command::new(env!("CARGO_BIN_EXE_kinegen"))
+        .args(["paper", "--out"])
+        .arg(dir.path())
+        .output()
+        .expect("runs");
+    let stdout = String::from_utf8(out.stdout).expect("utf-8");
+    assert!(out.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    let block = stdout.split("Readings of the geometric method").nth(1).expect("readings table");
+    let expected = [
+        ("geometric all chains", 229.00, 165.98),
+        ("geometric line forces kept", 231.37, 152.98),
+        ("geometric mean arm", 230.59, 152.21),
+    ];
+    for (label, circle, line) in expected {
+        let row = block.lines().find(|l| l.starts_with(label)).expect(label);
+        let numbers: Vec<f64> =
+            row[label.len()..].split_whitespace().map(|v| v.parse().expect("number")).collect();
+        assert_eq!(numbers.len(), 2, "{row}");
+        assert!((numbers[0] - circle).abs() <= 0.01, "{label} circle: {row}");
+        assert!((numbers[1] - line).abs() <= 0.01, "{label} line: {row}");
+    }
+    assert!(block.lines().any(|l| l.starts_with("geometric A (default)")), "{block}");
+}
