@@ -35,6 +35,9 @@ use super::task::poison;
 /// geometry; its virtual geometry is not fully specified, and this is the project's reading of
 /// it, kept for comparison.
 ///
+/// The project keeps three other readings of Sec. 3.2 for comparison: [`GeometricReading`] and
+/// [`geometric_reading`] (this function is its [`A`](GeometricReading::A)).
+///
 /// Inputs per chain: `phi` the signed deviation angles `φ_i` (rad,
 /// [`deviation_angles`](crate::ParallelRobot::deviation_angles)), `u` the proximal directions
 /// `u_i = (B_i − A_i)/a_i` (unit), `a` the proximal lengths (mm). Units: `J` in 1/mm, `F` in N,

@@ -11,6 +11,7 @@
 //! | [`weighted_pseudo_inverse`] | weights `w` | `Σ w_i τ_i²` | Eq. (11) |
 //! | [`paper_weighted`] | `w = |τ_m|` | (heuristic) | Eq. (11), Sec. 4 |
 //! | [`geometric`] | a virtual geometry | (heuristic) | Sec. 3.2 (point task only) |
+//! | [`geometric_reading`] | another reading of it ([`GeometricReading`]) | (heuristic) | Sec. 3.2 |
 //! | [`min_max`] | the L∞ optimum | `max_i |τ_i|` exactly | Eq. (17), Table I |
 //!
 //! This module owns these solvers and the checked entry point [`distribute`], for both tasks:
