@@ -181,8 +181,11 @@ fn paper_prints_the_library_numbers_and_writes_csv_and_svgs() {
             svgs += 1;
         }
     }
-    assert_eq!(svgs, 7);
+    assert_eq!(svgs, 10);
     for name in [
+        "fig3_circle_construction.svg",
+        "fig3_line_construction.svg",
+        "psi_along_paths.svg",
         "fig5a_circle_path.svg",
         "fig5b_circle_torques.svg",
         "fig5c_circle_max_torque.svg",
