@@ -22,8 +22,10 @@ use crate::ratings;
 use crate::robots::{centroid, Reference};
 
 pub mod active;
+mod fig3;
 mod figures;
 pub mod rated;
+pub mod readings;
 pub mod search;
 pub mod speed;
 
@@ -284,6 +286,8 @@ pub fn run(args: &Args) -> Result<()> {
     for note in active::notes(&paths[0], &solved[0])? {
         table += &wrap(&note, 100);
     }
+    let reading_peaks = paths.iter().map(readings::peaks).collect::<Result<Vec<_>>>()?;
+    table = format!("{table}\n{}", readings::table(&paths, &solved, &reading_peaks));
 
     let mut files =
         vec![File::text("paper.csv", csv(&paths, &solved)), File::text("table.txt", table.clone())];
@@ -291,6 +295,7 @@ pub fn run(args: &Args) -> Result<()> {
         files.extend(figures::path_figures(path, solved)?);
     }
     files.push(File::text("stiffness_circle.svg", figures::stiffness(&paths[0], &stiff)?));
+    files.extend(fig3::figures(&paths)?);
     if let Some(n) = args.search {
         table = format!("{table}\n{}", search::run(n, args.seed, &paths)?);
     }
