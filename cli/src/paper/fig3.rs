@@ -81,6 +81,13 @@ fn construction(path: &PathDef, s: usize) -> Result<String> {
         extent.extend(line(i, real_dir(i)));
         extent.extend(line(i, virtual_dir(i)));
     }
+    // Room below the robot for the legend (lower left), so it covers no chain: as tall as
+    // about a third of the drawing.
+    let (lowest, highest) = extent
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.1), hi.max(p.1)));
+    let left = extent.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+    extent.push((left, lowest - 0.35 * (highest - lowest)));
     let title = format!(
         "Fig. 3 analog: {} path at {}, ψ_v = {:.1}°",
         path.key,
