@@ -133,11 +133,12 @@ pub fn notes(path: &PathDef, solved: &Solved) -> Result<Vec<String>> {
         format!(
             "internal torque τ_l (τ_l,i = r_i·f, equal forces f along the distal lines, which the \
              paper takes to lie in the null space of Jᵀ): on the {} {:.1} % of it lies outside \
-             (mean; max {:.1} %), a fraction {:.0e} at the centroid, where the distal lines are 120° apart.",
+             (mean; max {:.1} %), and {} of it at the centroid, where the distal lines are 120° apart.",
             path.key,
             100.0 * om,
             100.0 * ox,
-            centre_off
+            // Exactly zero in exact arithmetic there; a rounding-level remainder reads as such.
+            if centre_off < 1e-12 { "none".to_string() } else { format!("{centre_off:.1e}") }
         ),
     ])
 }
