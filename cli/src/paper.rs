@@ -295,6 +295,10 @@ pub fn run(args: &Args) -> Result<()> {
         files.extend(figures::path_figures(path, solved)?);
     }
     files.push(File::text("stiffness_circle.svg", figures::stiffness(&paths[0], &stiff)?));
+    files.push(File::text(
+        "stiffness_active_circle.svg",
+        figures::active_stiffness(&paths[0], &solved[0])?,
+    ));
     files.extend(fig3::figures(&paths)?);
     if let Some(n) = args.search {
         table = format!("{table}\n{}", search::run(n, args.seed, &paths)?);

@@ -181,7 +181,7 @@ fn paper_prints_the_library_numbers_and_writes_csv_and_svgs() {
             svgs += 1;
         }
     }
-    assert_eq!(svgs, 10);
+    assert_eq!(svgs, 11);
     for name in [
         "fig3_circle_construction.svg",
         "fig3_line_construction.svg",
@@ -193,6 +193,7 @@ fn paper_prints_the_library_numbers_and_writes_csv_and_svgs() {
         "fig6b_line_torques.svg",
         "fig6c_line_max_torque.svg",
         "stiffness_circle.svg",
+        "stiffness_active_circle.svg",
         "table.txt",
     ] {
         assert!(out.join(name).is_file(), "{name} missing");

@@ -1,5 +1,5 @@
 //! The SVG figures of `kinegen paper`: the paper's Fig. 5 and Fig. 6 analogs per path, and the
-//! stiffness figure (K against Ks along the circle).
+//! stiffness figures (K against Ks along the circle, in total and their active parts).
 
 use anyhow::Result;
 use kinegen::nalgebra::Vector2;
@@ -122,6 +122,68 @@ pub(super) fn stiffness(path: &PathDef, stiff: &[Stiffness]) -> Result<String> {
         markers: Vec::new(),
     });
     plot::line_chart("Stiffness along the circle: exact K vs the paper's Ks", &panels, 900, 300)
+}
+
+/// The active (torque-dependent) parts of K and Ks along the circle, `K − Jᵀ diag(k) J` and
+/// `Ks − Jᵀ diag(k) J` (both independent of `k`), by their eigenvalues: with the min-norm
+/// torques for F = [1, 1] N, and with a pure null-space preload. The totals of the other figure
+/// overlap because the passive part they share dominates; here the paper's model is seen to
+/// differ (docs/model.md §3).
+pub(super) fn active_stiffness(path: &PathDef, solved: &Solved) -> Result<String> {
+    use kinegen::distribution::null_vector;
+    use kinegen::nalgebra::Vector3;
+    use kinegen::ParallelRobot;
+
+    let along: Vec<f64> = path.samples.iter().map(|s| s.along).collect();
+    let zero = Vector3::zeros();
+    let preload = |s: usize| -> Result<Vector3<f64>> {
+        let n = null_vector(&Reference.try_jacobian(&path.samples[s].x)?);
+        Ok(n / n.norm() * super::active::PRELOAD)
+    };
+    let cases: [(String, Box<dyn Fn(usize) -> Result<Vector3<f64>>>); 2] = [
+        ("τ = min-norm for F = [1, 1] N".to_string(), Box::new(|s| Ok(solved.tau[s][0]))),
+        (
+            format!("τ = n/‖n‖ · {:.0} N·mm, a pure null-space preload", super::active::PRELOAD),
+            Box::new(preload),
+        ),
+    ];
+    let mut panels = Vec::new();
+    for (title, tau) in &cases {
+        let (mut exact, mut screw) = (Vec::new(), Vec::new());
+        for (s, sample) in path.samples.iter().enumerate() {
+            let t = tau(s)?;
+            exact.push(super::eigenvalues(&Reference.try_stiffness(&sample.x, &t, &zero)?));
+            screw.push(super::eigenvalues(&Reference.try_screw_stiffness(&sample.x, &t, &zero)?));
+        }
+        let mut series = Vec::new();
+        for (e, name) in [(0, "λmin"), (1, "λmax")] {
+            series.push(Series {
+                label: format!("{name} of K's active part (exact)"),
+                color: PALETTE[e],
+                dashed: false,
+                points: along.iter().zip(&exact).map(|(&a, v)| (a, v[e])).collect(),
+            });
+            series.push(Series {
+                label: format!("{name} of Ks's active part (paper Eq. 7)"),
+                color: PALETTE[e],
+                dashed: true,
+                points: along.iter().zip(&screw).map(|(&a, v)| (a, v[e])).collect(),
+            });
+        }
+        panels.push(Panel {
+            title: title.clone(),
+            x_desc: path.along_desc.to_string(),
+            y_desc: "eigenvalue (N/mm)".to_string(),
+            series,
+            markers: Vec::new(),
+        });
+    }
+    plot::line_chart(
+        "Active stiffness along the circle: K − Jᵀ diag(k) J vs Ks − Jᵀ diag(k) J",
+        &panels,
+        900,
+        300,
+    )
 }
 
 /// One series per distribution method, in table order and colours, with the points `f(m)`.
