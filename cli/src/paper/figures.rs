@@ -140,7 +140,9 @@ pub(super) fn active_stiffness(path: &PathDef, solved: &Solved) -> Result<String
         let n = null_vector(&Reference.try_jacobian(&path.samples[s].x)?);
         Ok(n / n.norm() * super::active::PRELOAD)
     };
-    let cases: [(String, Box<dyn Fn(usize) -> Result<Vector3<f64>>>); 2] = [
+    // A panel's title and the torques at each sample.
+    type Torques<'a> = Box<dyn Fn(usize) -> Result<Vector3<f64>> + 'a>;
+    let cases: [(String, Torques<'_>); 2] = [
         ("τ = min-norm for F = [1, 1] N".to_string(), Box::new(|s| Ok(solved.tau[s][0]))),
         (
             format!("τ = n/‖n‖ · {:.0} N·mm, a pure null-space preload", super::active::PRELOAD),
