@@ -5,15 +5,10 @@ use std::process::Command;
 
 use kinegen::distribution::{min_max, min_norm, null_vector, paper_weighted};
 use kinegen::nalgebra::{Matrix2, Vector2, Vector3};
-use kinegen::{ParallelRobot, Robot};
+use kinegen::ParallelRobot;
 
-/// R0 of docs/model.md §6, declared again so the test does not share the CLI's code.
-#[derive(Robot)]
-#[robot(task = "point")]
-#[chain(base = [0.0, 0.0], proximal = 200.0, distal = 200.0, elbow = "left")]
-#[chain(base = [400.0, 0.0], proximal = 200.0, distal = 200.0, elbow = "left")]
-#[chain(base = [200.0, 346.41016151377545], proximal = 200.0, distal = 200.0, elbow = "left")]
-struct R0;
+// R0 of docs/model.md §6 from the runtime, not through the CLI's code.
+use kinegen::reference::R0;
 
 const C: Vector2<f64> = Vector2::new(200.0, 115.47005383792515);
 
