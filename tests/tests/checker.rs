@@ -18,7 +18,7 @@ use kinegen::reference::{R0, R1, R2};
 use kinegen::testing::{check_derivatives, DerivativeReport, TOLERANCE};
 use kinegen::{ChainGeometry, ParallelRobot, Real};
 use kinegen_tests::robots::{Param3, Param4, PoseParam3, PoseParam4, PoseParam5, Reference};
-use kinegen_tests::sample;
+use kinegen_tests::sample::{self, SplitMix};
 
 fn env_count(name: &str, default: u64) -> u64 {
     std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
@@ -29,29 +29,28 @@ fn poses_per_robot() -> usize {
     (env_count("KINEGEN_POSES", 100_000) / 25) as usize
 }
 
-/// splitmix64: small, seedable, good enough for test poses.
-struct Rng(u64);
+/// The test poses' randomness: the crate's SplitMix64, seeded per stream (`KINEGEN_SEED` moves
+/// every stream), with the draws this file needs on top.
+struct Rng(SplitMix);
+
+impl std::ops::Deref for Rng {
+    type Target = SplitMix;
+    fn deref(&self) -> &SplitMix {
+        &self.0
+    }
+}
+
+impl std::ops::DerefMut for Rng {
+    fn deref_mut(&mut self) -> &mut SplitMix {
+        &mut self.0
+    }
+}
 
 impl Rng {
     fn new(stream: u64) -> Self {
-        Rng(env_count("KINEGEN_SEED", 0x5eed_cafe) ^ stream.wrapping_mul(0x9e37_79b9_7f4a_7c15))
-    }
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    fn coin(&mut self) -> bool {
-        self.next() >> 63 == 1
-    }
-    /// Uniform in `[0, 1)`.
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
+        Rng(SplitMix(
+            env_count("KINEGEN_SEED", 0x5eed_cafe) ^ stream.wrapping_mul(0x9e37_79b9_7f4a_7c15),
+        ))
     }
     /// Log-uniform in `[1e-6, 1e-3]` mm.
     fn edge_distance(&mut self) -> f64 {
@@ -141,7 +140,7 @@ where
         attempts += 1;
         assert!(attempts < 1000 * count + 100_000, "too few reachable poses near the edges");
         let gamma = if M == 3 { rng.range(-0.5, 0.5) } else { 0.0 };
-        let kind = rng.next() % 8;
+        let kind = rng.bits() % 8;
         let (x, near) = if kind == 0 {
             let c = Vector2::new(
                 rng.range(lo[0] - reach, hi[0] + reach),
@@ -149,7 +148,7 @@ where
             );
             (pose::<M>(c, gamma), Near::Anywhere)
         } else {
-            let i = (rng.next() % N as u64) as usize;
+            let i = (rng.bits() % N as u64) as usize;
             let by = rng.edge_distance();
             let outer = kind < 4;
             let ch = &chains[i];

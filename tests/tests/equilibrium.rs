@@ -57,7 +57,7 @@ fn chain_target<const N: usize, const M: usize, R: ParallelRobot<N, M>>(
             let delta = rng.log(-10.0, -1.0);
             (
                 Region::NearEdge,
-                c.proximal + c.distal + if rng.next() < 0.5 { -delta } else { delta },
+                c.proximal + c.distal + if rng.unit() < 0.5 { -delta } else { delta },
             )
         }
         _ => return (Region::Uniform, None),
@@ -109,7 +109,7 @@ fn platform_pose<const N: usize, R: ParallelRobot<N, 3>>(
 }
 
 fn load<const M: usize>(rng: &mut Rng) -> SVector<f64, M> {
-    if rng.next() < 0.05 {
+    if rng.unit() < 0.05 {
         return SVector::zeros();
     }
     // A random direction in (F_x, F_y, M_z / 100 mm), magnitude 10^U(−3, 3).
@@ -238,7 +238,7 @@ fn soak<const N: usize, const M: usize, R: ParallelRobot<N, M>>(
         // Nine poses in ten are redrawn (up to 200 times) until every chain reaches, so that most
         // of the soak is spent where the solvers run, not on the reach check.
         let (mut region, mut x) = pose(robot, &mut rng);
-        if rng.next() < 0.9 {
+        if rng.unit() < 0.9 {
             for _ in 0..200 {
                 if robot.check_pose(&x).is_ok() {
                     break;

@@ -175,31 +175,10 @@ pub fn dd_solve<const M: usize>(mut a: [[Dd; M]; M], mut b: [Dd; M]) -> [Dd; M] 
     x
 }
 
-/// SplitMix64: deterministic randomness for the soak tests.
-pub struct Rng(pub u64);
-
-impl Rng {
-    pub fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-
-    /// `10^U(lo, hi)`.
-    pub fn log(&mut self, lo: f64, hi: f64) -> f64 {
-        10f64.powf(self.range(lo, hi))
-    }
-
-    pub fn below(&mut self, n: usize) -> usize {
-        ((self.next() * n as f64) as usize).min(n - 1)
-    }
-}
+/// Deterministic randomness for the soak tests: the crate's one SplitMix64.
+// Not every test binary that includes this module draws random cases.
+#[allow(unused_imports)]
+pub use kinegen_tests::sample::SplitMix as Rng;
 
 /// A five-bar linkage (`N = M = 2`, not redundant): bases 250 mm apart, all links 200 mm, elbows
 /// outwards (chain 0 left, chain 1 right of `A_i → C` for `C` above the bases).
