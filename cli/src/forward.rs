@@ -16,7 +16,7 @@ use plotters::prelude::*;
 
 use crate::map::RobotName;
 use crate::output::{self, File};
-use crate::plot::{bounds, draw_base, draw_error, pad, PALETTE};
+use crate::plot::{self, draw_base, draw_error, PALETTE};
 use crate::robots::{Reference, R1, R2};
 
 /// Arguments of `kinegen forward`.
@@ -181,12 +181,6 @@ where
         .chain(elbows.iter().map(|b| (b.x, b.y)))
         .chain(ends.iter().flatten().map(|p| (p.x, p.y)))
         .chain(modes.iter().map(|m| (m.pose[0], m.pose[1])));
-    let (x_range, y_range) = bounds(all);
-    let (x_range, y_range) = (pad(x_range, 0.08), pad(y_range, 0.08));
-    let (left, bottom, top, right) = (56u32, 40u32, 60u32, 20u32);
-    let plot_w = 560u32;
-    let plot_h = (plot_w as f64 * (y_range.1 - y_range.0) / (x_range.1 - x_range.0)).round() as u32;
-    let size = (plot_w + left + right, plot_h.max(120) + bottom + top);
     let degrees: Vec<String> = theta.iter().map(|t| format!("{:.2}", t.to_degrees())).collect();
     let title = format!(
         "{name}: {} assembly mode{} at θ = ({})°",
@@ -194,29 +188,8 @@ where
         if modes.len() == 1 { "" } else { "s" },
         degrees.join(", ")
     );
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        root.fill(&WHITE).map_err(draw_error)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 18))
-            .margin_top(10)
-            .margin_right(right)
-            .x_label_area_size(bottom)
-            .y_label_area_size(left)
-            .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
-            .map_err(draw_error)?;
-        chart
-            .configure_mesh()
-            .x_desc("x (mm)")
-            .y_desc("y (mm)")
-            .light_line_style(RGBColor(240, 240, 240))
-            .max_light_lines(4)
-            .label_style(("sans-serif", 12))
-            .axis_desc_style(("sans-serif", 13))
-            .draw()
-            .map_err(draw_error)?;
-        draw_base(&mut chart, &chains)?;
+    plot::robot_chart_at(&title, all, SeriesLabelPosition::UpperRight, |chart| {
+        draw_base(chart, &chains)?;
         for (c, b) in chains.iter().zip(&elbows) {
             chart
                 .draw_series(LineSeries::new(
@@ -260,19 +233,8 @@ where
         chart
             .draw_series(elbows.iter().map(|b| Circle::new((b.x, b.y), 4, BLACK.filled())))
             .map_err(draw_error)?;
-        if !modes.is_empty() {
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.85))
-                .border_style(RGBColor(160, 160, 160))
-                .label_font(("sans-serif", 12))
-                .draw()
-                .map_err(draw_error)?;
-        }
-        root.present().map_err(draw_error)?;
-    }
-    Ok(svg)
+        Ok(())
+    })
 }
 
 #[cfg(test)]

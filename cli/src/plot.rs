@@ -219,12 +219,26 @@ pub fn robot_chart(
     extent: impl Iterator<Item = (f64, f64)>,
     draw: impl FnOnce(&mut RobotChart<'_, '_>) -> Result<()>,
 ) -> Result<String> {
+    robot_chart_at(title, extent, SeriesLabelPosition::LowerLeft, draw)
+}
+
+/// [`robot_chart`] with the legend at `legend`.
+///
+/// # Errors
+/// A plotters drawing error, or the first error of `draw`.
+pub fn robot_chart_at(
+    title: &str,
+    extent: impl Iterator<Item = (f64, f64)>,
+    legend: SeriesLabelPosition,
+    draw: impl FnOnce(&mut RobotChart<'_, '_>) -> Result<()>,
+) -> Result<String> {
     let (x_range, y_range) = bounds(extent);
     let (x_range, y_range) = (pad(x_range, 0.06), pad(y_range, 0.06));
     let (left, bottom, top, right) = (56u32, 40u32, 60u32, 20u32);
     let plot_w = 560u32;
     let plot_h = (plot_w as f64 * (y_range.1 - y_range.0) / (x_range.1 - x_range.0)).round() as u32;
-    let size = (plot_w + left + right, plot_h + bottom + top);
+    // A floor, so that a flat extent (every point on one horizontal line) still has a plot area.
+    let size = (plot_w + left + right, plot_h.max(120) + bottom + top);
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
@@ -250,7 +264,7 @@ pub fn robot_chart(
         draw(&mut chart)?;
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::LowerLeft)
+            .position(legend)
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(160, 160, 160))
             .label_font((FONT, 12))
