@@ -243,6 +243,19 @@ pub(crate) fn rank_measure<const N: usize, const M: usize>(
     }
 }
 
+/// `Err(NonFiniteInput)` unless every coordinate of the pose `x` and the load `f` is finite: the
+/// first check of every checked entry point.
+pub(super) fn finite_input<const M: usize>(
+    x: &SVector<f64, M>,
+    f: &SVector<f64, M>,
+) -> Result<(), DistributionError> {
+    if x.iter().chain(f.iter()).all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(DistributionError::NonFiniteInput)
+    }
+}
+
 /// `Ok(m)` if every entry of `m` is finite.
 pub(super) fn finite<const R: usize, const C: usize>(
     m: SMatrix<f64, R, C>,

@@ -196,9 +196,7 @@ where
     R: ParallelRobot<N, M> + ?Sized,
     Const<M>: TaskDim,
 {
-    if x.iter().chain(f.iter()).any(|v| !v.is_finite()) {
-        return Err(DistributionError::NonFiniteInput);
-    }
+    error::finite_input(x, f)?;
     // `M` is a compile-time constant: the paper's method needs the point task's geometry.
     if method == Method::Geometric && M != 2 {
         return Err(DistributionError::Unsupported { method, task_dim: M });
@@ -278,9 +276,7 @@ where
     if let Some(chain) = w.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
         return Err(DistributionError::InvalidWeight { chain });
     }
-    if x.iter().chain(f.iter()).any(|v| !v.is_finite()) {
-        return Err(DistributionError::NonFiniteInput);
-    }
+    error::finite_input(x, f)?;
     let j = checked_jacobian(robot, x)?;
     error::balanced(&j, f, error::finite(weighted_pseudo_inverse(&j, f, w))?)
 }
@@ -320,9 +316,7 @@ where
     Const<M>: TaskDim,
 {
     Limits::new(*tau_max).check()?;
-    if x.iter().chain(f.iter()).any(|v| !v.is_finite()) {
-        return Err(DistributionError::NonFiniteInput);
-    }
+    error::finite_input(x, f)?;
     let j = checked_jacobian(robot, x)?;
     let rated = rated_min_max(&j, f, tau_max);
     let tau = error::balanced(&j, f, error::finite(rated.tau)?)?;

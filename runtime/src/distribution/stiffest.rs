@@ -108,9 +108,7 @@ where
     R: ParallelRobot<N, M> + ?Sized,
     Const<M>: TaskDim,
 {
-    if x.iter().chain(w.iter()).any(|v| !v.is_finite()) {
-        return Err(DistributionError::NonFiniteInput);
-    }
+    super::error::finite_input(x, w)?;
     if let StiffnessTarget::Direction(v) = &target {
         if v.iter().any(|e| !e.is_finite()) {
             return Err(DistributionError::NonFiniteInput);
