@@ -148,19 +148,22 @@ pub fn wrench_inradius_at_moment<T: Real, const N: usize>(
     mz: T,
 ) -> T {
     let zero = T::zero();
-    let g = |i: usize| [j[(i, 0)] * tau_max[i], j[(i, 1)] * tau_max[i], j[(i, 2)] * tau_max[i]];
+    // The generators once, not once per pair and term.
+    let g: [[T; 3]; N] = core::array::from_fn(|i| {
+        [j[(i, 0)] * tau_max[i], j[(i, 1)] * tau_max[i], j[(i, 2)] * tau_max[i]]
+    });
     let mut rho = c::<T>(f64::MAX);
     let mut moment_ok = zero.simd_le(zero);
     for a in 0..N {
-        let ga = g(a);
+        let ga = g[a];
         for b in a + 1..N {
-            let gb = g(b);
+            let gb = g[b];
             // Accurate to a few ulps of itself: the plain cross product of nearly parallel
             // generators tilts the facet by ε / sin θ, and the slice's edges with it.
             let y = cross_accurate(ga, gb);
             let mut h = zero;
             for k in 0..N {
-                let gk = g(k);
+                let gk = g[k];
                 h += (gk[0] * y[0] + gk[1] * y[1] + gk[2] * y[2]).simd_abs();
             }
             let slack = h - (y[2] * mz).simd_abs();
