@@ -162,8 +162,7 @@ pub fn wrench_inradius_at_moment<T: Real, const N: usize>(
             // generators tilts the facet by ε / sin θ, and the slice's edges with it.
             let y = cross_accurate(ga, gb);
             let mut h = zero;
-            for k in 0..N {
-                let gk = g[k];
+            for gk in &g {
                 h += (gk[0] * y[0] + gk[1] * y[1] + gk[2] * y[2]).simd_abs();
             }
             let slack = h - (y[2] * mz).simd_abs();
