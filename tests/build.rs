@@ -1,9 +1,8 @@
-//! Compiles the TOML robots the integration tests include, the way a user's build script does.
+//! Compiles the TOML robots the integration tests (and the README's doctests) include, the way
+//! a user's build script does.
 
 fn main() {
-    for file in ["fixtures/toml/platform_param.toml"] {
-        if let Err(e) = kinegen_codegen::build::compile_robot(file) {
-            panic!("{e}");
-        }
+    for file in ["fixtures/toml/platform_param.toml", "fixtures/toml/adjustable.toml"] {
+        kinegen_codegen::build::compile_robot_or_report(file);
     }
 }

@@ -58,8 +58,8 @@ fn a_bad_description_is_reported_with_its_position() {
     let err = String::from_utf8_lossy(&out.stderr);
     let lines: Vec<&str> = err.lines().collect();
     assert_eq!(lines.len(), 4, "{err}");
-    assert!(lines[0].contains("bad.toml:2:1: chain 0 is missing `distal`"), "{err}");
-    assert!(lines[1].contains("bad.toml:2:1: chain 0 is missing `elbow`"), "{err}");
+    assert!(lines[0].contains("bad.toml:2:1: chain 1 is missing `distal`"), "{err}");
+    assert!(lines[1].contains("bad.toml:2:1: chain 1 is missing `elbow`"), "{err}");
     assert!(lines[2].contains("bad.toml:2:3: a point robot needs at least two chains"), "{err}");
     assert!(lines[3].contains("bad.toml:4:12: `proximal` must be a finite length > 0"), "{err}");
 }

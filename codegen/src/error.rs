@@ -56,6 +56,34 @@ pub enum Error {
     NoOutDir,
 }
 
+impl Error {
+    /// The message as `cargo::error=` instructions, one per problem and note (Cargo reads one
+    /// instruction per line, so a multi-line message is split, never cut short).
+    ///
+    /// Printed by a build script, they make Cargo show each line as `error: <crate>: <line>`
+    /// and fail the build once the script returns, without the panic and backtrace of
+    /// `expect` (`cargo::error` needs Cargo 1.84, below this crate's minimum Rust).
+    pub fn cargo_errors(&self) -> Vec<String> {
+        self.to_string().lines().map(|line| format!("cargo::error={line}")).collect()
+    }
+
+    /// Prints [`Error::cargo_errors`] to standard output, where Cargo reads a build script's
+    /// instructions. For a `build.rs` that drives a [`Builder`](crate::build::Builder):
+    ///
+    /// ```no_run
+    /// // build.rs
+    /// let mut builder = kinegen_codegen::build::Builder::new();
+    /// if let Err(e) = builder.runtime_path("::kinegen").compile("robot.toml") {
+    ///     e.report_to_cargo(); // the build fails with `robot.toml:line:column: …`
+    /// }
+    /// ```
+    pub fn report_to_cargo(&self) {
+        for line in self.cargo_errors() {
+            println!("{line}");
+        }
+    }
+}
+
 /// One problem of a description file, at a 1-based line and column (in characters).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Diagnostic {

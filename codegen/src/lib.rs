@@ -6,11 +6,12 @@
 //!
 //! - [`derive::expand`], the body of `#[derive(kinegen::Robot)]` (called by `kinegen-derive`);
 //! - [`build`], for `build.rs`: a TOML robot description becomes a file in `OUT_DIR`
-//!   ([`build::compile_robot`], [`build::Builder`], [`Error`]).
+//!   ([`build::compile_robot_or_report`], [`build::Builder`], [`Error`]).
 //!
 //! ```no_run
-//! // build.rs
-//! kinegen_codegen::build::compile_robot("robot.toml").expect("robot.toml");
+//! // build.rs: `fn main` calls (a mistake fails the build with
+//! // `robot.toml:line:column: message` errors, and no panic)
+//! kinegen_codegen::build::compile_robot_or_report("robot.toml");
 //! ```
 //!
 //! Inside, one module per stage, each taking the previous stage's types: a front end per syntax

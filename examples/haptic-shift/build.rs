@@ -1,6 +1,4 @@
 fn main() {
-    if let Err(e) = kinegen_codegen::build::compile_robot("robot.toml") {
-        // A description mistake is reported as file:line:column and stops the build.
-        panic!("{e}");
-    }
+    // A mistake in robot.toml fails the build with `robot.toml:line:column: message` errors.
+    kinegen_codegen::build::compile_robot_or_report("robot.toml");
 }

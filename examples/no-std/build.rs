@@ -1,5 +1,3 @@
 fn main() {
-    if let Err(e) = kinegen_codegen::build::compile_robot("pair.toml") {
-        panic!("{e}");
-    }
+    kinegen_codegen::build::compile_robot_or_report("pair.toml");
 }

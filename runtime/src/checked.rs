@@ -20,20 +20,20 @@ pub enum KinematicsError {
     NonFiniteInput,
     /// A runtime geometry value is not a finite positive length (or a base is not finite).
     InvalidGeometry {
-        /// The chain (0-based).
+        /// The chain's 0-based index (messages number chains from 1, as figures label `A1`, `A2`, …).
         chain: usize,
     },
     /// The chain cannot close at this pose: `|P_i − A_i|` is outside `[|a_i − b_i|, a_i + b_i]`
     /// (`P_i = C` for the point task).
     Unreachable {
-        /// The chain (0-based).
+        /// The chain's 0-based index (messages number chains from 1, as figures label `A1`, `A2`, …).
         chain: usize,
         /// How far outside its annulus the point is, in mm (> 0).
         by: f64,
     },
     /// The chain is at (or within [`SINGULAR_RATIO`] of) a singularity: its moment arm vanishes.
     Singular {
-        /// The chain (0-based).
+        /// The chain's 0-based index (messages number chains from 1, as figures label `A1`, `A2`, …).
         chain: usize,
         /// The signed moment arm `r_i` there, in mm.
         moment_arm: f64,
@@ -47,16 +47,22 @@ impl fmt::Display for KinematicsError {
         match *self {
             KinematicsError::NonFiniteInput => write!(f, "the pose has a non-finite coordinate"),
             KinematicsError::InvalidGeometry { chain } => {
-                write!(f, "chain {chain} has a non-finite or non-positive length or base")
+                write!(f, "chain {} has a non-finite or non-positive length or base", chain + 1)
             }
             KinematicsError::Unreachable { chain, by } => {
                 write!(
                     f,
-                    "chain {chain} cannot reach the pose: it is {by:.6} mm outside its workspace"
+                    "chain {} cannot reach the pose: it is {} mm outside its workspace",
+                    chain + 1,
+                    Significant(by)
                 )
             }
             KinematicsError::Singular { chain, moment_arm } => {
-                write!(f, "chain {chain} is singular at the pose (moment arm {moment_arm:e} mm)")
+                write!(
+                    f,
+                    "chain {} is singular at the pose (moment arm {moment_arm:e} mm)",
+                    chain + 1
+                )
             }
             KinematicsError::NonFiniteResult => write!(f, "a result is not finite"),
         }
@@ -65,6 +71,81 @@ impl fmt::Display for KinematicsError {
 
 #[cfg(feature = "std")]
 impl std::error::Error for KinematicsError {}
+
+/// A number shown to six significant digits without trailing zeros (`500`, `0.0123457`,
+/// `1.5e-9`): a distance in a message carries no more precision than a reader can use, and
+/// a fixed number of decimals would print `500.000000` or round a small one to zero.
+pub(crate) struct Significant(pub(crate) f64);
+
+impl fmt::Display for Significant {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let v = self.0;
+        if v == 0.0 || !v.is_finite() {
+            return write!(f, "{v}");
+        }
+        // The decimal exponent by repeated scaling: no `log10` without std, and a finite
+        // non-zero double needs at most about 330 steps.
+        let (mut a, mut exponent) = (v.abs(), 0i32);
+        while a >= 10.0 {
+            a /= 10.0;
+            exponent += 1;
+        }
+        while a < 1.0 {
+            a *= 10.0;
+            exponent -= 1;
+        }
+        let mut buf = Buffer::default();
+        if (-5..6).contains(&exponent) {
+            let decimals = (5 - exponent).max(0) as usize;
+            fmt::write(&mut buf, format_args!("{v:.decimals$}"))?;
+            f.write_str(trim_zeros(buf.as_str()))
+        } else {
+            fmt::write(&mut buf, format_args!("{v:.5e}"))?;
+            let text = buf.as_str();
+            let (mantissa, exp) = text.split_once('e').unwrap_or((text, "0"));
+            write!(f, "{}e{exp}", trim_zeros(mantissa))
+        }
+    }
+}
+
+/// `"500.000"` → `"500"`, `"0.012300"` → `"0.0123"`; a number without a point is kept.
+fn trim_zeros(text: &str) -> &str {
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        text
+    }
+}
+
+/// A fixed buffer for one formatted number (no allocation without std); 64 bytes hold any
+/// `f64` at the precisions [`Significant`] asks for.
+struct Buffer {
+    bytes: [u8; 64],
+    len: usize,
+}
+
+impl Default for Buffer {
+    fn default() -> Self {
+        Buffer { bytes: [0; 64], len: 0 }
+    }
+}
+
+impl Buffer {
+    fn as_str(&self) -> &str {
+        // Only `write_str` fills the buffer, with whole `str`s.
+        core::str::from_utf8(&self.bytes[..self.len]).unwrap_or("")
+    }
+}
+
+impl fmt::Write for Buffer {
+    fn write_str(&mut self, s: &str) -> fmt::Result {
+        let end = self.len + s.len();
+        let room = self.bytes.get_mut(self.len..end).ok_or(fmt::Error)?;
+        room.copy_from_slice(s.as_bytes());
+        self.len = end;
+        Ok(())
+    }
+}
 
 pub(crate) fn check_pose<R, const N: usize, const M: usize>(
     robot: &R,

@@ -42,6 +42,24 @@
 //! [`ParallelRobot`] check the pose first and return a [`KinematicsError`] instead; an `Ok` from
 //! them holds only finite numbers.
 //!
+//! ## Beyond kinematics
+//! The same declaration gives the exact Cartesian stiffness
+//! [`stiffness`](ParallelRobot::stiffness) `K = Jᵀ diag(k) J + Σ τ_i ∂(J_iᵀ)/∂x` and the paper's
+//! screw model [`screw_stiffness`](ParallelRobot::screw_stiffness) (docs/model.md §3), and with
+//! declared masses the mass matrix and the loads of motion.
+//!
+//! A robot may also come from a TOML file compiled by `build.rs`, with the same keys and checks
+//! (no proc macro at the user's compile time; mistakes are `file:line:column` compiler errors):
+//!
+//! ```ignore
+//! // build.rs, with kinegen-codegen in [build-dependencies]
+//! fn main() {
+//!     kinegen_codegen::build::compile_robot_or_report("robot.toml");
+//! }
+//! ```
+//! and in the crate `include!(concat!(env!("OUT_DIR"), "/haptic_shift.rs"));` (the file is
+//! named after the robot's `name`, in snake case). See `kinegen_codegen::build` for the format.
+//!
 //! [`distribution`] splits a load over redundant actuators: min-norm, weighted, exact min-max,
 //! and, with actuator ratings, the rated min-max, the exact wrench capability, anti-backlash
 //! preload and stiffness shaping (docs/model.md §11);
@@ -83,13 +101,7 @@ pub mod __private;
 pub use checked::{KinematicsError, SINGULAR_RATIO};
 pub use robot::{ChainGeometry, Elbow, ParallelRobot};
 
-/// The derive macro: implements [`ParallelRobot`] for a struct declared with `#[robot(..)]` and
-/// one `#[chain(..)]` per chain.
-///
-/// `#[robot(task = "point")]` (optionally `crate = path` to rename the runtime) and, per chain,
-/// `#[chain(base = [x, y], proximal = a, distal = b, elbow = "left" | "right")]`. Each number is
-/// a literal (folded into the generated code) or an `f64` expression on `self` such as
-/// `self.a[0]`, read once per call. Mistakes are compile errors pointing at the offending key.
+// The macro's own documentation (every key, with its unit) shows here through the re-export.
 #[cfg(feature = "derive")]
 pub use kinegen_derive::Robot;
 

@@ -5,6 +5,13 @@
 
 #![deny(warnings)]
 
+/// The README's Rust blocks, compiled and run as this crate's doctests (`cargo test
+/// --workspace` runs them), so the README cannot go stale. Its TOML and build-script blocks are
+/// checked against the files they copy by `tests/readme.rs`.
+#[cfg(doctest)]
+#[doc = include_str!("../../README.md")]
+pub struct Readme;
+
 pub mod expansion;
 pub mod robots;
 pub mod sample;

@@ -75,7 +75,7 @@ fn unknown_key() {
 #[test]
 fn missing_key() {
     let (name, src) = fixture!("bad_missing_key");
-    insta::assert_snapshot!(errors(name, src), @"chain 1 is missing `elbow`");
+    insta::assert_snapshot!(errors(name, src), @"chain 2 is missing `elbow`");
     assert!(has_stub(name, src));
 }
 
@@ -103,8 +103,8 @@ fn string_for_a_number() {
 fn bases_too_far_apart() {
     let (name, src) = fixture!("bad_bases_too_far");
     insta::assert_snapshot!(errors(name, src), @r#"
-    chains 0 and 1 can never meet: their bases are 1000 mm apart but their combined reach is 800 mm
-    chain 1 is declared here
+    chains 1 and 2 can never meet: their bases are 1000 mm apart but their combined reach is 800 mm
+    chain 2 is declared here
     "#);
     assert!(has_stub(name, src));
 }

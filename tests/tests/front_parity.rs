@@ -603,7 +603,7 @@ fn every_problem_is_reported_at_once() {
     `elbow` expects `"left"` or `"right"`, found `"rihgt"`; did you mean `"right"`?
     `proximal` must be a finite length > 0 mm, found 0
     a pose robot needs at least three chains, found 2
-    chain 0 is missing `platform`, required for `task = "pose"`
+    chain 1 is missing `platform`, required for `task = "pose"`
     unknown key `distl`; did you mean `distal`?
     "#);
 }

@@ -29,7 +29,7 @@ fn bad_descriptions_point_at_the_mistake() {
     // Lines and columns are 1-based; each points at the key or value at fault.
     let cases: &[(&str, usize, usize, &str)] = &[
         ("unknown_key.toml", 5, 1, "unknown key `proximl`; did you mean `proximal`?"),
-        ("missing_key.toml", 3, 1, "chain 0 is missing `distal`"),
+        ("missing_key.toml", 3, 1, "chain 1 is missing `distal`"),
         (
             "wrong_type.toml",
             5,
@@ -43,12 +43,13 @@ fn bad_descriptions_point_at_the_mistake() {
         ("non_finite.toml", 5, 12, "`proximal` must be a finite length > 0 mm, found inf"),
         ("malformed.toml", 5, 1, "missing comma between array elements"),
         ("base_not_pair.toml", 4, 8, "`base` expects a pair `[x, y]`"),
-        ("too_far_apart.toml", 4, 8, "chains 0 and 1 can never meet"),
+        ("too_far_apart.toml", 4, 8, "chains 1 and 2 can never meet"),
         ("bad_task.toml", 2, 8, "`task` expects `\"point\"` or `\"pose\"`, found `\"spatial\"`"),
         ("bad_expression.toml", 5, 12, "is not a Rust expression"),
         ("platform_on_point.toml", 8, 12, "`platform` is only for `task = \"pose\"`"),
-        ("partial_rating.toml", 10, 1, "chain 1 has no `rating`: declare one on every chain or on none"),
+        ("partial_rating.toml", 10, 1, "chain 2 has no `rating`: declare one on every chain or on none"),
         ("zero_rating.toml", 8, 10, "`rating` must be finite and > 0"),
+        ("misspelt_table.toml", 9, 3, "unknown table `chian`; did you mean `[[chain]]`?"),
     ];
     let mut failures = Vec::new();
     for &(file, line, column, message) in cases {

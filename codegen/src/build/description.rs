@@ -61,11 +61,27 @@ fn read(source: &str) -> Result<Raw<Range<usize>>, Problem<Range<usize>>> {
                     "`chain` expects `[[chain]]` tables, one per chain",
                 )),
             }
+        } else if is_table(value) && front::nearest(key.get_ref(), &["chain"]).is_some() {
+            // A misspelt `[[chain]]` would otherwise be an unknown robot key whose list of
+            // expected keys does not mention tables.
+            raw.problems.push(Problem::new(
+                key.span(),
+                format!("unknown table `{}`; did you mean `[[chain]]`?", key.get_ref()),
+            ));
         } else {
             raw.robot.push(entry(key, value));
         }
     }
     Ok(raw)
+}
+
+/// Whether `value` is written as a table or an array of tables (`[x]`, `[[x]]`).
+fn is_table(value: &Spanned<DeValue<'_>>) -> bool {
+    match value.get_ref() {
+        DeValue::Table(_) => true,
+        DeValue::Array(a) => !a.is_empty() && a.iter().all(|t| t.get_ref().is_table()),
+        _ => false,
+    }
 }
 
 fn entry(

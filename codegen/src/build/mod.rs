@@ -3,7 +3,7 @@
 //!
 //! ```no_run
 //! // build.rs: `fn main` calls
-//! kinegen_codegen::build::compile_robot("robot.toml").expect("robot.toml");
+//! kinegen_codegen::build::compile_robot_or_report("robot.toml");
 //! ```
 //! and in the crate (the file is named after the robot, in snake case):
 //! ```ignore
@@ -32,8 +32,11 @@
 //! parameters declares its own struct, with the fields its expressions read, next to the
 //! `include!`; for an all-literal robot the generated file declares a unit struct.
 //!
-//! Mistakes come back as [`crate::Error::Description`], every one at once,
-//! each with its line and column.
+//! Mistakes come back as [`crate::Error::Description`], every one at once, each with its line
+//! and column, and with a "did you mean" for a misspelt key, table or choice.
+//! [`compile_robot_or_report`] (or [`crate::Error::report_to_cargo`] after a [`Builder`])
+//! hands them to Cargo as `cargo::error=` instructions: the build fails with
+//! `robot.toml:line:column: message` lines and no panic.
 
 mod description;
 
@@ -53,15 +56,38 @@ use crate::model::{Robot, ValidRobot};
 
 /// Compiles `path` with the default [`Builder`] and returns the file written.
 ///
+/// A build script usually wants [`compile_robot_or_report`] instead, which turns a mistake into
+/// clean compiler-style errors rather than a panic.
+///
 /// # Errors
 /// As [`Builder::compile`].
 ///
 /// # Example
 /// ```no_run
-/// kinegen_codegen::build::compile_robot("robot.toml").expect("robot.toml");
+/// let out = kinegen_codegen::build::compile_robot("robot.toml");
 /// ```
 pub fn compile_robot(path: impl AsRef<Path>) -> Result<PathBuf, Error> {
     Builder::new().compile(path)
+}
+
+/// The one call a `build.rs` needs: compiles `path` with the default [`Builder`] and, on a
+/// mistake, reports every problem to Cargo ([`Error::report_to_cargo`]) and returns `None`.
+///
+/// Cargo then fails the build after the script returns and prints each problem as a compiler
+/// would, with no panic:
+///
+/// ```text
+/// error: haptic-shift@0.1.0: robot.toml:7:10: `distal` must be a finite length > 0 mm, found -5
+/// error: build script logged errors
+/// ```
+///
+/// # Example
+/// ```no_run
+/// // build.rs: `fn main` calls
+/// kinegen_codegen::build::compile_robot_or_report("robot.toml");
+/// ```
+pub fn compile_robot_or_report(path: impl AsRef<Path>) -> Option<PathBuf> {
+    compile_robot(path).map_err(|e| e.report_to_cargo()).ok()
 }
 
 /// Configures code generation from a description file. Setters take `&mut self` and return

@@ -241,9 +241,9 @@ pub fn validate<L: Clone>(raw: Raw<L>) -> Result<ValidRobot, Vec<Problem<L>>> {
                 problems.push(
                     Problem::new(
                         section.at.clone(),
-                        format!("chain {i} has no `rating`: declare one on every chain or on none"),
+                        format!("chain {} has no `rating`: declare one on every chain or on none", i + 1),
                     )
-                    .note(raw.chains[first].at.clone(), format!("chain {first} declares one")),
+                    .note(raw.chains[first].at.clone(), format!("chain {} declares one", first + 1)),
                 );
             }
         }
@@ -251,7 +251,7 @@ pub fn validate<L: Clone>(raw: Raw<L>) -> Result<ValidRobot, Vec<Problem<L>>> {
     for (i, j, message) in unreachable_pairs(&chains) {
         if let (Some(a), Some(b)) = (&bases[i], &bases[j]) {
             problems.push(
-                Problem::new(a.clone(), message).note(b.clone(), format!("chain {j} is declared here")),
+                Problem::new(a.clone(), message).note(b.clone(), format!("chain {} is declared here", j + 1)),
             );
         }
     }
@@ -324,11 +324,12 @@ fn read_section<T, L: Clone>(
         if required && !mentioned {
             let message = match (key.need, chain) {
                 (Need::Task { task, .. }, Some(i)) => format!(
-                    "chain {i} is missing `{}`, required for `task = \"{}\"`",
+                    "chain {} is missing `{}`, required for `task = \"{}\"`",
+                    i + 1,
                     key.name,
                     task.as_str()
                 ),
-                (_, Some(i)) => format!("chain {i} is missing `{}`", key.name),
+                (_, Some(i)) => format!("chain {} is missing `{}`", i + 1, key.name),
                 (_, None) => format!("the robot is missing `{}`", key.name),
             };
             problems.push(Problem::new(section_at.clone(), message));
@@ -371,17 +372,19 @@ fn unreachable_pairs(chains: &[Chain]) -> Vec<(usize, usize, String)> {
             if !reach.is_finite() || d.is_nan() || s.is_nan() {
                 continue;
             }
+            // Messages number chains from 1, as they are declared and as figures label them.
+            let (n, m) = (i + 1, j + 1);
             if d > reach + s {
                 let message = if s > 0.0 {
                     format!(
-                        "chains {i} and {j} can never meet: their bases are {d} mm apart but \
+                        "chains {n} and {m} can never meet: their bases are {d} mm apart but \
                          their combined reach plus the distance of their attachment points is {} \
                          mm",
                         reach + s
                     )
                 } else {
                     format!(
-                        "chains {i} and {j} can never meet: their bases are {d} mm apart but \
+                        "chains {n} and {m} can never meet: their bases are {d} mm apart but \
                          their combined reach is {reach} mm"
                     )
                 };
@@ -391,7 +394,7 @@ fn unreachable_pairs(chains: &[Chain]) -> Vec<(usize, usize, String)> {
                     i,
                     j,
                     format!(
-                        "chains {i} and {j} can never meet: their attachment points are {s} mm \
+                        "chains {n} and {m} can never meet: their attachment points are {s} mm \
                          apart but their bases are {d} mm apart and their combined reach is \
                          {reach} mm"
                     ),

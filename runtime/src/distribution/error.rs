@@ -67,7 +67,7 @@ pub enum DistributionError {
     /// A weight given to [`distribute_weighted`](super::distribute_weighted) is not a finite
     /// positive number.
     InvalidWeight {
-        /// The chain (0-based).
+        /// The chain's 0-based index (messages number chains from 1, as figures label `A1`, `A2`, …).
         chain: usize,
     },
     /// Every check passed but a result still overflowed to a non-finite number.
@@ -89,18 +89,18 @@ pub enum DistributionError {
     NoRatings,
     /// A rating in [`Limits`](super::Limits) is not a finite positive number.
     InvalidRating {
-        /// The chain (0-based).
+        /// The chain's 0-based index (messages number chains from 1, as figures label `A1`, `A2`, …).
         chain: usize,
     },
     /// A preload in [`Limits`](super::Limits) has a sign other than `±1` or a magnitude that is
     /// negative or not finite.
     InvalidPreload {
-        /// The chain (0-based).
+        /// The chain's 0-based index (messages number chains from 1, as figures label `A1`, `A2`, …).
         chain: usize,
     },
     /// An actuator stiffness given to [`stiffest`](super::stiffest) is negative or not finite.
     InvalidStiffness {
-        /// The chain (0-based).
+        /// The chain's 0-based index (messages number chains from 1, as figures label `A1`, `A2`, …).
         chain: usize,
     },
     /// No torques balance the load within the [`Limits`](super::Limits) (docs/model.md §11).
@@ -146,7 +146,7 @@ impl fmt::Display for DistributionError {
                 "the Jacobian is rank-deficient at the pose (relative Gram determinant {measure:e})"
             ),
             DistributionError::InvalidWeight { chain } => {
-                write!(f, "the weight of chain {chain} is not a finite positive number")
+                write!(f, "the weight of chain {} is not a finite positive number", chain + 1)
             }
             DistributionError::NonFiniteResult => write!(f, "a torque is not finite"),
             DistributionError::IllConditioned { residual, cancellation } => write!(
@@ -160,14 +160,15 @@ impl fmt::Display for DistributionError {
                  chain, or pass ratings to `distribute_rated`"
             ),
             DistributionError::InvalidRating { chain } => {
-                write!(f, "the rating of chain {chain} is not a finite positive number")
+                write!(f, "the rating of chain {} is not a finite positive number", chain + 1)
             }
             DistributionError::InvalidPreload { chain } => write!(
                 f,
-                "the preload of chain {chain} needs a sign of +1 or -1 and a finite magnitude >= 0"
+                "the preload of chain {} needs a sign of +1 or -1 and a finite magnitude >= 0",
+                chain + 1
             ),
             DistributionError::InvalidStiffness { chain } => {
-                write!(f, "the actuator stiffness of chain {chain} is negative or not finite")
+                write!(f, "the actuator stiffness of chain {} is negative or not finite", chain + 1)
             }
             DistributionError::Infeasible { cause, preload_scale, load_margin } => write!(
                 f,

@@ -89,7 +89,7 @@ pub enum Infeasibility {
 
 impl core::fmt::Display for Infeasibility {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        f.write_str(match self {
+        f.pad(match self {
             Infeasibility::Preload => {
                 "the preload cannot be met by any torques that balance the load"
             }

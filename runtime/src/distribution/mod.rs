@@ -9,10 +9,10 @@
 //! |---|---|---|---|
 //! | [`min_norm`] | `Z = 0` | `‖τ‖₂` | Eq. (10), first term |
 //! | [`weighted_pseudo_inverse`] | weights `w` | `Σ w_i τ_i²` | Eq. (11) |
-//! | [`paper_weighted`] | `w = |τ_m|` | (heuristic) | Eq. (11), Sec. 4 |
+//! | [`paper_weighted`] | `w = \|τ_m\|` | (heuristic) | Eq. (11), Sec. 4 |
 //! | [`geometric`] | a virtual geometry | (heuristic) | Sec. 3.2 (point task only) |
 //! | [`geometric_reading`] | another reading of it ([`GeometricReading`]) | (heuristic) | Sec. 3.2 |
-//! | [`min_max`] | the L∞ optimum | `max_i |τ_i|` exactly | Eq. (17), Table I |
+//! | [`min_max`] | the L∞ optimum | `max_i \|τ_i\|` exactly | Eq. (17), Table I |
 //!
 //! This module owns these solvers and the checked entry point [`distribute`], for both tasks:
 //! one generic API over the task dimension `M` ([`TaskDim`]), any chain count `N ≥ M` (`N = M`
@@ -112,7 +112,8 @@ impl Method {
 
 impl core::fmt::Display for Method {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        f.write_str(self.name())
+        // `pad`, not `write_str`: honours width, alignment and precision (`{:>10}`) in tables.
+        f.pad(self.name())
     }
 }
 

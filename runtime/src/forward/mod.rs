@@ -112,7 +112,7 @@ pub enum ForwardError {
     NonFiniteInput,
     /// A runtime geometry value is not a finite positive length (or a base is not finite).
     InvalidGeometry {
-        /// The chain (0-based).
+        /// The chain's 0-based index (messages number chains from 1, as figures label `A1`, `A2`, …).
         chain: usize,
     },
     /// An iterate of [`solve`] failed [`check_pose`](ParallelRobot::check_pose): unreachable
@@ -159,7 +159,7 @@ impl fmt::Display for ForwardError {
                 write!(f, "a measured angle or a coordinate of the guess is not finite")
             }
             ForwardError::InvalidGeometry { chain } => {
-                write!(f, "chain {chain} has a non-finite or non-positive length or base")
+                write!(f, "chain {} has a non-finite or non-positive length or base", chain + 1)
             }
             ForwardError::Kinematics { iteration, error } => {
                 write!(f, "forward kinematics, iterate {iteration}: {error}")
