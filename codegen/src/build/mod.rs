@@ -11,8 +11,9 @@
 //! ```
 //!
 //! # The description
-//! The same keys as the derive's attributes (the repository's `docs/model.md` §7), checked by
-//! the same validation, so a mistake gets the same message in either syntax:
+//! The same keys as the derive's attributes, with the same units (the documentation of
+//! `kinegen::Robot` lists every one; the repository's `docs/model.md` §7), checked by the same
+//! validation, so a mistake gets the same message in either syntax:
 //!
 //! ```toml
 //! name = "HapticShift"      # the Rust type the code is generated for
