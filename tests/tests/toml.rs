@@ -164,3 +164,18 @@ fn a_robot_with_masses_from_toml_matches_its_derive() {
     assert_eq!(a, b);
     assert!(a.contains("fn mass_matrix"));
 }
+
+/// A robot with `self.` values gets no struct from the generated file, which says so where a
+/// user looks when rustc cannot find the type; an all-literal robot gets its unit struct.
+#[test]
+fn a_runtime_robot_is_told_to_declare_its_struct() {
+    let gen = |name: &str| {
+        Builder::new().emit_rerun_if_changed(false).generate_to_string(fixture(name)).expect(name)
+    };
+    let runtime = gen("platform_param.toml");
+    assert!(runtime.contains("declare `struct PlatformParam` with the fields"), "{runtime}");
+    assert!(!runtime.contains("pub struct PlatformParam"));
+    let literal = gen("reference.toml");
+    assert!(!literal.contains("declare `struct"));
+    assert!(literal.contains("pub struct"));
+}
