@@ -71,6 +71,7 @@ mod checked;
 pub mod distribution;
 pub mod forward;
 pub mod motion;
+mod parameters;
 #[cfg(feature = "derive")]
 pub mod reference;
 mod robot;
@@ -81,6 +82,7 @@ pub mod testing;
 pub mod __private;
 
 pub use checked::{KinematicsError, SINGULAR_RATIO};
+pub use parameters::Parameterized;
 pub use robot::{ChainGeometry, Elbow, ParallelRobot};
 
 /// The derive macro: implements [`ParallelRobot`] for a struct declared with `#[robot(..)]` and

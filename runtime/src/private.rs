@@ -41,3 +41,10 @@ pub fn sin<T: Real>(a: T) -> T {
 pub fn cos<T: Real>(a: T) -> T {
     a.simd_cos()
 }
+
+/// Stores a fitted parameter into its place (`Parameterized::set_parameters`); a function rather
+/// than an assignment so that a place of the wrong type is reported at the user's expression.
+#[inline(always)]
+pub fn set(place: &mut f64, value: f64) {
+    *place = value;
+}

@@ -5,7 +5,7 @@
 use proc_macro2::{Ident, TokenStream};
 
 use super::Front;
-use crate::model::{Chain, Elbow, Robot, Task, Value};
+use crate::model::{Chain, Elbow, Parameterized, Robot, Task, Value};
 
 /// One key: its spelling, when it is needed, which syntax has it, and what its value is.
 pub(crate) struct Key<T: 'static> {
@@ -94,6 +94,10 @@ pub(crate) const ROBOT: &[Key<Robot>] = &[
         kind: Kind::TypeName(|r, n| r.name = n),
         unit: "",
     },
+    // parameterized = "auto" | "required" | "no"  (implement `Parameterized`; default "auto")
+    key("parameterized", "", Need::Optional,
+        Kind::Choice(Parameterized::NAMES, |r, i| r.parameterized = Parameterized::from_index(i)),
+    ),
     // gravity = [gx, gy]  (mm/s², e.g. [0, -9810] for a vertical robot; default [0, 0])
     key("gravity", "mm/s²", Need::Optional, Kind::Point(|r, v| r.bodies.gravity = v)),
     // payload_mass = 0.5  (kg, at the end-effector point)

@@ -18,7 +18,7 @@ use std::collections::HashMap;
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 
-use crate::model::{Chain, Robot, Task, ValidRobot};
+use crate::model::{Chain, Parameterized, Robot, Task, ValidRobot, Value};
 use keys::{Key, Kind, Need};
 pub(crate) use suggest::nearest;
 #[cfg(feature = "build")]
@@ -155,6 +155,7 @@ fn placeholder_robot() -> Robot {
         chains: Vec::new(),
         runtime_path: quote!(::kinegen),
         bodies: Default::default(),
+        parameterized: Default::default(),
     }
 }
 
@@ -210,6 +211,9 @@ pub fn validate<L: Clone>(raw: Raw<L>) -> Result<ValidRobot, Vec<Problem<L>>> {
                 &mut chain,
                 &mut problems,
             );
+            if robot.parameterized == Parameterized::Required {
+                not_places(&chain, i, &at, &section.at, &mut problems);
+            }
             ok.then(|| at.get("base").cloned().unwrap_or_else(|| section.at.clone()))
         };
         bases.push(base);
@@ -260,6 +264,44 @@ pub fn validate<L: Clone>(raw: Raw<L>) -> Result<ValidRobot, Vec<Problem<L>>> {
     }
     robot.chains = chains;
     Ok(ValidRobot::new_unchecked(robot))
+}
+
+/// With `parameterized = "required"`: a problem at each geometry value of chain `i` read from
+/// `self` that cannot be assigned to, since calibration writes the fitted parameters back.
+fn not_places<L: Clone>(
+    chain: &Chain,
+    i: usize,
+    at: &HashMap<&'static str, L>,
+    section_at: &L,
+    problems: &mut Vec<Problem<L>>,
+) {
+    let mut keys: Vec<(&'static str, &Value)> = vec![
+        ("base", &chain.base[0]),
+        ("base", &chain.base[1]),
+        ("proximal", &chain.proximal),
+        ("distal", &chain.distal),
+    ];
+    if let Some(p) = &chain.platform {
+        keys.extend([("platform", &p[0]), ("platform", &p[1])]);
+    }
+    let mut reported: Vec<&str> = Vec::new();
+    for (key, value) in keys {
+        let Value::Runtime(e) = value else { continue };
+        if e.is_place() || reported.contains(&key) {
+            continue;
+        }
+        reported.push(key);
+        let shown = e.whole().map_or_else(|| e.name(), |(w, _)| w.to_string().replace(' ', ""));
+        problems.push(Problem::new(
+            at.get(key).unwrap_or(section_at).clone(),
+            format!(
+                "`{key}` of chain {} reads `{shown}`, which cannot be assigned to, and \
+                 `parameterized = \"required\"` needs every runtime geometry value to be a field \
+                 or an indexed field of `self` (calibration writes the fitted values back)",
+                i + 1
+            ),
+        ));
+    }
 }
 
 /// Reads the entries of one section into `target` with the key table `keys`; returns whether

@@ -3,6 +3,7 @@
 //! their construction; and the stub `impl` the derive emits beside its errors.
 
 mod methods;
+mod parameters;
 
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
@@ -38,8 +39,30 @@ pub fn functions(robot: &ValidRobot) -> Vec<GeneratedFunction> {
 
 fn program(k: &mut Kinematics, method: &Method) -> Program {
     let outputs = (method.outputs)(k);
-    let outputs = share_reciprocals(&mut k.pool, &outputs);
+    lowered(k, &outputs)
+}
+
+/// The straight-line program computing `outputs`.
+fn lowered(k: &mut Kinematics, outputs: &[crate::expr::ExprId]) -> Program {
+    let outputs = share_reciprocals(&mut k.pool, outputs);
     lower(&k.pool, &outputs)
+}
+
+/// `let` bindings of the symbols `program` reads, from `sources` (so no local is unused).
+fn bindings(
+    k: &Kinematics,
+    program: &Program,
+    sources: &[(crate::expr::ExprId, TokenStream)],
+) -> TokenStream {
+    let mut bindings = TokenStream::new();
+    for (id, source) in sources {
+        let Some(sym) = k.pool.as_symbol(*id) else { continue };
+        if program.symbols.contains(&sym) {
+            let local = format_ident!("{}", k.pool.symbol_name(sym));
+            bindings.extend(quote!(let #local: T = #source;));
+        }
+    }
+    bindings
 }
 
 /// The sizes and paths every emitted signature uses.
@@ -109,20 +132,23 @@ impl Context {
         quote!(fn #name<T: #rt::Real>(&self, #args) -> #ret)
     }
 
+    /// A `rows×cols` matrix from row-major `vals`, built with `From` by its full path.
+    fn matrix_of(&self, vals: &[TokenStream], rows: usize, cols: usize) -> TokenStream {
+        // nalgebra's `From<[[T; R]; C]>` takes columns.
+        let columns = (0..cols).map(|c| {
+            let col = (0..rows).map(|r| &vals[r * cols + c]);
+            quote!([#(#col),*])
+        });
+        quote!(::core::convert::From::from([#(#columns),*]))
+    }
+
     /// The return value of `method` built from the emitted outputs. Matrices and vectors are
     /// built with `From` by its full path (the target type comes from the signature), so the
     /// code also compiles under `#![no_implicit_prelude]`.
     fn value(&self, method: &Method, out: &[TokenStream]) -> TokenStream {
         let (n, m) = self.sizes;
         let vector = self.vector();
-        let matrix_of = |vals: &[TokenStream], rows: usize| {
-            // nalgebra's `From<[[T; R]; C]>` takes columns; outputs are row-major.
-            let cols = (0..m).map(|c| {
-                let col = (0..rows).map(|r| &vals[r * m + c]);
-                quote!([#(#col),*])
-            });
-            quote!(::core::convert::From::from([#(#cols),*]))
-        };
+        let matrix_of = |vals: &[TokenStream], rows: usize| self.matrix_of(vals, rows, m);
         let points = |dim: usize| {
             let d = Literal::usize_unsuffixed(dim);
             let pts = out.chunks(dim).map(|p| quote!(#vector::<T, #d>::new(#(#p),*)));
@@ -183,15 +209,7 @@ pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
     for method in METHODS {
         let program = program(&mut k, method);
         let body = emit_program(&k.pool, &program);
-        // Bind only the symbols this body reads, so no local is unused.
-        let mut bindings = TokenStream::new();
-        for (id, source) in &sources {
-            let Some(sym) = k.pool.as_symbol(*id) else { continue };
-            if program.symbols.contains(&sym) {
-                let local = format_ident!("{}", k.pool.symbol_name(sym));
-                bindings.extend(quote!(let #local: T = #source;));
-            }
-        }
+        let bindings = bindings(&k, &program, &sources);
         let c = program.counts();
         let doc = format!(" {}", method.doc);
         let ops = format!(
@@ -273,6 +291,7 @@ pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
             }
         }
     });
+    let parameterized = parameters::parameterized_impl(robot, &mut k, &ctx, &sources);
     within_runtime(
         &robot.runtime_path,
         quote! {
@@ -285,6 +304,7 @@ pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
                 #ratings
                 #fns
             }
+            #parameterized
         },
     )
 }

@@ -97,6 +97,13 @@ pub struct Kinematics {
     pub kinetic_energy: ExprId,
     /// `1e-3 · V` (N·mm).
     pub potential_energy: ExprId,
+    /// How many of `params` (the first ones) are geometric: read by `base`, `proximal`,
+    /// `distal` or `platform`, so they change `θ` (docs/model.md §13).
+    pub geometry_params: usize,
+    /// `∂θ_i/∂p_j` at fixed `X`, indexed `[i][j]` over the geometric parameters.
+    pub ik_parameter_jacobian: Vec<Vec<ExprId>>,
+    /// `∂J_ik/∂p_j` at fixed `X`, indexed `[j][i][k]`.
+    pub jacobian_parameter_derivative: Vec<Vec<Vec<ExprId>>>,
 }
 
 impl Kinematics {
@@ -168,6 +175,20 @@ impl Kinematics {
             c.lengths = [a, b];
             chains.push(c);
         }
+        // Only the chain geometry has been read so far, so the first parameters, as many as it
+        // has distinct runtime values, are the geometric ones.
+        let mut geometric: Vec<&str> = Vec::new();
+        for chain in &robot.chains {
+            let platform = chain.platform.iter().flatten();
+            for v in chain.base.iter().chain([&chain.proximal, &chain.distal]).chain(platform) {
+                if let Value::Runtime(e) = v {
+                    if !geometric.contains(&e.text()) {
+                        geometric.push(e.text());
+                    }
+                }
+            }
+        }
+        let geometry_params = geometric.len();
         let (stiffness, screw_stiffness) =
             build_stiffness(&mut pool, &chains, &torques, &stiffnesses);
         // Built last, so the ids (and the canonical operand order) of everything above do not
@@ -213,6 +234,22 @@ impl Kinematics {
         };
         let dynamics =
             dynamics::build(&mut pool, &input, rotation, &chains, &bodies, &robot_bodies);
+        // Last of all, so no other quantity's node ids depend on them. `X` is held fixed: the
+        // derivatives are partial in the symbols of the parameters.
+        let geometry: Vec<ExprId> = params[..geometry_params].iter().map(|(s, _)| *s).collect();
+        let ik_parameter_jacobian = chains
+            .iter()
+            .map(|c| geometry.iter().map(|&p| pool.diff(c.theta, p)).collect())
+            .collect();
+        let jacobian_parameter_derivative = geometry
+            .iter()
+            .map(|&p| {
+                chains
+                    .iter()
+                    .map(|c| c.jacobian_row.iter().map(|&j| pool.diff(j, p)).collect())
+                    .collect()
+            })
+            .collect();
         Kinematics {
             pool,
             input,
@@ -230,6 +267,9 @@ impl Kinematics {
             inverse_dynamics: dynamics.inverse_dynamics,
             kinetic_energy: dynamics.kinetic_energy,
             potential_energy: dynamics.potential_energy,
+            geometry_params,
+            ik_parameter_jacobian,
+            jacobian_parameter_derivative,
         }
     }
 }

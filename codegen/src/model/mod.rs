@@ -125,6 +125,28 @@ impl RuntimeExpr {
     pub fn text(&self) -> &str {
         &self.text
     }
+
+    /// The expression as written without spaces (`self.a[0]`): a parameter's name.
+    pub fn name(&self) -> String {
+        self.text.chars().filter(|c| !c.is_whitespace()).collect()
+    }
+
+    /// Whether the expression is a place a value can be assigned to: `self`'s fields and their
+    /// indexed elements (`self.a`, `self.b[0].c`, `(self.d)[1]`), not a method call or arithmetic.
+    pub fn is_place(&self) -> bool {
+        fn place(e: &syn::Expr) -> bool {
+            match e {
+                syn::Expr::Field(f) => place(&f.base) || is_self(&f.base),
+                syn::Expr::Index(i) => place(&i.expr),
+                syn::Expr::Paren(p) => place(&p.expr),
+                _ => false,
+            }
+        }
+        fn is_self(e: &syn::Expr) -> bool {
+            matches!(e, syn::Expr::Path(p) if p.qself.is_none() && p.path.is_ident("self"))
+        }
+        syn::parse2::<syn::Expr>(self.tokens.clone()).is_ok_and(|e| place(&e))
+    }
 }
 
 impl PartialEq for RuntimeExpr {
@@ -307,6 +329,35 @@ pub struct Robot {
     pub runtime_path: TokenStream,
     /// The payload or platform, and gravity.
     pub bodies: RobotBodies,
+    /// Whether to implement `Parameterized`, and whether failing to is an error.
+    pub parameterized: Parameterized,
+}
+
+/// `parameterized = "auto" | "required" | "no"`: whether the generated code implements the
+/// runtime's `Parameterized` (the geometry's runtime values as parameters, docs/model.md §13).
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub enum Parameterized {
+    /// When every runtime geometry value is an assignable place.
+    #[default]
+    Auto,
+    /// Always; a runtime geometry value that is not an assignable place is an error.
+    Required,
+    /// Never.
+    No,
+}
+
+impl Parameterized {
+    /// The spellings, in variant order.
+    pub const NAMES: &'static [&'static str] = &["auto", "required", "no"];
+
+    /// The choice at `index` of [`Parameterized::NAMES`].
+    pub fn from_index(index: usize) -> Self {
+        match index {
+            0 => Parameterized::Auto,
+            1 => Parameterized::Required,
+            _ => Parameterized::No,
+        }
+    }
 }
 
 impl Robot {
@@ -331,6 +382,7 @@ impl PartialEq for Robot {
             && self.chains == other.chains
             && self.runtime_path.to_string() == other.runtime_path.to_string()
             && self.bodies == other.bodies
+            && self.parameterized == other.parameterized
     }
 }
 
