@@ -67,6 +67,8 @@ extern crate alloc;
 // Lets the derive's `::kinegen::…` paths resolve inside this crate (for `reference`).
 extern crate self as kinegen;
 
+#[cfg(feature = "std")]
+pub mod calibrate;
 mod checked;
 pub mod distribution;
 pub mod forward;
