@@ -47,9 +47,26 @@ mod solve;
 
 use core::fmt;
 
-use nalgebra::{DMatrix, SVector};
+use nalgebra::{DMatrix, DVector, SVector};
 
-pub use solve::fit;
+pub use solve::{fit, fit_model};
+
+/// A robot whose angles and their parameter Jacobian are evaluated at run time, for
+/// [`fit_model`]: what [`Parameterized`](crate::Parameterized) gives a compiled robot, with the
+/// parameter count known only at run time. The methods mirror
+/// [`Parameterized`](crate::Parameterized)'s.
+pub trait Model<const N: usize, const M: usize> {
+    /// The parameters' names, in order.
+    fn names(&self) -> Vec<String>;
+    /// The current parameters.
+    fn values(&self) -> DVector<f64>;
+    /// Sets the parameters.
+    fn set_values(&mut self, p: &DVector<f64>);
+    /// `θ(x; p)` (rad); non-finite where a chain cannot reach.
+    fn angles(&self, x: &SVector<f64, M>) -> SVector<f64, N>;
+    /// `∂θ/∂p` at `x`, `N × P` (rad/mm).
+    fn angle_jacobian(&self, x: &SVector<f64, M>) -> DMatrix<f64>;
+}
 
 /// One measurement: the end-effector pose from the external sensor and the encoder readings.
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -94,14 +111,14 @@ impl Options {
 }
 
 /// One unknown of the fit.
-#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Unknown {
     /// Parameter `index`, named as written (`self.a[0]`); mm.
     Parameter {
         /// Its index in the robot's parameters.
         index: usize,
-        /// Its expression.
-        name: &'static str,
+        /// Its name (for a generated robot, the expression as written).
+        name: String,
     },
     /// The encoder offset of actuator `index` (0-based; shown 1-based, as `A1`); rad.
     Offset(usize),
@@ -142,9 +159,9 @@ impl fmt::Display for Direction {
 
 /// The result of [`fit`]; the robot already holds the fitted parameters.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Calibration<const N: usize, const P: usize> {
+pub struct Calibration<const N: usize> {
     /// The fitted parameters (mm), fixed ones unchanged.
-    pub parameters: SVector<f64, P>,
+    pub parameters: DVector<f64>,
     /// The fitted encoder offsets `o` (rad); zeros when not fitted. Subtract them from nothing:
     /// the model angle is `θ(x; p) = θ_measured + o`.
     pub offsets: SVector<f64, N>,
@@ -168,15 +185,15 @@ pub struct Calibration<const N: usize, const P: usize> {
     pub iterations: usize,
 }
 
-impl<const N: usize, const P: usize> Calibration<N, P> {
+impl<const N: usize> Calibration<N> {
     /// The standard deviation of each unknown (in `unknowns` order), when the covariance exists.
     pub fn standard_deviations(&self) -> Option<Vec<f64>> {
         self.covariance.as_ref().map(|c| (0..c.nrows()).map(|i| c[(i, i)].sqrt()).collect())
     }
 
     /// The standard deviation of one unknown, when the covariance exists and it was fitted.
-    pub fn standard_deviation(&self, unknown: Unknown) -> Option<f64> {
-        let i = self.unknowns.iter().position(|u| *u == unknown)?;
+    pub fn standard_deviation(&self, unknown: &Unknown) -> Option<f64> {
+        let i = self.unknowns.iter().position(|u| u == unknown)?;
         self.covariance.as_ref().map(|c| c[(i, i)].sqrt())
     }
 }

@@ -6,7 +6,7 @@ use core::f64::consts::PI;
 
 use nalgebra::{DMatrix, DVector, SVector};
 
-use super::{Calibration, CalibrationError, Direction, Options, Sample, Unknown};
+use super::{Calibration, CalibrationError, Direction, Model, Options, Sample, Unknown};
 use crate::Parameterized;
 
 /// Singular values below this fraction of the largest are taken as zero.
@@ -19,8 +19,9 @@ const STEP_TOLERANCE: f64 = 1e-12;
 ///
 /// Starts from the robot's current parameters and zero offsets. Each iteration solves the
 /// damped least-squares step with the SVD of the residual Jacobian `G` (columns scaled to unit
-/// norm); an iteration whose step does not lower the sum of squares raises the damping and tries
-/// again. The fit stops one iteration after a step falls below 1e-12 of the unknowns' norm.
+/// norm), restricted to its numerically identifiable subspace; an iteration whose step does not
+/// lower the sum of squares raises the damping and tries again. The fit stops one iteration after
+/// a step falls below 1e-12 of the unknowns' norm.
 ///
 /// # Errors
 /// [`CalibrationError::TooFewSamples`] when there are fewer residuals than free unknowns,
@@ -32,22 +33,85 @@ pub fn fit<R, const N: usize, const M: usize, const P: usize>(
     robot: &mut R,
     samples: &[Sample<N, M>],
     options: &Options,
-) -> Result<Calibration<N, P>, CalibrationError>
+) -> Result<Calibration<N>, CalibrationError>
 where
-    R: Parameterized<N, M, P> + Clone,
+    R: Parameterized<N, M, P>,
 {
-    if let Some(&index) = options.fixed.iter().find(|&&i| i >= P) {
-        return Err(CalibrationError::InvalidFixed { index, parameters: P });
+    fit_model(&mut Generated::<R, P>(robot), samples, options)
+}
+
+/// [`fit`] for a robot known only at run time, through the [`Model`] it implements (the
+/// command line's TOML robots).
+///
+/// # Errors
+/// As [`fit`].
+pub fn fit_model<Md, const N: usize, const M: usize>(
+    model: &mut Md,
+    samples: &[Sample<N, M>],
+    options: &Options,
+) -> Result<Calibration<N>, CalibrationError>
+where
+    Md: Model<N, M>,
+{
+    let start = model.values();
+    let result = solve(model, &start, samples, options);
+    if result.is_err() {
+        model.set_values(&start);
+    }
+    result
+}
+
+/// A generated [`Parameterized`] robot as a [`Model`].
+struct Generated<'a, R, const P: usize>(&'a mut R);
+
+impl<R, const N: usize, const M: usize, const P: usize> Model<N, M> for Generated<'_, R, P>
+where
+    R: Parameterized<N, M, P>,
+{
+    fn names(&self) -> Vec<String> {
+        R::parameter_names().iter().map(|n| (*n).to_string()).collect()
+    }
+
+    fn values(&self) -> DVector<f64> {
+        DVector::from_column_slice(self.0.parameters().as_slice())
+    }
+
+    fn set_values(&mut self, p: &DVector<f64>) {
+        self.0.set_parameters(&SVector::from_column_slice(p.as_slice()));
+    }
+
+    fn angles(&self, x: &SVector<f64, M>) -> SVector<f64, N> {
+        self.0.inverse_kinematics(x)
+    }
+
+    fn angle_jacobian(&self, x: &SVector<f64, M>) -> DMatrix<f64> {
+        let d = self.0.ik_parameter_jacobian(x);
+        DMatrix::from_column_slice(N, P, d.as_slice())
+    }
+}
+
+fn solve<Md, const N: usize, const M: usize>(
+    model: &mut Md,
+    start: &DVector<f64>,
+    samples: &[Sample<N, M>],
+    options: &Options,
+) -> Result<Calibration<N>, CalibrationError>
+where
+    Md: Model<N, M>,
+{
+    let parameters = start.len();
+    if let Some(&index) = options.fixed.iter().find(|&&i| i >= parameters) {
+        return Err(CalibrationError::InvalidFixed { index, parameters });
     }
     if let Some(sample) =
         samples.iter().position(|s| s.pose.iter().chain(s.angles.iter()).any(|v| !v.is_finite()))
     {
         return Err(CalibrationError::NonFinite { sample });
     }
-    let names = R::parameter_names();
-    let mut unknowns: Vec<Unknown> = (0..P)
+    let names = model.names();
+    let mut unknowns: Vec<Unknown> = (0..parameters)
         .filter(|j| !options.fixed.contains(j))
-        .map(|index| Unknown::Parameter { index, name: names[index] })
+        .map(|index| Unknown::Parameter { index, name: names[index].clone() })
         .collect();
     if options.fit_offsets {
         unknowns.extend((0..N).map(Unknown::Offset));
@@ -57,8 +121,7 @@ where
         return Err(CalibrationError::TooFewSamples { residuals, unknowns: unknowns.len() });
     }
 
-    let mut problem =
-        Problem { model: robot.clone(), start: robot.parameters(), samples, unknowns: &unknowns };
+    let mut problem = Problem { model, start, samples, unknowns: &unknowns };
     let mut u = problem.pack(&SVector::zeros());
     let mut e = match problem.residuals(&u) {
         Ok(e) => e,
@@ -134,7 +197,7 @@ where
         c
     });
     let (parameters, offsets) = problem.unpack(&u);
-    robot.set_parameters(&parameters);
+    problem.model.set_values(&parameters);
     Ok(Calibration {
         parameters,
         offsets,
@@ -155,7 +218,7 @@ fn direction(v: &DVector<f64>, unknowns: &[Unknown]) -> Direction {
         .iter()
         .zip(v.iter())
         .filter(|(_, c)| c.abs() > 1e-6)
-        .map(|(u, c)| (*u, *c))
+        .map(|(u, c)| (u.clone(), *c))
         .collect();
     components.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()));
     // A direction and its negative are the same; show the largest component positive.
@@ -182,18 +245,18 @@ struct Scaled {
     norms: DVector<f64>,
 }
 
-/// The samples and the unknowns' layout, with a working copy of the robot.
-struct Problem<'a, R, const N: usize, const M: usize, const P: usize> {
-    model: R,
+/// The samples and the unknowns' layout, with the model being fitted.
+struct Problem<'a, Md, const N: usize, const M: usize> {
+    model: &'a mut Md,
     /// The starting parameters: the fixed ones keep these values.
-    start: SVector<f64, P>,
+    start: &'a DVector<f64>,
     samples: &'a [Sample<N, M>],
     unknowns: &'a [Unknown],
 }
 
-impl<R, const N: usize, const M: usize, const P: usize> Problem<'_, R, N, M, P>
+impl<Md, const N: usize, const M: usize> Problem<'_, Md, N, M>
 where
-    R: Parameterized<N, M, P>,
+    Md: Model<N, M>,
 {
     /// The unknowns' vector at the starting parameters and offsets `o`.
     fn pack(&self, o: &SVector<f64, N>) -> DVector<f64> {
@@ -207,8 +270,8 @@ where
     }
 
     /// Parameters and offsets from the unknowns.
-    fn unpack(&self, u: &DVector<f64>) -> (SVector<f64, P>, SVector<f64, N>) {
-        let mut p = self.start;
+    fn unpack(&self, u: &DVector<f64>) -> (DVector<f64>, SVector<f64, N>) {
+        let mut p = self.start.clone();
         let mut o = SVector::zeros();
         for (k, unknown) in self.unknowns.iter().enumerate() {
             match *unknown {
@@ -223,10 +286,10 @@ where
     /// chain)` whose angle is not finite.
     fn residuals(&mut self, u: &DVector<f64>) -> Result<DVector<f64>, (usize, usize)> {
         let (p, o) = self.unpack(u);
-        self.model.set_parameters(&p);
+        self.model.set_values(&p);
         let mut e = DVector::zeros(N * self.samples.len());
         for (k, s) in self.samples.iter().enumerate() {
-            let theta = self.model.inverse_kinematics(&s.pose);
+            let theta = self.model.angles(&s.pose);
             for i in 0..N {
                 if !theta[i].is_finite() {
                     return Err((k, i));
@@ -237,14 +300,14 @@ where
         Ok(e)
     }
 
-    /// `∂e/∂u` with unit-norm columns: `−∂θ_i/∂p_j` from the generated parameter Jacobian, and
-    /// `+1` on the rows of actuator `i` for offset `i`.
+    /// `∂e/∂u` with unit-norm columns: `−∂θ_i/∂p_j` from the parameter Jacobian, and `+1` on
+    /// the rows of actuator `i` for offset `i`.
     fn scaled_jacobian(&mut self, u: &DVector<f64>) -> Scaled {
         let (p, _) = self.unpack(u);
-        self.model.set_parameters(&p);
+        self.model.set_values(&p);
         let mut g = DMatrix::zeros(N * self.samples.len(), self.unknowns.len());
         for (k, s) in self.samples.iter().enumerate() {
-            let d = self.model.ik_parameter_jacobian(&s.pose);
+            let d = self.model.angle_jacobian(&s.pose);
             for (c, unknown) in self.unknowns.iter().enumerate() {
                 for i in 0..N {
                     g[(k * N + i, c)] = match *unknown {
