@@ -9,6 +9,8 @@
 //!   held.
 //! - `kinegen forward --robot r1 --theta a,b,c` lists every assembly mode of a reference robot at
 //!   the measured actuator angles (docs/model.md §10), `--figure PATH.svg` draws them.
+//! - `kinegen calibrate ROBOT.toml SAMPLES.csv` fits the robot's geometry and encoder offsets to
+//!   measured poses (docs/model.md §13) and writes the fitted description.
 //! - `kinegen generate ROBOT.toml` prints the code `build.rs` would generate (`--check FILE`
 //!   fails on a stale copy, `--stats` prints operation counts).
 //!
@@ -23,6 +25,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod calibrate;
 mod forward;
 mod generate;
 mod heatmap;
@@ -52,6 +55,8 @@ enum Command {
     Forward(forward::Args),
     /// Print the code generated from a TOML robot description (or check or count it).
     Generate(generate::Args),
+    /// Fit a TOML robot's geometry and encoder offsets to measured poses.
+    Calibrate(calibrate::Args),
 }
 
 fn main() -> ExitCode {
@@ -61,6 +66,7 @@ fn main() -> ExitCode {
         Command::Map(args) => map::run(args),
         Command::Generate(args) => generate::run(args),
         Command::Forward(args) => forward::run(args),
+        Command::Calibrate(args) => calibrate::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -31,7 +31,7 @@ pub(crate) fn parse_description(source: &str, path: &Path) -> Result<ValidRobot,
 }
 
 /// The [`Raw`] description of a TOML file, or its syntax error.
-fn read(source: &str) -> Result<Raw<Range<usize>>, Problem<Range<usize>>> {
+pub(crate) fn read(source: &str) -> Result<Raw<Range<usize>>, Problem<Range<usize>>> {
     let table = DeTable::parse(source)
         .map_err(|e| Problem::new(e.span().unwrap_or(0..0), e.message().to_string()))?;
     let mut raw = Raw {
@@ -91,7 +91,7 @@ fn item(value: &Spanned<DeValue<'_>>) -> Item<Range<usize>> {
     Item { value: v, at: value.span() }
 }
 
-fn diagnostic(source: &str, p: Problem<Range<usize>>) -> Diagnostic {
+pub(crate) fn diagnostic(source: &str, p: Problem<Range<usize>>) -> Diagnostic {
     let (line, column) = line_column(source, p.at.start);
     let notes = p
         .notes

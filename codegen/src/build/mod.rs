@@ -36,6 +36,7 @@
 //! each with its line and column.
 
 mod description;
+mod geometry;
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -47,9 +48,11 @@ use quote::{quote, ToTokens};
 use syn::ext::IdentExt;
 
 use crate::error::Error;
+
 use crate::generate::{functions, generate_impl};
 use crate::lower::OpCounts;
 use crate::model::{Robot, ValidRobot};
+pub use geometry::GeometryModel;
 
 /// Compiles `path` with the default [`Builder`] and returns the file written.
 ///
