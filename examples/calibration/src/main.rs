@@ -4,7 +4,9 @@
 //! noise). `kinegen::calibrate::fit` identifies the geometry and offsets from the drawing; the
 //! pose error of forward kinematics over the workspace shows what that buys.
 //!
-//! Run with `cargo run --release -p calibration`.
+//! Run with `cargo run --release -p calibration`; `-- --write DIR` also writes the drawing as
+//! `DIR/r0.toml` and the samples as `DIR/samples.csv` (x, y in mm, readings in rad), the input
+//! of `kinegen calibrate DIR/r0.toml DIR/samples.csv`.
 
 use calibration::{Arm, Random, CENTROID};
 use kinegen::calibrate::{fit, Options, Sample, Unknown};
@@ -31,6 +33,14 @@ fn main() {
             }
         })
         .collect();
+
+    if let Some(dir) = write_dir() {
+        if let Err(e) = write(&dir, &nominal, &samples) {
+            eprintln!("cannot write {}: {e}", dir.display());
+            std::process::exit(1);
+        }
+        println!("wrote {0}/r0.toml and {0}/samples.csv", dir.display());
+    }
 
     let mut model = nominal;
     let c = match fit(&mut model, &samples, &Options::default()) {
@@ -127,4 +137,34 @@ impl Errors {
     fn mean(&self) -> f64 {
         self.sum / self.count as f64
     }
+}
+
+/// The directory after `--write`, if given.
+fn write_dir() -> Option<std::path::PathBuf> {
+    let args: Vec<String> = std::env::args().collect();
+    args.iter().position(|a| a == "--write").and_then(|i| args.get(i + 1)).map(Into::into)
+}
+
+/// The drawing as a TOML description and the samples as CSV.
+fn write(dir: &std::path::Path, nominal: &Arm, samples: &[Sample<3, 2>]) -> std::io::Result<()> {
+    use std::fmt::Write as _;
+    std::fs::create_dir_all(dir)?;
+    let mut toml = String::from("# R0 as drawn\nname = \"R0\"\n");
+    for i in 0..3 {
+        let _ = write!(
+            toml,
+            "\n[[chain]]\nbase = [{:?}, {:?}]\nproximal = {:?}\ndistal = {:?}\nelbow = \"left\"\n",
+            nominal.base[i][0], nominal.base[i][1], nominal.a[i], nominal.b[i]
+        );
+    }
+    std::fs::write(dir.join("r0.toml"), toml)?;
+    let mut csv = String::from("x_mm,y_mm,theta1_rad,theta2_rad,theta3_rad\n");
+    for s in samples {
+        let _ = writeln!(
+            csv,
+            "{:?},{:?},{:?},{:?},{:?}",
+            s.pose.x, s.pose.y, s.angles[0], s.angles[1], s.angles[2]
+        );
+    }
+    std::fs::write(dir.join("samples.csv"), csv)
 }
