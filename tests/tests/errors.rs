@@ -136,7 +136,7 @@ fn every_mistake_is_reported() {
     let (name, src) = fixture!("bad_many");
     insta::assert_snapshot!(errors(name, src), @r#"
     `task` expects `"point"` or `"pose"`, found `"line"`
-    unknown key `speed` (expected one of `task`, `crate`, `gravity`, `payload_mass`, `platform_mass`, `platform_com`, `platform_inertia`)
+    unknown key `speed` (expected one of `task`, `crate`, `parameterized`, `gravity`, `payload_mass`, `platform_mass`, `platform_com`, `platform_inertia`)
     `proximal` must be a finite length > 0 mm, found 0
     `base` expects a pair `[x, y]` of numbers (mm) or a `self.` expression of type `[f64; 2]`, found an array of one value
     `distal` must be a finite length > 0 mm, found inf

@@ -4,7 +4,8 @@
 //!
 //! A place is compared by the word found there: the key or value at fault (`proximl`, `-1.0`,
 //! `"up"`), or `chain` for a problem about a whole chain (the derive points at `[chain(..)]`,
-//! TOML at `[[chain]]`). Problems about the whole robot point at the struct's name in the derive
+//! TOML at `[[chain]]`). A runtime value is an expression in the derive and a quoted string in TOML, so its place is
+//! compared without the quotes. Problems about the whole robot point at the struct's name in the derive
 //! and at the `chain` key in TOML; they are compared by message only.
 
 use std::path::PathBuf;
@@ -614,7 +615,7 @@ fn robot_keys_are_listed_per_syntax() {
     let case = CASES.iter().find(|c| c.name == "unknown_robot_key").expect("case");
     let derive = derive_problems(case.derive);
     assert_eq!(derive.len(), 1);
-    assert_eq!(derive[0].0, "unknown key `speed` (expected one of `task`, `crate`, `gravity`, `payload_mass`, `platform_mass`, `platform_com`, `platform_inertia`)");
+    assert_eq!(derive[0].0, "unknown key `speed` (expected one of `task`, `crate`, `parameterized`, `gravity`, `payload_mass`, `platform_mass`, `platform_com`, `platform_inertia`)");
     let toml = toml_problems(
         "robot_key",
         "name = \"Bad\"\nnaem = 1\n[[chain]]\nbase = [0, 0]\nproximal = 1\ndistal = 1\nelbow = \"left\"\n[[chain]]\nbase = [1, 0]\nproximal = 1\ndistal = 1\nelbow = \"left\"\n",
@@ -623,4 +624,41 @@ fn robot_keys_are_listed_per_syntax() {
         toml,
         [("unknown key `naem`; did you mean `name`?".to_string(), "naem".to_string())]
     );
+}
+
+/// A runtime value is written bare in the derive and quoted in TOML: the same problem, at the
+/// same value, up to the quotes.
+#[test]
+fn runtime_values_point_at_the_same_expression() {
+    let derive = r#"
+#[robot(parameterized = "required")]
+#[chain(base = [0.0, 0.0], proximal = self.a, distal = 200.0, elbow = "left")]
+#[chain(base = [400.0, 0.0], proximal = self.length(), distal = 200.0, elbow = "left")]
+struct Bad;"#;
+    let toml = r#"name = "Bad"
+parameterized = "required"
+[[chain]]
+base = [0.0, 0.0]
+proximal = "self.a"
+distal = 200.0
+elbow = "left"
+[[chain]]
+base = [400.0, 0.0]
+proximal = "self.length()"
+distal = 200.0
+elbow = "left"
+"#;
+    let unquoted = |found: Found| -> Found {
+        found
+            .into_iter()
+            .map(|(m, w)| (m, w.trim_matches('"').trim_end_matches("()").to_string()))
+            .collect()
+    };
+    let (d, t) = (unquoted(derive_problems(derive)), unquoted(toml_problems("not_a_place", toml)));
+    assert_eq!(d, t);
+    assert_eq!(d.len(), 1);
+    assert_eq!(d[0].1, "self.length");
+    assert!(d[0]
+        .0
+        .contains("`proximal` of chain 2 reads `self.length()`, which cannot be assigned to"));
 }
