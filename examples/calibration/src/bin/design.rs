@@ -31,7 +31,8 @@ fn peak(robot: &Arm) -> (f64, usize, SVector<f64, 3>) {
         let x = circle(k);
         let tau = min_max(&robot.jacobian(&x), &f);
         let t = tau.amax();
-        if !(t <= best.0) {
+        // An unreachable sample (NaN) makes the whole design infeasible: it sticks as the peak.
+        if t.is_nan() || t > best.0 {
             best = (t, k, tau);
         }
     }
