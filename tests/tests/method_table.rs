@@ -74,14 +74,19 @@ fn trait_methods(n: usize, m: usize) -> BTreeMap<String, String> {
     signatures(required, n, m)
 }
 
-/// The methods of the one trait impl in a derive's output.
+/// The methods of the `ParallelRobot` impl in a derive's output (beside it may stand the
+/// `Parameterized` impl, which the compiler checks against its trait).
 fn impl_methods(src: &str, n: usize, m: usize) -> BTreeMap<String, String> {
     let input: syn::DeriveInput = syn::parse_str(src).expect("fixture");
     let out = derive::expand(quote::ToTokens::into_token_stream(input));
     let file: syn::File = syn::parse2(out).expect("the expansion parses");
     let mut impls = kinegen_tests::expansion::impls(&file);
-    impls.retain(|i| i.trait_.is_some());
-    let [imp] = impls[..] else { panic!("one trait impl, found {}", impls.len()) };
+    impls.retain(|i| {
+        i.trait_
+            .as_ref()
+            .is_some_and(|t| t.0.segments.last().is_some_and(|s| s.ident == "ParallelRobot"))
+    });
+    let [imp] = impls[..] else { panic!("one ParallelRobot impl, found {}", impls.len()) };
     let fns = imp.items.iter().filter_map(|i| match i {
         syn::ImplItem::Fn(f) => Some(&f.sig),
         _ => None,
