@@ -85,10 +85,13 @@ extern crate alloc;
 // Lets the derive's `::kinegen::…` paths resolve inside this crate (for `reference`).
 extern crate self as kinegen;
 
+#[cfg(feature = "std")]
+pub mod calibrate;
 mod checked;
 pub mod distribution;
 pub mod forward;
 pub mod motion;
+mod parameters;
 #[cfg(feature = "derive")]
 pub mod reference;
 mod robot;
@@ -99,6 +102,7 @@ pub mod testing;
 pub mod __private;
 
 pub use checked::{KinematicsError, SINGULAR_RATIO};
+pub use parameters::Parameterized;
 pub use robot::{ChainGeometry, Elbow, ParallelRobot};
 
 // The macro's own documentation (every key, with its unit) shows here through the re-export.

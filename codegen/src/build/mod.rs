@@ -40,6 +40,7 @@
 //! `robot.toml:line:column: message` lines and no panic.
 
 mod description;
+mod geometry;
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -51,9 +52,11 @@ use quote::{quote, ToTokens};
 use syn::ext::IdentExt;
 
 use crate::error::Error;
+
 use crate::generate::{functions, generate_impl};
 use crate::lower::OpCounts;
 use crate::model::{Robot, ValidRobot};
+pub use geometry::GeometryModel;
 
 /// Compiles `path` with the default [`Builder`] and returns the file written.
 ///
