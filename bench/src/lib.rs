@@ -41,6 +41,7 @@ pub mod diff;
 pub mod dual;
 pub mod hand;
 pub mod limits;
+pub mod parameters;
 mod report;
 pub mod robot;
 mod timing;

@@ -32,6 +32,20 @@ struct Shared {
     top: f64,
 }
 
+/// Five chains, alternating elbows, bases and lengths read at run time.
+#[derive(Robot, Debug, Clone, Copy, PartialEq)]
+#[robot(task = "point")]
+#[chain(base = self.base[0], proximal = self.a[0], distal = self.b[0], elbow = "left")]
+#[chain(base = self.base[1], proximal = self.a[1], distal = self.b[1], elbow = "right")]
+#[chain(base = self.base[2], proximal = self.a[2], distal = self.b[2], elbow = "left")]
+#[chain(base = self.base[3], proximal = self.a[3], distal = self.b[3], elbow = "right")]
+#[chain(base = self.base[4], proximal = self.a[4], distal = self.b[4], elbow = "left")]
+struct Point5 {
+    base: [[f64; 2]; 5],
+    a: [f64; 5],
+    b: [f64; 5],
+}
+
 /// Literal geometry: no parameters.
 type Literal = kinegen_tests::robots::Reference;
 
@@ -176,6 +190,11 @@ fn point_robots_match_central_differences() {
         worst = worst.max(check(&r3, &c));
         let r4 = param4(c, [seed4(&mut rng), seed4(&mut rng), seed4(&mut rng), seed4(&mut rng)]);
         worst = worst.max(check(&r4, &c));
+        let mut r5 = Point5 { base: [[0.0; 2]; 5], a: [0.0; 5], b: [0.0; 5] };
+        for i in 0..5 {
+            (r5.base[i], r5.a[i], r5.b[i]) = place(c, seed4(&mut rng));
+        }
+        worst = worst.max(check(&r5, &c));
         // The shared proximal length: every chain placed with the first chain's `a`.
         let (mut b, mut top) = ([0.0; 3], 0.0);
         let s0 = seed4(&mut rng);

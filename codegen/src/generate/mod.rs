@@ -9,6 +9,8 @@ use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
 pub use methods::{Args, Method, Shape, METHODS};
+#[cfg(feature = "internals")]
+pub use parameters::parameter_programs;
 
 use crate::emit::{emit_program, float_literal};
 use crate::kinematics::Kinematics;

@@ -18,10 +18,10 @@ pub(super) fn parameterized_impl(
     ctx: &Context,
     sources: &[(crate::expr::ExprId, TokenStream)],
 ) -> Option<TokenStream> {
-    let geometry = &k.params[..k.geometry_params];
-    if robot.parameterized == Parameterized::No || !geometry.iter().all(|(_, e)| e.is_place()) {
+    if !wanted(robot, k) {
         return None;
     }
+    let geometry = &k.params[..k.geometry_params];
     let (rt, nl, ml) = (&ctx.rt, &ctx.n, &ctx.m);
     let (n, m) = ctx.sizes;
     let (vector, matrix) = (ctx.vector(), ctx.matrix());
@@ -136,4 +136,23 @@ fn ops_doc(program: &crate::lower::Program) -> String {
         c.transcendental,
         c.total()
     )
+}
+
+/// The lowered programs of `robot`'s `ik_parameter_jacobian` and
+/// `jacobian_parameter_derivative` (for operation counts), or `None` when it has no
+/// `Parameterized` impl.
+pub fn parameter_programs(robot: &ValidRobot) -> Option<[crate::lower::Program; 2]> {
+    let mut k = Kinematics::build(robot);
+    if !wanted(robot, &k) {
+        return None;
+    }
+    let dtheta: Vec<_> = k.ik_parameter_jacobian.iter().flatten().copied().collect();
+    let djac: Vec<_> = k.jacobian_parameter_derivative.iter().flatten().flatten().copied().collect();
+    Some([lowered(&mut k, &dtheta), lowered(&mut k, &djac)])
+}
+
+/// Whether `robot` gets the impl: not refused, and every geometric runtime value assignable.
+fn wanted(robot: &ValidRobot, k: &Kinematics) -> bool {
+    robot.parameterized != Parameterized::No
+        && k.params[..k.geometry_params].iter().all(|(_, e)| e.is_place())
 }
