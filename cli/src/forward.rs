@@ -14,9 +14,9 @@ use kinegen::nalgebra::{Const, SVector, Vector2};
 use kinegen::{Elbow, ParallelRobot};
 use plotters::prelude::*;
 
-use crate::map::RobotName;
 use crate::output::{self, File};
 use crate::plot::{self, draw_base, draw_error, PALETTE};
+use crate::robots::RobotName;
 use crate::robots::{Reference, R1, R2};
 
 /// Arguments of `kinegen forward`.

@@ -26,6 +26,7 @@ use clap::{Parser, Subcommand};
 mod forward;
 mod generate;
 mod heatmap;
+mod interpreted;
 mod map;
 mod output;
 mod paper;

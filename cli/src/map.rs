@@ -1,5 +1,6 @@
-//! `kinegen map`: a workspace map of a reference robot: R0 (point task, the default), or R1 or
-//! R2 (pose task) at a fixed platform orientation γ.
+//! `kinegen map`: a workspace map of a robot: a TOML description evaluated at run time, or a
+//! reference robot, R0 (point task, the default), R1 or R2 (pose task); a pose robot is mapped at
+//! a fixed platform orientation γ.
 //!
 //! Over a grid of cell centres covering the bounding box of the intersection of the chains'
 //! reach disks, per point: reachable or not ([`check_pose`](ParallelRobot::check_pose)),
@@ -35,30 +36,12 @@ use plotters::style::RGBColor;
 use rayon::prelude::*;
 
 use crate::heatmap::{self, Heatmap, Scale, Value};
+use crate::interpreted;
 use crate::output::{self, File};
 use crate::ratings::{self, Load};
-use crate::robots::{centroid, Reference, R1, R2};
+use crate::robots::{parse_robot, Reference, RobotChoice, RobotName, R1, R2};
 
-/// The robots `kinegen map` knows.
-#[derive(clap::ValueEnum, Copy, Clone, Debug, PartialEq, Eq)]
-pub enum RobotName {
-    /// R0, the reference robot of the paper's point-task problem (equilateral base, 200 mm links).
-    R0,
-    /// R1, the classic 3-RRR with a moving platform.
-    R1,
-    /// R2, a redundant 4-RRR with a moving platform.
-    R2,
-}
-
-impl RobotName {
-    fn label(self) -> &'static str {
-        match self {
-            RobotName::R0 => "R0",
-            RobotName::R1 => "R1",
-            RobotName::R2 => "R2",
-        }
-    }
-}
+mod report;
 
 /// Arguments of `kinegen map`.
 #[derive(clap::Args, Debug)]
@@ -75,9 +58,13 @@ pub struct Args {
     /// Load directions, evenly spaced over the full turn.
     #[arg(long, default_value_t = 72, value_parser = clap::value_parser!(u32).range(1..=3600))]
     pub directions: u32,
-    /// The robot to map.
-    #[arg(long, value_enum, default_value_t = RobotName::R0)]
-    pub robot: RobotName,
+    /// The robot to map: a TOML description (as `build.rs` compiles; every value a number),
+    /// evaluated without compiling it.
+    #[arg(value_name = "ROBOT.toml", conflicts_with = "robot")]
+    pub file: Option<PathBuf>,
+    /// The robot to map by name (r0, r1, r2) or a TOML description, instead of ROBOT.toml.
+    #[arg(long, value_name = "r0|r1|r2|FILE", default_value = "r0", value_parser = parse_robot)]
+    pub robot: RobotChoice,
     /// The platform orientation γ (degrees) a pose robot is mapped at; ignored for R0.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = parse_angle)]
     pub gamma: f64,
@@ -263,7 +250,7 @@ fn loads(args: &Args) -> Vec<Vector2<f64>> {
 
 /// The task coordinates of the grid point `c` (mm) at orientation `gamma` (rad): `(x, y)` or
 /// `(x, y, γ)`.
-fn pose<const M: usize>(c: Vector2<f64>, gamma: f64) -> SVector<f64, M> {
+pub(super) fn pose<const M: usize>(c: Vector2<f64>, gamma: f64) -> SVector<f64, M> {
     SVector::from_fn(|i, _| [c.x, c.y, gamma][i])
 }
 
@@ -284,7 +271,7 @@ fn inradius<const N: usize, const M: usize>(j: &SMatrix<f64, N, M>, tau_max: f64
 }
 
 /// Evaluates one grid point of `robot` at `x`.
-fn evaluate<R, const N: usize, const M: usize>(
+pub(super) fn evaluate<R, const N: usize, const M: usize>(
     robot: &R,
     x: &SVector<f64, M>,
     layers: &Layers<M>,
@@ -359,7 +346,11 @@ where
 }
 
 /// The layers `args` asks for on `robot` at the orientation `gamma` (rad).
-fn layers<R, const N: usize, const M: usize>(robot: &R, gamma: f64, args: &Args) -> Layers<M>
+pub(super) fn layers<R, const N: usize, const M: usize>(
+    robot: &R,
+    gamma: f64,
+    args: &Args,
+) -> Layers<M>
 where
     R: ParallelRobot<N, M>,
 {
@@ -435,14 +426,19 @@ where
 /// # Errors
 /// A robot without workspace, a failed figure, or the first file that cannot be written.
 pub fn run(args: &Args) -> Result<()> {
-    match args.robot {
-        RobotName::R0 => run_for(&Reference, args),
-        RobotName::R1 => run_for(&R1, args),
-        RobotName::R2 => run_for(&R2, args),
+    let choice = args.file.clone().map_or_else(|| args.robot.clone(), RobotChoice::File);
+    match choice {
+        RobotChoice::Named(RobotName::R0) => run_for(&Reference, "R0", args),
+        RobotChoice::Named(RobotName::R1) => run_for(&R1, "R1", args),
+        RobotChoice::Named(RobotName::R2) => run_for(&R2, "R2", args),
+        RobotChoice::File(path) => {
+            let robot = interpreted::load(&path)?;
+            crate::with_robot!(&robot, |r| run_for(r, robot.name(), args))
+        }
     }
 }
 
-fn run_for<R, const N: usize, const M: usize>(robot: &R, args: &Args) -> Result<()>
+fn run_for<R, const N: usize, const M: usize>(robot: &R, label: &str, args: &Args) -> Result<()>
 where
     R: ParallelRobot<N, M> + Sync,
     Const<M>: TaskDim,
@@ -450,25 +446,20 @@ where
     let start = Instant::now();
     if let Some(load) = args.load {
         if M == 2 && load.mz.is_some() {
-            bail!("--load takes FX,FY (N) for {}, a point robot: no moment", args.robot.label());
+            bail!("--load takes FX,FY (N) for {label}, a point robot: no moment");
         }
     }
     if args.preload.is_some() && N != M + 1 {
         bail!(
-            "--preload needs exactly one actuator more than task coordinates (R0, R2): {} has {N} \
-             actuators for {M} coordinates, no internal force to preload with",
-            args.robot.label()
+            "--preload needs exactly one actuator more than task coordinates (R0, R2): {label} \
+             has {N} actuators for {M} coordinates, no internal force to preload with"
         );
     }
     let gamma = args.gamma.to_radians();
     let layers = layers(robot, gamma, args);
     let grid = evaluate_grid(robot, gamma, args.resolution as usize, &layers)?;
     let evaluated = start.elapsed();
-    let name = if M == 3 {
-        format!("{} at γ = {}°", args.robot.label(), args.gamma)
-    } else {
-        args.robot.label().to_string()
-    };
+    let name = if M == 3 { format!("{label} at γ = {}°", args.gamma) } else { label.to_string() };
 
     let bases: Vec<[f64; 2]> = robot.chains().iter().map(|c| c.base).collect();
     let figure = |title: String,
@@ -500,7 +491,7 @@ where
     };
     let tau_max = args.tau_max;
     let mut files = vec![
-        File::text("map.csv", csv(&grid)),
+        File::text("map.csv", report::csv(&grid)),
         File::text(
             "map_cond.svg",
             figure(format!("{name} workspace: cond(J)"), "cond(J)", Scale::Log10, &[], &|m| {
@@ -598,7 +589,7 @@ where
     }
     let written = output::write_all(&args.out, &files)?;
 
-    print!("{}", summary(robot, &grid, args, &name));
+    print!("{}", report::summary(robot, &grid, args, &name));
     println!("wrote {} files to {}:", written.len(), args.out.display());
     for p in &written {
         println!("  {}", p.display());
@@ -616,170 +607,4 @@ const OVERLOADED: RGBColor = RGBColor(232, 128, 128);
 const PRELOAD_FAILS: RGBColor = RGBColor(250, 196, 120);
 const BOTH_FAIL: RGBColor = RGBColor(196, 170, 220);
 
-/// `(exact − sampled) / exact` of the worst-case torque: `≥ 0`, since sampled directions can
-/// only miss the worst one.
-fn gap(m: &Metrics) -> f64 {
-    (m.worst_exact - m.worst) / m.worst_exact
-}
-
-/// `part` of `whole` in percent (0 for none).
-fn share(part: usize, whole: usize) -> f64 {
-    if whole == 0 {
-        0.0
-    } else {
-        100.0 * part as f64 / whole as f64
-    }
-}
-
-/// The counts and ranges of the map, and its values at R0's base centroid or a pose robot's
-/// home `C = 0`.
-fn summary<R, const N: usize, const M: usize>(
-    robot: &R,
-    grid: &Grid,
-    args: &Args,
-    name: &str,
-) -> String
-where
-    R: ParallelRobot<N, M>,
-    Const<M>: TaskDim,
-{
-    let total = grid.points.len();
-    let unreachable = grid.points.iter().filter(|p| **p == Point::Unreachable).count();
-    let singular = grid.points.iter().filter(|p| **p == Point::Singular).count();
-    let reachable = total - unreachable;
-    let regular = reachable - singular;
-    let mut s = format!(
-        "{name} workspace map: {} × {} grid over x {:.2}..{:.2} mm, y {:.2}..{:.2} mm\n\
-         {regular} regular, {singular} singular, {unreachable} unreachable of {total} points\n",
-        grid.nx, grid.ny, grid.x_range.0, grid.x_range.1, grid.y_range.0, grid.y_range.1
-    );
-    let regular: Vec<(usize, &Metrics)> = grid
-        .points
-        .iter()
-        .enumerate()
-        .filter_map(|(i, p)| match p {
-            Point::Regular(m) => Some((i, m)),
-            _ => None,
-        })
-        .collect();
-    let range = |f: &dyn Fn(&Metrics) -> f64| {
-        regular
-            .iter()
-            .map(|(_, m)| f(m))
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)))
-    };
-    let at = |i: usize| grid.centre(i % grid.nx, i / grid.nx);
-    if !regular.is_empty() {
-        let (c0, c1) = range(&|m| m.cond);
-        let (r0, r1) = range(&|m| m.min_arm);
-        let (w0, w1) = range(&|m| m.worst);
-        s += &format!(
-            "over the regular points: cond(J) {c0:.3} .. {c1:.3e}, min |r_i| {r0:.3} .. {r1:.2} mm, \
-             worst-case min-max torque {w0:.2} .. {w1:.3e} N·mm (|F| = {} N)\n",
-            args.force
-        );
-        let (p0, p1) = range(&|m| m.rho);
-        let (e0, e1) = range(&|m| m.worst_exact);
-        let (g0, _) = range(&gap);
-        let (widest, worst_gap) = regular
-            .iter()
-            .map(|&(i, m)| (i, gap(m)))
-            .fold((0, f64::NEG_INFINITY), |b, (i, g)| if g > b.1 { (i, g) } else { b });
-        let p = at(widest);
-        s += &format!(
-            "with τmax = {} N·mm on every actuator: wrench inradius ρ {p0:.4} .. {p1:.4} N, \
-             exact worst-case torque |F|·τmax/ρ {e0:.2} .. {e1:.3e} N·mm\n\
-             sampled ({} directions) vs exact worst case: largest relative difference \
-             (exact − sampled)/exact = {:.4} % at ({:.2}, {:.2}) mm, smallest {:.2e} %\n",
-            args.tau_max,
-            args.directions,
-            100.0 * worst_gap,
-            p.x,
-            p.y,
-            100.0 * g0,
-        );
-        let over = regular.iter().filter(|(_, m)| m.worst > m.worst_exact * (1.0 + 1e-9)).count();
-        if over > 0 {
-            s += &format!(
-                "warning: the sampled worst case exceeds the exact one at {over} points\n"
-            );
-        }
-    }
-    if let Some(load) = args.load {
-        let feasible = regular.iter().filter(|(_, m)| m.rated.is_some_and(|u| u <= 1.0)).count();
-        s += &format!(
-            "rated-feasible for {load} (rated min-max max_i |τ_i|/τmax ≤ 1): {feasible} of \
-             {reachable} reachable points ({:.2} %)\n",
-            share(feasible, reachable)
-        );
-    }
-    if let (Some(load), Some(p)) = (args.load, args.preload) {
-        let count = |f: &dyn Fn(&PreloadCell) -> bool| {
-            regular.iter().filter(|(_, m)| m.preload.as_ref().is_some_and(f)).count()
-        };
-        let feasible = count(&|c| matches!(c, PreloadCell::Feasible(_)));
-        let cause = |k: Infeasibility| count(&|c| *c == PreloadCell::Infeasible(k));
-        s += &format!(
-            "preload {p} N·mm with sign pattern {} for {load}: feasible at {feasible} of \
-             {reachable} reachable points ({:.2} %); infeasible: {} the preload, {} the \
-             ratings, {} not both together\n",
-            args.preload_signs,
-            share(feasible, reachable),
-            cause(Infeasibility::Preload),
-            cause(Infeasibility::Ratings),
-            cause(Infeasibility::PreloadAndRatings),
-        );
-    }
-    let (c, place) =
-        if M == 2 { (centroid(), "the base centroid") } else { (Vector2::zeros(), "home") };
-    let gamma = args.gamma.to_radians();
-    let x = pose::<M>(c, gamma);
-    if let Point::Regular(m) = evaluate(robot, &x, &layers(robot, gamma, args)) {
-        s += &format!(
-            "at {place} C = ({:.2}, {:.2}) mm: cond(J) {:.4}, min |r_i| {:.2} mm, \
-             worst-case min-max torque {:.2} N·mm (exact {:.2}), ρ {:.4} N\n",
-            c.x, c.y, m.cond, m.min_arm, m.worst, m.worst_exact, m.rho
-        );
-    }
-    s
-}
-
-/// One row per grid point; the numeric columns are empty where the point is not regular, the
-/// load and preload columns also when the layer was not asked for.
-fn csv(grid: &Grid) -> String {
-    let mut out = String::from(
-        "ix,iy,x_mm,y_mm,status,cond_j,min_abs_r_mm,worst_min_max_nmm,inradius_n,\
-         worst_exact_nmm,rated_utilisation,preload_status,preload_utilisation\n",
-    );
-    for (i, p) in grid.points.iter().enumerate() {
-        let (ix, iy) = (i % grid.nx, i / grid.nx);
-        let x = grid.centre(ix, iy);
-        let tail = match p {
-            Point::Unreachable => "unreachable,,,,,,,,".to_string(),
-            Point::Singular => "singular,,,,,,,,".to_string(),
-            Point::Regular(m) => {
-                let rated = m.rated.map(|u| u.to_string()).unwrap_or_default();
-                let (status, u) = match m.preload {
-                    None => (String::new(), String::new()),
-                    Some(PreloadCell::Feasible(u)) => ("feasible".to_string(), u.to_string()),
-                    Some(PreloadCell::Infeasible(k)) => (
-                        match k {
-                            Infeasibility::Preload => "preload",
-                            Infeasibility::Ratings => "ratings",
-                            Infeasibility::PreloadAndRatings => "preload_and_ratings",
-                        }
-                        .to_string(),
-                        String::new(),
-                    ),
-                    Some(PreloadCell::NoPattern) => ("no_pattern".to_string(), String::new()),
-                };
-                format!(
-                    "regular,{},{},{},{},{},{rated},{status},{u}",
-                    m.cond, m.min_arm, m.worst, m.rho, m.worst_exact
-                )
-            }
-        };
-        out += &format!("{ix},{iy},{},{},{tail}\n", x.x, x.y);
-    }
-    out
-}
+pub use report::gap;

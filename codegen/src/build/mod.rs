@@ -36,6 +36,7 @@
 //! each with its line and column.
 
 mod description;
+mod interpreted;
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -45,6 +46,8 @@ use std::sync::Mutex;
 use proc_macro2::TokenStream;
 use quote::{quote, ToTokens};
 use syn::ext::IdentExt;
+
+pub use interpreted::{Arithmetic, Interpreted, InterpretedChain, Tape, F64};
 
 use crate::error::Error;
 use crate::generate::{functions, generate_impl};

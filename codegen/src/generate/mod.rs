@@ -36,7 +36,7 @@ pub fn functions(robot: &ValidRobot) -> Vec<GeneratedFunction> {
     METHODS.iter().map(|method| GeneratedFunction { method, program: program(&mut k, method) }).collect()
 }
 
-fn program(k: &mut Kinematics, method: &Method) -> Program {
+pub(crate) fn program(k: &mut Kinematics, method: &Method) -> Program {
     let outputs = (method.outputs)(k);
     let outputs = share_reciprocals(&mut k.pool, &outputs);
     lower(&k.pool, &outputs)

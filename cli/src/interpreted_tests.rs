@@ -1,0 +1,206 @@
+//! The run-time robot against the generated code of the same robot: every method, at random
+//! poses, for the reference robots (from the tests' TOML fixtures, or written out for R2) and the
+//! hand-written four-chain example. The generated code is the oracle: the tapes come from the same
+//! lowered programs, so any difference beyond rounding is a bug of the tape or of the wrapper's
+//! argument and output layout.
+
+use std::path::{Path, PathBuf};
+
+use kinegen::nalgebra::{SMatrix, SVector};
+use kinegen::reference::{LoadedR0, R0, R1, R2};
+use kinegen::ParallelRobot;
+
+use super::{load, RuntimeRobot, STACK_SLOTS};
+
+/// The same geometry as `examples/robots/four_chain.toml`, compiled by the derive.
+#[derive(kinegen::Robot)]
+#[robot(task = "point")]
+#[chain(base = [0.0, 0.0], proximal = 250.0, distal = 250.0, elbow = "left")]
+#[chain(base = [400.0, 0.0], proximal = 250.0, distal = 250.0, elbow = "right")]
+#[chain(base = [400.0, 400.0], proximal = 250.0, distal = 250.0, elbow = "left")]
+#[chain(base = [0.0, 400.0], proximal = 250.0, distal = 250.0, elbow = "right")]
+struct FourChain;
+
+const R2_TOML: &str = r#"
+name = "R2"
+task = "pose"
+[[chain]]
+base = [-300, -300]
+proximal = 205
+distal = 205
+elbow = "left"
+platform = [-50, -50]
+[[chain]]
+base = [300, -300]
+proximal = 205
+distal = 205
+elbow = "right"
+platform = [50, -50]
+[[chain]]
+base = [300, 300]
+proximal = 205
+distal = 205
+elbow = "left"
+platform = [50, 50]
+[[chain]]
+base = [-300, 300]
+proximal = 205
+distal = 205
+elbow = "right"
+platform = [-50, 50]
+"#;
+
+fn repo(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(path)
+}
+
+fn runtime<const N: usize, const M: usize>(path: &Path) -> RuntimeRobot<N, M> {
+    let robot = load(path).unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
+    assert!(robot.max_slots() <= STACK_SLOTS, "{} needs {} slots", robot.name(), robot.max_slots());
+    RuntimeRobot::new(&robot).expect("sizes")
+}
+
+/// SplitMix64 in `[0, 1)`.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn vector<const K: usize>(&mut self, lo: f64, hi: f64) -> SVector<f64, K> {
+        SVector::from_fn(|_, _| lo + (hi - lo) * self.next())
+    }
+}
+
+/// `a` and `b` agree to 1e-12 relative to `1 + |b|`, or are both non-finite.
+fn close(what: &str, a: &[f64], b: &[f64]) {
+    assert_eq!(a.len(), b.len(), "{what}: lengths");
+    for (i, (x, y)) in a.iter().zip(b).enumerate() {
+        let ok =
+            if y.is_finite() { (x - y).abs() <= 1e-12 * (1.0 + y.abs()) } else { !x.is_finite() };
+        assert!(ok, "{what}[{i}]: interpreted {x}, generated {y}");
+    }
+}
+
+fn flat<const R: usize, const C: usize>(m: &[SMatrix<f64, R, C>]) -> Vec<f64> {
+    m.iter().flat_map(|m| m.iter().copied()).collect()
+}
+
+/// Every method of `a` (interpreted) against `b` (generated) at 200 random poses within
+/// `spread` (mm) of `centre`; returns how many were reachable.
+fn agree<A, B, const N: usize, const M: usize>(
+    a: &A,
+    b: &B,
+    centre: [f64; 2],
+    spread: f64,
+    seed: u64,
+) -> usize
+where
+    A: ParallelRobot<N, M>,
+    B: ParallelRobot<N, M>,
+{
+    assert_eq!(a.chains(), b.chains(), "chains");
+    assert_eq!(a.ratings(), b.ratings(), "ratings");
+    let mut rng = Rng(seed);
+    let mut finite = 0;
+    for _ in 0..200 {
+        let mut x: SVector<f64, M> = rng.vector(-spread, spread);
+        x[0] += centre[0];
+        x[1] += centre[1];
+        if M == 3 {
+            x[2] = rng.next() - 0.5;
+        }
+        let (tau, k) = (rng.vector::<N>(-300.0, 300.0), rng.vector::<N>(1e3, 1e5));
+        let (xd, xdd) = (rng.vector::<M>(-50.0, 50.0), rng.vector::<M>(-500.0, 500.0));
+        let theta = rng.vector::<N>(-3.0, 3.0);
+        let (ai, bi) = (a.inverse_kinematics(&x), b.inverse_kinematics(&x));
+        close("inverse_kinematics", ai.as_slice(), bi.as_slice());
+        finite += usize::from(bi.iter().all(|v| v.is_finite()));
+        close(
+            "attachment_points",
+            &flat(&a.attachment_points(&x)),
+            &flat(&b.attachment_points(&x)),
+        );
+        close("passive_joints", &flat(&a.passive_joints(&x)), &flat(&b.passive_joints(&x)));
+        close(
+            "distal_directions",
+            &flat(&a.distal_directions(&x)),
+            &flat(&b.distal_directions(&x)),
+        );
+        close("moment_arms", a.moment_arms(&x).as_slice(), b.moment_arms(&x).as_slice());
+        close(
+            "deviation_angles",
+            a.deviation_angles(&x).as_slice(),
+            b.deviation_angles(&x).as_slice(),
+        );
+        close("link_angles", a.link_angles(&x).as_slice(), b.link_angles(&x).as_slice());
+        close("jacobian", a.jacobian(&x).as_slice(), b.jacobian(&x).as_slice());
+        close("hessian", &flat(&a.hessian(&x)), &flat(&b.hessian(&x)));
+        let ((ja, ha), (jb, hb)) = (a.jacobian_and_hessian(&x), b.jacobian_and_hessian(&x));
+        close("jacobian_and_hessian.0", ja.as_slice(), jb.as_slice());
+        close("jacobian_and_hessian.1", &flat(&ha), &flat(&hb));
+        close("distal_lines", &flat(&a.distal_lines(&x)), &flat(&b.distal_lines(&x)));
+        close(
+            "line_forces",
+            a.line_forces(&x, &tau).as_slice(),
+            b.line_forces(&x, &tau).as_slice(),
+        );
+        close(
+            "stiffness",
+            a.stiffness(&x, &tau, &k).as_slice(),
+            b.stiffness(&x, &tau, &k).as_slice(),
+        );
+        let (sa, sb) = (a.screw_stiffness(&x, &tau, &k), b.screw_stiffness(&x, &tau, &k));
+        close("screw_stiffness", sa.as_slice(), sb.as_slice());
+        let (fa, fb) = (a.forward_step(&theta, &x), b.forward_step(&theta, &x));
+        close("forward_step", fa.as_slice(), fb.as_slice());
+        close("mass_matrix", a.mass_matrix(&x).as_slice(), b.mass_matrix(&x).as_slice());
+        let (da, db) = (a.inverse_dynamics(&x, &xd, &xdd), b.inverse_dynamics(&x, &xd, &xdd));
+        close("inverse_dynamics", da.as_slice(), db.as_slice());
+        close("kinetic_energy", &[a.kinetic_energy(&x, &xd)], &[b.kinetic_energy(&x, &xd)]);
+        close("potential_energy", &[a.potential_energy(&x)], &[b.potential_energy(&x)]);
+        // Another scalar type goes through the same tape.
+        let xf: SVector<f32, M> = x.cast();
+        let (af, bf) = (a.jacobian(&xf), b.jacobian(&xf));
+        for (p, q) in af.iter().zip(bf.iter()) {
+            assert!(p == q || (p - q).abs() <= 1e-4 * (1.0 + q.abs()) || !q.is_finite());
+        }
+    }
+    finite
+}
+
+#[test]
+fn interpreted_matches_generated_code() {
+    let fixtures = repo("tests/fixtures/toml");
+    let r0: RuntimeRobot<3, 2> = runtime(&fixtures.join("reference.toml"));
+    let loaded: RuntimeRobot<3, 2> = runtime(&fixtures.join("loaded_r0.toml"));
+    let r1: RuntimeRobot<3, 3> = runtime(&fixtures.join("r1.toml"));
+    let dir = tempfile::tempdir().expect("temp dir");
+    let r2_path = dir.path().join("r2.toml");
+    std::fs::write(&r2_path, R2_TOML).expect("write r2.toml");
+    let r2: RuntimeRobot<4, 3> = runtime(&r2_path);
+    let four: RuntimeRobot<4, 2> = runtime(&repo("examples/robots/four_chain.toml"));
+    // Most random poses must be reachable, or the comparison would be of NaNs.
+    let c0 = R0::CENTROID;
+    for (name, finite) in [
+        ("R0", agree(&r0, &R0, [c0.x, c0.y], 120.0, 1)),
+        ("LoadedR0", agree(&loaded, &LoadedR0, [c0.x, c0.y], 120.0, 2)),
+        ("R1", agree(&r1, &R1, [0.0, 0.0], 120.0, 3)),
+        ("R2", agree(&r2, &R2, [0.0, 0.0], 50.0, 4)),
+        ("FourChain", agree(&four, &FourChain, [200.0, 200.0], 120.0, 5)),
+    ] {
+        assert!(finite >= 50, "{name}: only {finite} of 200 poses reachable");
+    }
+}
+
+#[test]
+fn runtime_values_are_refused() {
+    let path = repo("tests/fixtures/toml/platform_param.toml");
+    let e = load(&path).expect_err("reads `self`").to_string();
+    assert!(e.contains("platform_param.toml:") && e.contains("is read from `self`"), "{e}");
+}

@@ -1,0 +1,408 @@
+//! A robot known only at run time, evaluated without compiling it: every generated method's
+//! straight-line program (the very one the generated code is emitted from) as a flat [`Tape`]
+//! of operations over a small, reused set of slots.
+//!
+//! ```no_run
+//! use kinegen_codegen::build::{Interpreted, F64};
+//!
+//! let robot = Interpreted::load("robot.toml")?;
+//! let ik = robot.tape("inverse_kinematics").expect("every generated method has a tape");
+//! let mut scratch = vec![0.0; ik.slots()];
+//! let mut theta = vec![0.0; ik.outputs()];
+//! ik.eval::<F64>(&[250.0, 120.0], &mut scratch, &mut theta);
+//! # Ok::<(), kinegen_codegen::Error>(())
+//! ```
+//!
+//! The runtime crate's `ParallelRobot` trait cannot be implemented here (the runtime depends on
+//! this crate through its derive), so a tape evaluates over any scalar through [`Arithmetic`],
+//! and the caller wraps the tapes in its own type implementing the trait.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use crate::error::Error;
+use crate::expr::SymId;
+use crate::generate::{program, Args, METHODS};
+use crate::kinematics::Kinematics;
+use crate::lower::{Instr, Operand, Program};
+use crate::model::{Elbow, Value};
+
+/// The scalar operations a [`Tape`] needs, for a scalar type [`Arithmetic::Value`]. Implemented
+/// by [`F64`] for `f64`; implement it on a marker type of your own for another scalar.
+pub trait Arithmetic {
+    /// The scalar.
+    type Value: Copy;
+    /// A literal of the program.
+    fn constant(c: f64) -> Self::Value;
+    /// `a + b`.
+    fn add(a: Self::Value, b: Self::Value) -> Self::Value;
+    /// `a - b`.
+    fn sub(a: Self::Value, b: Self::Value) -> Self::Value;
+    /// `a * b`.
+    fn mul(a: Self::Value, b: Self::Value) -> Self::Value;
+    /// `a / b`.
+    fn div(a: Self::Value, b: Self::Value) -> Self::Value;
+    /// `-a`.
+    fn neg(a: Self::Value) -> Self::Value;
+    /// `sqrt(a)`.
+    fn sqrt(a: Self::Value) -> Self::Value;
+    /// `atan2(y, x)` (rad).
+    fn atan2(y: Self::Value, x: Self::Value) -> Self::Value;
+    /// `sin(a)`, `a` in rad.
+    fn sin(a: Self::Value) -> Self::Value;
+    /// `cos(a)`, `a` in rad.
+    fn cos(a: Self::Value) -> Self::Value;
+}
+
+/// [`Arithmetic`] on `f64` with the standard library's functions.
+#[derive(Copy, Clone, Debug)]
+pub enum F64 {}
+
+impl Arithmetic for F64 {
+    type Value = f64;
+    fn constant(c: f64) -> f64 {
+        c
+    }
+    fn add(a: f64, b: f64) -> f64 {
+        a + b
+    }
+    fn sub(a: f64, b: f64) -> f64 {
+        a - b
+    }
+    fn mul(a: f64, b: f64) -> f64 {
+        a * b
+    }
+    fn div(a: f64, b: f64) -> f64 {
+        a / b
+    }
+    fn neg(a: f64) -> f64 {
+        -a
+    }
+    fn sqrt(a: f64) -> f64 {
+        a.sqrt()
+    }
+    fn atan2(y: f64, x: f64) -> f64 {
+        y.atan2(x)
+    }
+    fn sin(a: f64) -> f64 {
+        a.sin()
+    }
+    fn cos(a: f64) -> f64 {
+        a.cos()
+    }
+}
+
+/// Where an operation reads a value: a slot or a literal.
+#[derive(Copy, Clone, Debug, PartialEq)]
+enum Src {
+    Slot(u32),
+    Const(f64),
+}
+
+#[derive(Copy, Clone, Debug, PartialEq)]
+enum Op {
+    Add(Src, Src),
+    Sub(Src, Src),
+    Mul(Src, Src),
+    Div(Src, Src),
+    Neg(Src),
+    Recip(Src),
+    Sqrt(Src),
+    Atan2(Src, Src),
+    Sin(Src),
+    Cos(Src),
+}
+
+/// One generated method as a flat list of operations, each writing one slot.
+///
+/// The inputs occupy slots `0..inputs()`, in the method's argument order after `&self`: the pose
+/// `x` (mm, and rad for `γ`), then `tau` (N·mm) and `k` (N·mm/rad), or `xd` and `xdd`; for
+/// `forward_step` the measured angles `theta` (rad) come first, then `x`. A temporary's slot is
+/// reused once its last reader has run, so [`slots`](Tape::slots) is the largest number of values
+/// live at once, not the length of the program. The outputs come in the generated method's order
+/// (vectors element by element, matrices row-major, `hessian` slice by slice).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tape {
+    ops: Vec<(Op, u32)>,
+    outputs: Vec<Src>,
+    inputs: usize,
+    slots: usize,
+}
+
+impl Tape {
+    /// The number of input values.
+    pub fn inputs(&self) -> usize {
+        self.inputs
+    }
+
+    /// The number of output values.
+    pub fn outputs(&self) -> usize {
+        self.outputs.len()
+    }
+
+    /// The length of the scratch buffer [`eval`](Tape::eval) needs.
+    pub fn slots(&self) -> usize {
+        self.slots
+    }
+
+    /// The number of operations per evaluation.
+    pub fn len(&self) -> usize {
+        self.ops.len()
+    }
+
+    /// Whether the tape has no operation (its outputs are inputs or literals).
+    pub fn is_empty(&self) -> bool {
+        self.ops.is_empty()
+    }
+
+    /// Evaluates the tape: `inputs` in the order of [`Tape`], `scratch` at least
+    /// [`slots`](Tape::slots) long (its contents are overwritten; reuse it between calls, nothing
+    /// is allocated here), and the results written to `out`.
+    ///
+    /// # Panics
+    /// When `inputs.len() != self.inputs()`, `scratch` is shorter than `self.slots()` or
+    /// `out.len() != self.outputs()`: a programming error of the caller, not a data error.
+    pub fn eval<A: Arithmetic>(
+        &self,
+        inputs: &[A::Value],
+        scratch: &mut [A::Value],
+        out: &mut [A::Value],
+    ) {
+        assert_eq!(inputs.len(), self.inputs, "wrong number of inputs");
+        assert!(scratch.len() >= self.slots, "scratch buffer too short");
+        assert_eq!(out.len(), self.outputs.len(), "wrong number of outputs");
+        scratch[..self.inputs].copy_from_slice(inputs);
+        let get = |s: Src, buf: &[A::Value]| match s {
+            Src::Slot(i) => buf[i as usize],
+            Src::Const(c) => A::constant(c),
+        };
+        for &(op, dst) in &self.ops {
+            let v = match op {
+                Op::Add(a, b) => A::add(get(a, scratch), get(b, scratch)),
+                Op::Sub(a, b) => A::sub(get(a, scratch), get(b, scratch)),
+                Op::Mul(a, b) => A::mul(get(a, scratch), get(b, scratch)),
+                Op::Div(a, b) => A::div(get(a, scratch), get(b, scratch)),
+                Op::Neg(a) => A::neg(get(a, scratch)),
+                Op::Recip(a) => A::div(A::constant(1.0), get(a, scratch)),
+                Op::Sqrt(a) => A::sqrt(get(a, scratch)),
+                Op::Atan2(y, x) => A::atan2(get(y, scratch), get(x, scratch)),
+                Op::Sin(a) => A::sin(get(a, scratch)),
+                Op::Cos(a) => A::cos(get(a, scratch)),
+            };
+            scratch[dst as usize] = v;
+        }
+        for (o, s) in out.iter_mut().zip(&self.outputs) {
+            *o = get(*s, scratch);
+        }
+    }
+
+    /// Compiles `program`, whose symbol `inputs[k]` is input `k`.
+    fn compile(program: &Program, inputs: &[SymId]) -> Tape {
+        let input_slot: HashMap<SymId, u32> =
+            inputs.iter().enumerate().map(|(k, s)| (*s, k as u32)).collect();
+        // The last instruction reading each temporary; an output lives to the end.
+        let mut last_use = vec![0usize; program.instrs.len()];
+        for (i, instr) in program.instrs.iter().enumerate() {
+            for o in operands(instr) {
+                if let Operand::Temp(t) = o {
+                    last_use[t] = i;
+                }
+            }
+        }
+        for o in &program.outputs {
+            if let Operand::Temp(t) = *o {
+                last_use[t] = usize::MAX;
+            }
+        }
+        let mut slot_of = vec![0u32; program.instrs.len()];
+        let mut free: Vec<u32> = Vec::new();
+        let mut slots = inputs.len();
+        let src = |o: Operand, slot_of: &[u32]| match o {
+            Operand::Const(c) => Src::Const(c),
+            Operand::Sym(s) => Src::Slot(input_slot[&s]),
+            Operand::Temp(t) => Src::Slot(slot_of[t]),
+        };
+        let mut ops = Vec::with_capacity(program.instrs.len());
+        for (i, instr) in program.instrs.iter().enumerate() {
+            let s = |o: Operand| src(o, &slot_of);
+            let op = match *instr {
+                Instr::Add(a, b) => Op::Add(s(a), s(b)),
+                Instr::Sub(a, b) => Op::Sub(s(a), s(b)),
+                Instr::Mul(a, b) => Op::Mul(s(a), s(b)),
+                Instr::Div(a, b) => Op::Div(s(a), s(b)),
+                Instr::Neg(a) => Op::Neg(s(a)),
+                Instr::Recip(a) => Op::Recip(s(a)),
+                Instr::Sqrt(a) => Op::Sqrt(s(a)),
+                Instr::Atan2(y, x) => Op::Atan2(s(y), s(x)),
+                Instr::Sin(a) => Op::Sin(s(a)),
+                Instr::Cos(a) => Op::Cos(s(a)),
+            };
+            // Operands are read before the result is written, so a slot whose last reader is
+            // this instruction may take the result.
+            for o in operands(instr) {
+                if let Operand::Temp(t) = o {
+                    if last_use[t] == i && !free.contains(&slot_of[t]) {
+                        free.push(slot_of[t]);
+                    }
+                }
+            }
+            let dst = free.pop().unwrap_or_else(|| {
+                slots += 1;
+                (slots - 1) as u32
+            });
+            slot_of[i] = dst;
+            // A result nobody reads (lowering emits none, but the slot is free either way): a
+            // reader always comes after its operand, so `last_use` 0 means none.
+            if last_use[i] == 0 {
+                free.push(dst);
+            }
+            ops.push((op, dst));
+        }
+        let outputs = program.outputs.iter().map(|o| src(*o, &slot_of)).collect();
+        Tape { ops, outputs, inputs: inputs.len(), slots }
+    }
+}
+
+fn operands(instr: &Instr) -> impl Iterator<Item = Operand> {
+    let (a, b) = match *instr {
+        Instr::Add(a, b)
+        | Instr::Sub(a, b)
+        | Instr::Mul(a, b)
+        | Instr::Div(a, b)
+        | Instr::Atan2(a, b) => (a, Some(b)),
+        Instr::Neg(a) | Instr::Recip(a) | Instr::Sqrt(a) | Instr::Sin(a) | Instr::Cos(a) => {
+            (a, None)
+        }
+    };
+    std::iter::once(a).chain(b)
+}
+
+/// The declared geometry of one chain of an [`Interpreted`] robot.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct InterpretedChain {
+    /// `A_i`, the actuated base joint (mm).
+    pub base: [f64; 2],
+    /// `a_i`, the proximal link length (mm).
+    pub proximal: f64,
+    /// `b_i`, the distal link length (mm).
+    pub distal: f64,
+    /// `true` for `elbow = "left"` (`σ_i = +1`), `false` for `"right"`.
+    pub elbow_left: bool,
+    /// `c_i`, the attachment point in the platform frame (mm), for the pose task.
+    pub platform: Option<[f64; 2]>,
+    /// `τmax_i`, the actuator rating (N·mm), if declared.
+    pub rating: Option<f64>,
+}
+
+/// A robot description compiled to one [`Tape`] per generated method, for tools that evaluate a
+/// robot they only meet at run time. The values agree with the generated code's to rounding:
+/// both come from the same lowered programs.
+#[derive(Clone, Debug)]
+pub struct Interpreted {
+    name: String,
+    task_dimension: usize,
+    chains: Vec<InterpretedChain>,
+    tapes: Vec<(&'static str, Tape)>,
+}
+
+impl Interpreted {
+    /// Reads, validates and compiles the description at `path`.
+    ///
+    /// # Errors
+    /// As [`Builder::generate_to_string`](super::Builder::generate_to_string), and
+    /// [`Error::RuntimeValue`] for a value read from `self` (a run-time robot has no `self`).
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, Error> {
+        let path = path.as_ref();
+        let robot = super::Builder::new().load_valid(path)?;
+        let literal = |v: &Value| match v {
+            Value::Literal(c) => Ok(*c),
+            Value::Runtime(e) => Err(Error::RuntimeValue {
+                path: path.to_path_buf(),
+                expression: e.text().to_string(),
+            }),
+        };
+        let mut chains = Vec::with_capacity(robot.chains.len());
+        for c in &robot.chains {
+            // The bodies may also read `self`: every value must be a literal.
+            for v in c.values() {
+                literal(v)?;
+            }
+            chains.push(InterpretedChain {
+                base: [literal(&c.base[0])?, literal(&c.base[1])?],
+                proximal: literal(&c.proximal)?,
+                distal: literal(&c.distal)?,
+                elbow_left: c.elbow == Elbow::Left,
+                platform: match &c.platform {
+                    Some([x, y]) => Some([literal(x)?, literal(y)?]),
+                    None => None,
+                },
+                rating: c.rating.as_ref().map(literal).transpose()?,
+            });
+        }
+        for v in robot.bodies.values() {
+            literal(v)?;
+        }
+        let mut k = Kinematics::build(&robot);
+        let sym = |ids: &[crate::expr::ExprId], k: &Kinematics| -> Vec<SymId> {
+            ids.iter().filter_map(|id| k.pool.as_symbol(*id)).collect()
+        };
+        let mut tapes = Vec::with_capacity(METHODS.len());
+        for method in METHODS {
+            let inputs = match method.args {
+                Args::Pose => [&k.input[..]].concat(),
+                Args::Torques => [&k.input[..], &k.torques].concat(),
+                Args::TorquesAndStiffnesses => [&k.input[..], &k.torques, &k.stiffnesses].concat(),
+                Args::AnglesThenPose => [&k.angles[..], &k.input].concat(),
+                Args::PoseVelocity => [&k.input[..], &k.velocities].concat(),
+                Args::PoseVelocityAcceleration => {
+                    [&k.input[..], &k.velocities, &k.accelerations].concat()
+                }
+            };
+            let inputs = sym(&inputs, &k);
+            let program = program(&mut k, method);
+            tapes.push((method.name, Tape::compile(&program, &inputs)));
+        }
+        Ok(Interpreted {
+            name: robot.name.to_string(),
+            task_dimension: robot.task.dimension(),
+            chains,
+            tapes,
+        })
+    }
+
+    /// The description's `name`.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// `M`: 2 for the point task, 3 for the pose task.
+    pub fn task_dimension(&self) -> usize {
+        self.task_dimension
+    }
+
+    /// `N`, the number of chains.
+    pub fn chain_count(&self) -> usize {
+        self.chains.len()
+    }
+
+    /// The chains, in actuator order.
+    pub fn chains(&self) -> &[InterpretedChain] {
+        &self.chains
+    }
+
+    /// The tape of the generated method `name` (as in the runtime trait, e.g. `"jacobian"`), or
+    /// `None` for a name that is not a generated method.
+    pub fn tape(&self, name: &str) -> Option<&Tape> {
+        self.tapes.iter().find(|(n, _)| *n == name).map(|(_, t)| t)
+    }
+
+    /// The names of every generated method, in the order of the runtime trait.
+    pub fn methods(&self) -> impl Iterator<Item = &'static str> + '_ {
+        self.tapes.iter().map(|(n, _)| *n)
+    }
+
+    /// The most scratch slots any of the tapes needs.
+    pub fn max_slots(&self) -> usize {
+        self.tapes.iter().map(|(_, t)| t.slots()).max().unwrap_or(0)
+    }
+}
