@@ -17,11 +17,14 @@ use kinegen::distribution::{distribute, max_abs, Method};
 use kinegen::nalgebra::{Matrix2, Vector2, Vector3};
 use kinegen::ParallelRobot;
 
+use crate::interpreted;
 use crate::output::{self, File};
+use crate::plot;
 use crate::ratings;
-use crate::robots::{centroid, Reference};
+use crate::robots::{centroid, parse_robot, Reference, RobotChoice, RobotName, R1, R2};
 
 pub mod active;
+mod custom;
 mod fig3;
 mod figures;
 pub mod rated;
@@ -32,6 +35,12 @@ pub mod speed;
 /// Arguments of `kinegen paper`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
+    /// The robot: r0 (the paper's table and every figure), or r1, r2 or a TOML description (the
+    /// paper's two paths scaled to its workspace: centred on the base centroid c, scaled by the
+    /// radius of the largest disk about c every chain reaches relative to R0's, 169.06 mm; a pose
+    /// robot at γ = 0 under a pure force).
+    #[arg(long, value_name = "r0|r1|r2|FILE", default_value = "r0", value_parser = parse_robot)]
+    pub robot: RobotChoice,
     /// Directory for the CSV, the table and the SVG figures (created if missing).
     #[arg(long, default_value = "target/paper")]
     pub out: PathBuf,
@@ -123,12 +132,17 @@ pub struct PathDef {
 
 /// The circular path: diameter 100 mm about `c`, `n` samples, `F = [1, 1]` N.
 pub fn circle(n: usize) -> PathDef {
-    let c = centroid();
+    circle_at(n, centroid(), 1.0)
+}
+
+/// The circle of [`circle`] scaled by `scale` about `centre` (mm): diameter `100·scale` mm.
+pub fn circle_at(n: usize, centre: Vector2<f64>, scale: f64) -> PathDef {
+    let radius = 50.0 * scale;
     let samples = (0..n)
         .map(|k| {
             let t = std::f64::consts::TAU * k as f64 / n as f64;
             Sample {
-                x: c + 50.0 * Vector2::new(t.cos(), t.sin()),
+                x: centre + radius * Vector2::new(t.cos(), t.sin()),
                 f: Vector2::new(1.0, 1.0),
                 along: t.to_degrees(),
             }
@@ -136,7 +150,10 @@ pub fn circle(n: usize) -> PathDef {
         .collect();
     PathDef {
         key: "circle",
-        title: format!("circle: diameter 100 mm about c, {n} samples, F = [1, 1] N"),
+        title: format!(
+            "circle: diameter {} mm about c, {n} samples, F = [1, 1] N",
+            plot::number(2.0 * radius)
+        ),
         along_desc: "angle on the circle from +x (deg)",
         markers: Vec::new(),
         samples,
@@ -148,7 +165,13 @@ pub fn circle(n: usize) -> PathDef {
 /// The repeated linear path: `x` from 150 to 250 mm at `y = c.y`, forward, back, forward, back,
 /// `per_pass` samples each (end points included), `F = [1, 0], [0, −1], [−1, 0], [0, −1]` N.
 pub fn repeated_line(per_pass: usize) -> PathDef {
-    let y = centroid().y;
+    repeated_line_at(per_pass, centroid(), 1.0)
+}
+
+/// The line of [`repeated_line`] scaled by `scale` about `centre` (mm): `x` from
+/// `centre.x − 50·scale` to `centre.x + 50·scale` at `y = centre.y`.
+pub fn repeated_line_at(per_pass: usize, centre: Vector2<f64>, scale: f64) -> PathDef {
+    let (x0, length) = (centre.x - 50.0 * scale, 100.0 * scale);
     let loads = [[1.0, 0.0], [0.0, -1.0], [-1.0, 0.0], [0.0, -1.0]];
     let mut samples = Vec::with_capacity(4 * per_pass);
     for (pass, f) in loads.iter().enumerate() {
@@ -156,7 +179,7 @@ pub fn repeated_line(per_pass: usize) -> PathDef {
             let s = k as f64 / (per_pass - 1) as f64;
             let s = if pass % 2 == 0 { s } else { 1.0 - s };
             samples.push(Sample {
-                x: Vector2::new(150.0 + 100.0 * s, y),
+                x: Vector2::new(x0 + length * s, centre.y),
                 f: Vector2::new(f[0], f[1]),
                 along: samples.len() as f64,
             });
@@ -165,8 +188,10 @@ pub fn repeated_line(per_pass: usize) -> PathDef {
     PathDef {
         key: "line",
         title: format!(
-            "repeated line: x 150 → 250 mm at y = c.y, 4 passes × {per_pass} samples, \
-             F = [1, 0], [0, −1], [−1, 0], [0, −1] N"
+            "repeated line: x {} → {} mm at y = c.y, 4 passes × {per_pass} samples, \
+             F = [1, 0], [0, −1], [−1, 0], [0, −1] N",
+            plot::number(x0),
+            plot::number(x0 + length)
         ),
         along_desc: "sample (passes: F = [1,0], [0,-1], [-1,0], [0,-1] N)",
         markers: (1..4).map(|p| (p * per_pass) as f64 - 0.5).collect(),
@@ -277,6 +302,18 @@ fn eigenvalues(m: &Matrix2<f64>) -> [f64; 2] {
 /// A failed distribution or stiffness evaluation (nothing is written then), or the first file
 /// that cannot be written.
 pub fn run(args: &Args) -> Result<()> {
+    match &args.robot {
+        RobotChoice::Named(RobotName::R0) => run_r0(args),
+        RobotChoice::Named(RobotName::R1) => custom::run(&R1, "R1", args),
+        RobotChoice::Named(RobotName::R2) => custom::run(&R2, "R2", args),
+        RobotChoice::File(path) => {
+            let robot = interpreted::load(path)?;
+            crate::with_robot!(&robot, |r| custom::run(r, robot.name(), args))
+        }
+    }
+}
+
+fn run_r0(args: &Args) -> Result<()> {
     let start = Instant::now();
     let paths = [circle(args.samples as usize), repeated_line(args.line_samples as usize)];
     let solved = paths.iter().map(solve).collect::<Result<Vec<_>>>()?;

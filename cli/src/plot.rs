@@ -3,7 +3,7 @@
 //! emitted as SVG `<text>` and laid out by the viewer).
 
 use anyhow::{anyhow, Result};
-use kinegen::nalgebra::Vector2;
+use kinegen::nalgebra::{SVector, Vector2};
 use kinegen::{ChainGeometry, ParallelRobot};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -167,32 +167,45 @@ fn draw_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, panel: &Panel) -> Resul
     Ok(())
 }
 
-/// Renders the robot over a path: the base triangle and joints, the path, and the chains drawn
-/// at each of `poses` (end-effector positions, mm), in true proportions.
+/// Renders the robot over a path: the base outline and joints, the path of the end point `C`
+/// (mm), and the chains drawn at each of `poses` (task coordinates), in true proportions. For a
+/// pose robot the platform is drawn through the attachment points.
 ///
 /// # Errors
 /// A plotters drawing error.
-pub fn robot_over_path<R: ParallelRobot<3, 2>>(
+pub fn robot_over_path<R, const N: usize, const M: usize>(
     title: &str,
     robot: &R,
     path: &[Vector2<f64>],
-    poses: &[(Vector2<f64>, String)],
-) -> Result<String> {
+    poses: &[(SVector<f64, M>, String)],
+) -> Result<String>
+where
+    R: ParallelRobot<N, M>,
+{
     let chains = robot.chains();
-    let elbows: Vec<[Vector2<f64>; 3]> =
+    let elbows: Vec<[Vector2<f64>; N]> =
         poses.iter().map(|(x, _)| robot.passive_joints(x)).collect();
+    let ends: Vec<[Vector2<f64>; N]> =
+        poses.iter().map(|(x, _)| robot.attachment_points(x)).collect();
     let all = chains
         .iter()
         .map(|c| (c.base[0], c.base[1]))
-        .chain(path.iter().chain(poses.iter().map(|(x, _)| x)).map(|p| (p.x, p.y)))
-        .chain(elbows.iter().flatten().map(|p| (p.x, p.y)));
+        .chain(path.iter().map(|p| (p.x, p.y)))
+        .chain(ends.iter().chain(&elbows).flatten().map(|p| (p.x, p.y)));
     robot_chart(title, all, |chart| {
         draw_base(chart, &chains)?;
-        for (k, ((x, label), b)) in poses.iter().zip(&elbows).enumerate() {
+        for (k, (((x, label), b), p)) in poses.iter().zip(&elbows).zip(&ends).enumerate() {
             let color = PALETTE[k % PALETTE.len()];
-            draw_pose(chart, &chains, x, b, color)?;
+            draw_pose(chart, &chains, p, b, color)?;
+            if M == 3 {
+                let mut outline: Vec<(f64, f64)> = p.iter().map(|p| (p.x, p.y)).collect();
+                outline.push(outline[0]);
+                chart
+                    .draw_series(LineSeries::new(outline, color.stroke_width(1)))
+                    .map_err(draw_error)?;
+            }
             chart
-                .draw_series([Circle::new((x.x, x.y), 5, color.filled())])
+                .draw_series([Circle::new((x[0], x[1]), 5, color.filled())])
                 .map_err(draw_error)?
                 .label(label.as_str())
                 .legend(move |(x, y)| {
@@ -303,21 +316,21 @@ pub fn draw_base(chart: &mut RobotChart<'_, '_>, chains: &[ChainGeometry]) -> Re
 }
 
 /// One pose of the robot in `color`: proximal links solid from `A_i` to the elbows `b` (mm),
-/// distal links dashed from the elbows to the end point `x` (mm), the elbows as dots.
+/// distal links dashed from the elbows to their ends `p` (mm: the end point `C` for a point
+/// robot, the attachment points for a pose robot), the elbows as dots.
 ///
 /// # Errors
 /// A plotters drawing error.
 pub fn draw_pose(
     chart: &mut RobotChart<'_, '_>,
     chains: &[ChainGeometry],
-    x: &Vector2<f64>,
-    b: &[Vector2<f64>; 3],
+    p: &[Vector2<f64>],
+    b: &[Vector2<f64>],
     color: RGBColor,
 ) -> Result<()> {
-    let c = (x.x, x.y);
-    for (chain, b) in chains.iter().zip(b) {
+    for ((chain, b), p) in chains.iter().zip(b).zip(p) {
         let a = (chain.base[0], chain.base[1]);
-        let b = (b.x, b.y);
+        let (b, c) = ((b.x, b.y), (p.x, p.y));
         chart.draw_series(LineSeries::new([a, b], color.stroke_width(3))).map_err(draw_error)?;
         chart
             .draw_series(DashedLineSeries::new([b, c], 5, 3, color.stroke_width(2)))
@@ -330,6 +343,23 @@ pub fn draw_pose(
             .map_err(draw_error)?;
     }
     Ok(())
+}
+
+/// `v` as a tick label or in a title: at most `digits` decimals without trailing zeros
+/// (`350`, not `350.0`; `0.25`; never `-0`).
+pub fn number_with(v: f64, digits: usize) -> String {
+    let s = format!("{v:.digits$}");
+    let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.') } else { &s };
+    if s == "-0" {
+        "0".to_string()
+    } else {
+        s.to_string()
+    }
+}
+
+/// [`number_with`] at most 2 decimals.
+pub fn number(v: f64) -> String {
+    number_with(v, 2)
 }
 
 /// The bounding box `((x_min, x_max), (y_min, y_max))` of finite points (a unit box if none).

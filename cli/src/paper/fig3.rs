@@ -99,7 +99,7 @@ fn construction(path: &PathDef, s: usize) -> Result<String> {
     );
     plot::robot_chart(&title, extent.into_iter(), |chart| {
         plot::draw_base(chart, &chains)?;
-        plot::draw_pose(chart, &chains, &x, &b, PALETTE[0])?;
+        plot::draw_pose(chart, &chains, &[x; 3], &b, PALETTE[0])?;
         chart
             .draw_series([Circle::new((x.x, x.y), 5, PALETTE[0].filled())])
             .map_err(draw_error)?

@@ -2,49 +2,77 @@
 //! stiffness figures (K against Ks along the circle, in total and their active parts).
 
 use anyhow::Result;
-use kinegen::nalgebra::Vector2;
+use kinegen::nalgebra::{SVector, Vector2};
+use kinegen::ParallelRobot;
 
-use super::{PathDef, Solved, Stiffness, METHODS};
+use super::{PathDef, Sample, Solved, Stiffness, METHODS};
 use crate::output::File;
 use crate::plot::{self, Panel, Series, PALETTE};
-use crate::robots::{centroid, Reference};
+use crate::robots::Reference;
 
-/// Figures (a), (b), (c) of the paper's Fig. 5 or 6 for one path.
+/// Figures (a), (b), (c) of the paper's Fig. 5 or 6 for one path of R0.
 pub(super) fn path_figures(path: &PathDef, solved: &Solved) -> Result<Vec<File>> {
+    robot_path_figures(&Reference, "R0", path, &[0, 1, 2, 3], &|s, m| {
+        solved.tau[s][m].as_slice().to_vec()
+    })
+}
+
+/// Figures (a), (b), (c) of the paper's Fig. 5 or 6 for one path of `robot` (named `label`),
+/// with the torques `tau(sample, method)` (N·mm) of the `methods` (indices into [`METHODS`]).
+///
+/// # Errors
+/// A plotters drawing error.
+pub(super) fn robot_path_figures<R, const N: usize, const M: usize>(
+    robot: &R,
+    label: &str,
+    path: &PathDef,
+    methods: &[usize],
+    tau: &dyn Fn(usize, usize) -> Vec<f64>,
+) -> Result<Vec<File>>
+where
+    R: ParallelRobot<N, M>,
+{
     let along: Vec<f64> = path.samples.iter().map(|s| s.along).collect();
     let points: Vec<Vector2<f64>> = path.samples.iter().map(|s| s.x).collect();
     let mut drawn = points.clone();
     if path.key == "circle" {
         drawn.push(points[0]);
     }
-    let poses: Vec<(Vector2<f64>, String)> = match path.key {
+    let at = |s: &Sample| SVector::<f64, M>::from_fn(|i, _| [s.x.x, s.x.y, 0.0][i]);
+    let poses: Vec<(SVector<f64, M>, String)> = match path.key {
         "circle" => (0..4)
             .map(|q| {
                 let s = &path.samples[q * points.len() / 4];
-                (s.x, format!("chains at {:.0}°", s.along))
+                (at(s), format!("chains at {:.0}°", s.along))
             })
             .collect(),
-        _ => [150.0, 200.0, 250.0]
-            .iter()
-            .map(|&x| (Vector2::new(x, centroid().y), format!("chains at x = {x:.0} mm")))
-            .collect(),
+        _ => {
+            let (first, last) = (path.samples[0].x, path.samples[path.samples.len() / 4 - 1].x);
+            [first, 0.5 * (first + last), last]
+                .iter()
+                .map(|p| {
+                    let x = SVector::<f64, M>::from_fn(|i, _| [p.x, p.y, 0.0][i]);
+                    (x, format!("chains at x = {} mm", plot::number_with(p.x, 1)))
+                })
+                .collect()
+        }
     };
     let n = path.figure;
-    let robot = plot::robot_over_path(
-        &format!("Fig. {n}(a) analog: {} path over R0", path.key),
-        &Reference,
+    let figure_a = plot::robot_over_path(
+        &format!("Fig. {n}(a) analog: {} path over {label}", path.key),
+        robot,
         &drawn,
         &poses,
     )?;
     let series = |f: &dyn Fn(usize, usize) -> f64| -> Vec<Series> {
-        per_method(&|m| (0..along.len()).map(|s| (along[s], f(s, m))).collect())
+        per_method(methods, &|m| (0..along.len()).map(|s| (along[s], f(s, m))).collect())
     };
-    let torque_panels: Vec<Panel> = (0..3)
+    let torque_panels: Vec<Panel> = (0..N)
         .map(|i| Panel {
             title: format!("actuator {}", i + 1),
             x_desc: path.along_desc.to_string(),
             y_desc: format!("τ{} (N·mm)", i + 1),
-            series: series(&|s, m| solved.tau[s][m][i]),
+            series: series(&|s, m| tau(s, m)[i]),
             markers: path.markers.clone(),
         })
         .collect();
@@ -58,7 +86,7 @@ pub(super) fn path_figures(path: &PathDef, solved: &Solved) -> Result<Vec<File>>
         title: "m(x) = max_i |τ_i| per method".to_string(),
         x_desc: path.along_desc.to_string(),
         y_desc: "m(x) (N·mm)".to_string(),
-        series: series(&|s, m| solved.metric(s, m)),
+        series: series(&|s, m| tau(s, m).iter().fold(0.0, |a, t| f64::max(a, t.abs()))),
         markers: path.markers.clone(),
     };
     let metric = plot::line_chart(
@@ -69,7 +97,7 @@ pub(super) fn path_figures(path: &PathDef, solved: &Solved) -> Result<Vec<File>>
     )?;
     let key = path.key;
     Ok(vec![
-        File::text(format!("fig{n}a_{key}_path.svg"), robot),
+        File::text(format!("fig{n}a_{key}_path.svg"), figure_a),
         File::text(format!("fig{n}b_{key}_torques.svg"), torques),
         File::text(format!("fig{n}c_{key}_max_torque.svg"), metric),
     ])
@@ -132,7 +160,6 @@ pub(super) fn stiffness(path: &PathDef, stiff: &[Stiffness]) -> Result<String> {
 pub(super) fn active_stiffness(path: &PathDef, solved: &Solved) -> Result<String> {
     use kinegen::distribution::null_vector;
     use kinegen::nalgebra::Vector3;
-    use kinegen::ParallelRobot;
 
     let along: Vec<f64> = path.samples.iter().map(|s| s.along).collect();
     let zero = Vector3::zeros();
@@ -188,13 +215,13 @@ pub(super) fn active_stiffness(path: &PathDef, solved: &Solved) -> Result<String
     )
 }
 
-/// One series per distribution method, in table order and colours, with the points `f(m)`.
-pub(super) fn per_method(f: &dyn Fn(usize) -> Vec<(f64, f64)>) -> Vec<Series> {
-    METHODS
+/// One series per distribution method of `methods` (indices into [`METHODS`]), in table order
+/// and colours, with the points `f(m)`.
+pub(super) fn per_method(methods: &[usize], f: &dyn Fn(usize) -> Vec<(f64, f64)>) -> Vec<Series> {
+    methods
         .iter()
-        .enumerate()
-        .map(|(m, (_, label))| Series {
-            label: (*label).to_string(),
+        .map(|&m| Series {
+            label: METHODS[m].1.to_string(),
             color: PALETTE[m],
             dashed: false,
             points: f(m),

@@ -124,7 +124,7 @@ pub fn figures(path: &PathDef, laps: &[Lap]) -> Result<Vec<File>> {
         title: "peak of max_i |τ_i| along the circle".to_string(),
         x_desc: "end-effector speed (mm/s)".to_string(),
         y_desc: "peak (N·mm)".to_string(),
-        series: series(&|m| laps.iter().map(|l| (l.speed, l.peaks()[m])).collect()),
+        series: series(&[0, 1, 2, 3], &|m| laps.iter().map(|l| (l.speed, l.peaks()[m])).collect()),
         markers: Vec::new(),
     };
     let growth = plot::line_chart(
@@ -139,7 +139,7 @@ pub fn figures(path: &PathDef, laps: &[Lap]) -> Result<Vec<File>> {
         title: format!("max_i |τ_i| per method, lap of {} s ({:.0} mm/s)", fast.period, fast.speed),
         x_desc: path.along_desc.to_string(),
         y_desc: "max_i |τ_i| (N·mm)".to_string(),
-        series: series(&|m| {
+        series: series(&[0, 1, 2, 3], &|m| {
             along.iter().zip(&fast.tau).map(|(&a, row)| (a, max_abs(&row[m]))).collect()
         }),
         markers: Vec::new(),
@@ -149,7 +149,7 @@ pub fn figures(path: &PathDef, laps: &[Lap]) -> Result<Vec<File>> {
             title: format!("actuator {}", i + 1),
             x_desc: path.along_desc.to_string(),
             y_desc: format!("τ{} (N·mm)", i + 1),
-            series: series(&|m| {
+            series: series(&[0, 1, 2, 3], &|m| {
                 along.iter().zip(&fast.tau).map(|(&a, row)| (a, row[m][i])).collect()
             }),
             markers: Vec::new(),
