@@ -89,7 +89,7 @@ where
         Some(path) => Some((path, figure(robot, name, &theta, &modes)?)),
         None => None,
     };
-    print!("{}", report(robot, name, &theta, &modes));
+    crate::say!("{}", report(robot, name, &theta, &modes));
     if let Some((path, svg)) = figure {
         let dir = match path.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
@@ -100,7 +100,7 @@ where
         };
         let written = output::write_all(&dir, &[File::text(file.to_string_lossy(), svg)])?;
         for p in written {
-            println!("wrote {}", p.display());
+            crate::say!("wrote {}\n", p.display());
         }
     }
     Ok(())

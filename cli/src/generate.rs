@@ -28,18 +28,27 @@ pub fn run(args: &Args) -> Result<()> {
     builder.emit_rerun_if_changed(false);
     if args.stats {
         let stats = builder.stats(&args.robot)?;
-        println!(
-            "{} ({} chains, task {}): operations per call",
-            stats.name, stats.chains, stats.task
+        crate::say!(
+            "{} ({} chains, task {}): operations per call\n",
+            stats.name,
+            stats.chains,
+            stats.task
         );
-        println!(
-            "{:<22} {:>5} {:>5} {:>5} {:>5} {:>5} {:>6} {:>6}",
-            "function", "add", "mul", "div", "neg", "sqrt", "trans", "total"
+        crate::say!(
+            "{:<22} {:>5} {:>5} {:>5} {:>5} {:>5} {:>6} {:>6}\n",
+            "function",
+            "add",
+            "mul",
+            "div",
+            "neg",
+            "sqrt",
+            "trans",
+            "total"
         );
         for m in &stats.methods {
             let c = m.counts;
-            println!(
-                "{:<22} {:>5} {:>5} {:>5} {:>5} {:>5} {:>6} {:>6}",
+            crate::say!(
+                "{:<22} {:>5} {:>5} {:>5} {:>5} {:>5} {:>6} {:>6}\n",
                 m.name,
                 c.add,
                 c.mul,
@@ -54,7 +63,7 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let code = builder.generate_to_string(&args.robot)?;
     match &args.check {
-        None => print!("{code}"),
+        None => crate::say!("{code}"),
         Some(file) => {
             let old = std::fs::read_to_string(file)
                 .with_context(|| format!("cannot read {}", file.display()))?;
@@ -68,7 +77,7 @@ pub fn run(args: &Args) -> Result<()> {
                     file.display()
                 );
             }
-            println!("{} is up to date with {}", file.display(), args.robot.display());
+            crate::say!("{} is up to date with {}\n", file.display(), args.robot.display());
         }
     }
     Ok(())

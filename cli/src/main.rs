@@ -3,17 +3,23 @@
 //! - `kinegen paper` reproduces the paper's Table I and Figs. 5–6 on the reference robot R0
 //!   (docs/model.md §6) with the four torque-distribution methods, and writes a CSV and SVG
 //!   figures; `--tau-max` adds the same paths under actuator ratings (docs/model.md §11).
-//! - `kinegen map` maps R0's workspace: reachability, cond(J), min |r_i| and the worst-case
-//!   min-max torque over load directions, as SVG heatmaps and a CSV; with actuator ratings also
-//!   the exact wrench-capability inradius and where a load, with or without a preload, can be
-//!   held.
+//!   `--robot ROBOT.toml` runs the two paths, scaled to that robot's workspace, on a robot of the
+//!   user's own.
+//! - `kinegen map [ROBOT.toml]` maps a robot's workspace (R0 by default): reachability, cond(J),
+//!   min |r_i| and the worst-case min-max torque over load directions, as SVG heatmaps and a
+//!   CSV; with actuator ratings also the exact wrench-capability inradius and where a load, with
+//!   or without a preload, can be held.
+//!
+//! A robot from a TOML file is evaluated without compiling it: the generator's straight-line
+//! programs run as tapes (`interpreted`), with the same values as the generated code.
 //! - `kinegen forward --robot r1 --theta a,b,c` lists every assembly mode of a reference robot at
 //!   the measured actuator angles (docs/model.md §10), `--figure PATH.svg` draws them.
 //! - `kinegen generate ROBOT.toml` prints the code `build.rs` would generate (`--check FILE`
 //!   fails on a stale copy, `--stats` prints operation counts).
 //!
 //! Every command computes everything first and writes its files last, each through a temporary
-//! file; any failure is printed with the path involved and exits with status 1.
+//! file; any failure is printed once, with the path involved, and exits with status 1. Output to
+//! a pipe that closes early (`| head`) ends the command quietly.
 //!
 //! The benchmarks of the generated code against num-dual, central differences and hand-written
 //! code are not part of this binary (they would ship num-dual and serde_json to every user);
@@ -45,9 +51,9 @@ struct Cli {
 /// One variant and one match arm per subcommand.
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Reproduce the paper's Table I and Figs. 5-6 on the reference robot R0.
+    /// Reproduce the paper's Table I and Figs. 5-6 on R0, or its two paths on another robot.
     Paper(paper::Args),
-    /// Map R0's workspace: reachability, cond(J), min |r_i|, worst-case torque, rated capability.
+    /// Map a robot's workspace: reachability, cond(J), min |r_i|, worst-case torque, capability.
     Map(map::Args),
     /// List (and draw) every assembly mode of a reference robot at measured actuator angles.
     Forward(forward::Args),
@@ -65,8 +71,10 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        // The reader of a pipe has all it wanted (`kinegen generate robot.toml | head -1`).
+        Err(e) if output::is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", output::message(&e));
             ExitCode::FAILURE
         }
     }

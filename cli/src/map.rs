@@ -46,8 +46,9 @@ mod report;
 /// Arguments of `kinegen map`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Directory for the CSV and the SVG heatmaps (created if missing).
-    #[arg(long, default_value = "target/map")]
+    /// Directory for the CSV and the SVG heatmaps (created if missing; a relative path is taken
+    /// from the current directory).
+    #[arg(long, value_name = "DIR", default_value = "kinegen-out/map")]
     pub out: PathBuf,
     /// Grid points along the longer side of the workspace's bounding box (square cells).
     #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(2..=4000))]
@@ -65,7 +66,7 @@ pub struct Args {
     /// The robot to map by name (r0, r1, r2) or a TOML description, instead of ROBOT.toml.
     #[arg(long, value_name = "r0|r1|r2|FILE", default_value = "r0", value_parser = parse_robot)]
     pub robot: RobotChoice,
-    /// The platform orientation γ (degrees) a pose robot is mapped at; ignored for R0.
+    /// The platform orientation γ (degrees) a pose robot is mapped at; ignored for a point robot.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = parse_angle)]
     pub gamma: f64,
     /// The rating τmax of every actuator (N·mm): |τ_i| ≤ τmax. Maps the inradius ρ (N) of the
@@ -589,13 +590,13 @@ where
     }
     let written = output::write_all(&args.out, &files)?;
 
-    print!("{}", report::summary(robot, &grid, args, &name));
-    println!("wrote {} files to {}:", written.len(), args.out.display());
+    crate::say!("{}", report::summary(robot, &grid, args, &name));
+    crate::say!("wrote {} files to {}:\n", written.len(), args.out.display());
     for p in &written {
-        println!("  {}", p.display());
+        crate::say!("  {}\n", p.display());
     }
-    println!(
-        "evaluated in {:.3} s, done in {:.3} s",
+    crate::say!(
+        "evaluated in {:.3} s, done in {:.3} s\n",
         evaluated.as_secs_f64(),
         start.elapsed().as_secs_f64()
     );

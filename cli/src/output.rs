@@ -1,5 +1,7 @@
 //! Writing a command's files: only after everything was computed, each through a temporary file
-//! renamed into place, every failure reported with its path.
+//! renamed into place, every failure reported with its path. And printing: [`say!`](crate::say)
+//! returns an error where `print!` would panic, so a closed pipe (`kinegen generate | head -1`)
+//! ends the command quietly.
 
 use std::fs;
 use std::io::Write;
@@ -52,4 +54,48 @@ fn write_file(path: &Path, contents: &[u8]) -> std::io::Result<()> {
     let mut f = fs::File::create(path)?;
     f.write_all(contents)?;
     f.sync_all()
+}
+
+/// Writes `text` to standard output and flushes it.
+///
+/// # Errors
+/// The I/O error, for example [`std::io::ErrorKind::BrokenPipe`] when the reader has gone.
+pub fn print(text: &str) -> Result<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())?;
+    out.flush()?;
+    Ok(())
+}
+
+/// `print!` that returns from the enclosing function with the error instead of panicking.
+#[macro_export]
+macro_rules! say {
+    ($($arg:tt)*) => {
+        $crate::output::print(&::std::format!($($arg)*))?
+    };
+}
+
+/// Whether `e` comes from writing to a pipe whose reader has closed it.
+pub fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}
+
+/// `e` and its causes on one line, `outer: inner`, leaving out a cause whose text the message
+/// already holds (an I/O error that names its path and then repeats its OS error).
+pub fn message(e: &anyhow::Error) -> String {
+    let mut out = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if out.contains(&text) {
+            continue;
+        }
+        if !out.is_empty() {
+            out += ": ";
+        }
+        out += &text;
+    }
+    out
 }

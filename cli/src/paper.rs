@@ -41,13 +41,14 @@ pub struct Args {
     /// robot at γ = 0 under a pure force).
     #[arg(long, value_name = "r0|r1|r2|FILE", default_value = "r0", value_parser = parse_robot)]
     pub robot: RobotChoice,
-    /// Directory for the CSV, the table and the SVG figures (created if missing).
-    #[arg(long, default_value = "target/paper")]
+    /// Directory for the CSV, the table and the SVG figures (created if missing; a relative
+    /// path is taken from the current directory).
+    #[arg(long, value_name = "DIR", default_value = "kinegen-out/paper")]
     pub out: PathBuf,
-    /// Samples on the circular path (the paper's setting and the default: 360).
+    /// Samples on the circular path (360 is the paper's setting).
     #[arg(long, default_value_t = 360, value_parser = clap::value_parser!(u32).range(3..=1_000_000))]
     pub samples: u32,
-    /// Samples per pass of the repeated linear path, end points included (default: 100).
+    /// Samples per pass of the repeated linear path, end points included.
     #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u32).range(2..=1_000_000))]
     pub line_samples: u32,
     /// Also run the circle in motion: R0 with moving masses at rest and at lap periods of 4, 2,
@@ -361,14 +362,14 @@ fn run_r0(args: &Args) -> Result<()> {
     }
     let computed = start.elapsed();
 
-    print!("{table}");
+    crate::say!("{table}");
     let written = output::write_all(&args.out, &files)?;
-    println!("\nwrote {} files to {}:", written.len(), args.out.display());
+    crate::say!("\nwrote {} files to {}:\n", written.len(), args.out.display());
     for p in &written {
-        println!("  {}", p.display());
+        crate::say!("  {}\n", p.display());
     }
-    println!(
-        "computed in {:.0} ms, done in {:.0} ms",
+    crate::say!(
+        "computed in {:.0} ms, done in {:.0} ms\n",
         computed.as_secs_f64() * 1e3,
         start.elapsed().as_secs_f64() * 1e3
     );

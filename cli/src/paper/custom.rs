@@ -173,14 +173,14 @@ where
     files.insert(0, File::text("paper.csv", csv));
     files.insert(1, File::text("table.txt", table.clone()));
     let computed = start.elapsed();
-    print!("{table}");
+    crate::say!("{table}");
     let written = output::write_all(&args.out, &files)?;
-    println!("\nwrote {} files to {}:", written.len(), args.out.display());
+    crate::say!("\nwrote {} files to {}:\n", written.len(), args.out.display());
     for p in &written {
-        println!("  {}", p.display());
+        crate::say!("  {}\n", p.display());
     }
-    println!(
-        "computed in {:.0} ms, done in {:.0} ms",
+    crate::say!(
+        "computed in {:.0} ms, done in {:.0} ms\n",
         computed.as_secs_f64() * 1e3,
         start.elapsed().as_secs_f64() * 1e3
     );
