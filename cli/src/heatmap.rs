@@ -1,11 +1,12 @@
 //! SVG heatmaps of a scalar over a regular grid, with a colour bar (viridis). Unreachable cells
 //! stay blank, singular ones are grey, and cells of a named category (a region where the scalar
 //! is not defined, e.g. where a load cannot be held) get that category's colour and a legend
-//! entry. Equal-coloured neighbours in a row are merged into one rectangle so the SVG stays
-//! small.
+//! entry. Every cell is the same whole number of pixels, and equal-coloured neighbours in a row
+//! are one stroke of a path per colour, so the SVG stays small.
 
 use anyhow::Result;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::plot::draw_error;
 
@@ -160,6 +161,64 @@ fn ticks(lo: f64, hi: f64, scale: Scale) -> Vec<f64> {
     }
 }
 
+/// The side of a grid cell in pixels for `nx × ny` cells: an integer, so every cell is drawn the
+/// same size (a fractional size rounds to cells of alternating width, seen as bands), and the map
+/// about 600 px on its longer side.
+fn cell_pixels(nx: usize, ny: usize) -> u32 {
+    (600 / nx.max(ny).max(1) as u32).max(1)
+}
+
+/// The cells as SVG, one `<path>` per colour: each run of equal cells in a row is one stroke of
+/// width `cell` along the row's middle (butt caps, so its ends are the cells' edges), at integer
+/// pixels from `(x0, y0)`, the top-left corner of the map. Grouping by colour and writing each run
+/// in a dozen bytes keeps a 200 × 200 map in a few hundred kB where one `<rect>` per run took a
+/// megabyte.
+fn cells_svg(
+    colours: &[Option<RGBColor>],
+    nx: usize,
+    ny: usize,
+    (x0, y0): (i32, i32),
+    cell: u32,
+) -> String {
+    use std::collections::BTreeMap;
+    use std::fmt::Write as _;
+    let mut paths: BTreeMap<(u8, u8, u8), String> = BTreeMap::new();
+    let cell = cell as i32;
+    for iy in 0..ny {
+        let row = &colours[iy * nx..(iy + 1) * nx];
+        // Row 0 is the bottom of the map.
+        let y = y0 + (ny - 1 - iy) as i32 * cell;
+        let mut ix = 0;
+        while ix < nx {
+            let c = row[ix];
+            let mut end = ix + 1;
+            while end < nx && row[end] == c {
+                end += 1;
+            }
+            if let Some(RGBColor(r, g, b)) = c {
+                let d = paths.entry((r, g, b)).or_default();
+                let x = x0 + ix as i32 * cell;
+                let _ = write!(
+                    d,
+                    "M{x} {}h{}",
+                    f64::from(y) + 0.5 * f64::from(cell),
+                    (end - ix) as i32 * cell
+                );
+            }
+            ix = end;
+        }
+    }
+    let mut svg = String::new();
+    for ((r, g, b), d) in paths {
+        let _ = writeln!(
+            svg,
+            "<path fill=\"none\" stroke=\"#{r:02X}{g:02X}{b:02X}\" stroke-width=\"{cell}\" \
+             shape-rendering=\"crispEdges\" d=\"{d}\"/>"
+        );
+    }
+    svg
+}
+
 /// Renders `h` into an SVG document.
 ///
 /// # Errors
@@ -168,6 +227,10 @@ pub fn render(h: &Heatmap<'_>) -> Result<String> {
     let forward = |v: f64| match h.scale {
         Scale::Linear => v,
         Scale::Log10 => v.log10(),
+    };
+    let inverse = |v: f64| match h.scale {
+        Scale::Linear => v,
+        Scale::Log10 => 10f64.powf(v),
     };
     let scaled: Vec<f64> = h
         .values
@@ -184,7 +247,6 @@ pub fn render(h: &Heatmap<'_>) -> Result<String> {
             .clamp(0.0, (LEVELS - 1) as f64) as usize
     };
 
-    let (w, ht) = (h.x_range.1 - h.x_range.0, h.y_range.1 - h.y_range.0);
     let (left, bottom, top, bar_w) = (60u32, 45u32, 40u32, 140u32);
     // Only the categories some cell has get a legend entry.
     let present: Vec<&(String, RGBColor)> = h
@@ -195,19 +257,30 @@ pub fn render(h: &Heatmap<'_>) -> Result<String> {
         .map(|(_, c)| c)
         .collect();
     let legend_h = if present.is_empty() { 0 } else { 22u32 };
-    let plot_w = 560u32;
-    let plot_h = ((plot_w as f64) * ht / w).round().max(50.0) as u32;
-    let size = (left + plot_w + 20 + bar_w, top + plot_h + bottom + legend_h);
+    let cell = cell_pixels(h.nx, h.ny);
+    let (plot_w, plot_h) = (cell * h.nx as u32, cell * h.ny as u32);
+    // Room on the right for the colour bar, and at least the title's width.
+    let size = (left + plot_w.max(420) + 20 + bar_w, top + plot_h + bottom + legend_h);
     let mut svg = String::new();
+    let origin;
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         root.fill(&WHITE).map_err(draw_error)?;
         let (upper, legend) = root.split_vertically(top + plot_h + bottom);
-        let (main, bar) = upper.split_horizontally(left + plot_w + 20);
+        let (main, bar) = upper.split_horizontally(left + plot_w.max(420) + 20);
+        let title_style =
+            TextStyle::from((FONT, 16).into_font()).pos(Pos::new(HPos::Center, VPos::Top));
+        main.draw(&Text::new(
+            h.title.clone(),
+            (((left + plot_w.max(420) + 20) / 2) as i32, 10),
+            title_style,
+        ))
+        .map_err(draw_error)?;
+        // The plotting area is exactly `plot_w × plot_h` pixels: the label areas and margins
+        // take the rest of `main`.
         let mut chart = ChartBuilder::on(&main)
-            .caption(&h.title, (FONT, 16))
-            .margin_top(10)
-            .margin_right(20)
+            .margin_top(top)
+            .margin_right(20 + plot_w.max(420) - plot_w)
             .x_label_area_size(bottom)
             .y_label_area_size(left)
             .build_cartesian_2d(h.x_range.0..h.x_range.1, h.y_range.0..h.y_range.1)
@@ -217,43 +290,21 @@ pub fn render(h: &Heatmap<'_>) -> Result<String> {
             .disable_mesh()
             .x_desc("x (mm)")
             .y_desc("y (mm)")
+            .x_label_formatter(&|v| crate::plot::number(*v))
+            .y_label_formatter(&|v| crate::plot::number(*v))
             .label_style((FONT, 12))
             .axis_desc_style((FONT, 13))
             .draw()
             .map_err(draw_error)?;
-
-        let (dx, dy) = (w / h.nx as f64, ht / h.ny as f64);
-        let mut cells = Vec::new();
-        for iy in 0..h.ny {
-            let row = &h.values[iy * h.nx..(iy + 1) * h.nx];
-            let colour = |v: &Value| match *v {
-                Value::Blank => None,
-                Value::Singular => Some(RGBColor(128, 128, 128)),
-                Value::Number(x) => Some(level_color(level(x))),
-                Value::Category(k) => h.categories.get(k).map(|c| c.1),
-            };
-            let mut ix = 0;
-            while ix < h.nx {
-                let c = colour(&row[ix]);
-                let mut end = ix + 1;
-                while end < h.nx && colour(&row[end]) == c {
-                    end += 1;
-                }
-                if let Some(c) = c {
-                    let x0 = h.x_range.0 + ix as f64 * dx;
-                    let x1 = h.x_range.0 + end as f64 * dx;
-                    let y0 = h.y_range.0 + iy as f64 * dy;
-                    cells.push(Rectangle::new([(x0, y0), (x1, y0 + dy)], c.filled()));
-                }
-                ix = end;
-            }
+        let (xs, ys) = chart.plotting_area().get_pixel_range();
+        origin = (xs.start, ys.start);
+        // The base joints on top of the map, drawn unclipped so a joint on the map's edge shows
+        // whole.
+        for b in h.bases {
+            let (x, y) = chart.backend_coord(&(b[0], b[1]));
+            root.draw(&Rectangle::new([(x - 5, y - 5), (x + 5, y + 5)], BLACK.filled()))
+                .map_err(draw_error)?;
         }
-        chart.draw_series(cells).map_err(draw_error)?;
-        chart
-            .draw_series(h.bases.iter().map(|b| {
-                EmptyElement::at((b[0], b[1])) + Rectangle::new([(-5, -5), (5, 5)], BLACK.filled())
-            }))
-            .map_err(draw_error)?;
 
         let desc = if clipped {
             format!("{} (clipped at the {:.0}th percentile)", h.bar_desc, CLIP_QUANTILE * 100.0)
@@ -274,18 +325,33 @@ pub fn render(h: &Heatmap<'_>) -> Result<String> {
                 Rectangle::new([(0.0, y0), (1.0, y0 + step)], level_color(k).filled())
             }))
             .map_err(draw_error)?;
-        // Ticks drawn by hand at round values of the data (not of its logarithm).
+        // Ticks drawn by hand at round values of the data (not of its logarithm), and the two
+        // end values of the colour range, so the bar says where its colours stop.
         let (x1, y_top) = bar_chart.backend_coord(&(1.0, hi));
         let (_, y_bottom) = bar_chart.backend_coord(&(1.0, lo));
         let (x0, _) = bar_chart.backend_coord(&(0.0, hi));
         root.draw(&Rectangle::new([(x0, y_top), (x1, y_bottom)], BLACK.stroke_width(1)))
             .map_err(draw_error)?;
+        let mut marks: Vec<(i32, String, bool)> = Vec::new();
+        for (v, bold) in [(lo, true), (hi, true)] {
+            let (_, y) = bar_chart.backend_coord(&(1.0, v));
+            marks.push((y, label(inverse(v)), bold));
+        }
         for v in ticks(lo, hi, h.scale) {
-            let (x, y) = bar_chart.backend_coord(&(1.0, forward(v)));
-            root.draw(&PathElement::new([(x, y), (x + 5, y)], BLACK.stroke_width(1)))
+            let (_, y) = bar_chart.backend_coord(&(1.0, forward(v)));
+            if marks.iter().all(|(m, _, _)| (m - y).abs() >= 14) {
+                marks.push((y, label(v), false));
+            }
+        }
+        for (y, text, end) in marks {
+            let font = if end {
+                (FONT, 12).into_font().style(FontStyle::Bold)
+            } else {
+                (FONT, 12).into_font()
+            };
+            root.draw(&PathElement::new([(x1, y), (x1 + 5, y)], BLACK.stroke_width(1)))
                 .map_err(draw_error)?;
-            root.draw(&Text::new(label(v), (x + 8, y - 6), (FONT, 12).into_font()))
-                .map_err(draw_error)?;
+            root.draw(&Text::new(text, (x1 + 8, y - 6), font)).map_err(draw_error)?;
         }
         let style = (FONT, 13).into_font().transform(FontTransform::Rotate90);
         root.draw(&Text::new(desc, (x1 + 70, y_top), style)).map_err(draw_error)?;
@@ -310,5 +376,19 @@ pub fn render(h: &Heatmap<'_>) -> Result<String> {
         }
         root.present().map_err(draw_error)?;
     }
+    let colours: Vec<Option<RGBColor>> = h
+        .values
+        .iter()
+        .map(|v| match *v {
+            Value::Blank => None,
+            Value::Singular => Some(RGBColor(128, 128, 128)),
+            Value::Number(x) => Some(level_color(level(x))),
+            Value::Category(k) => h.categories.get(k).map(|c| c.1),
+        })
+        .collect();
+    // Under everything else: right after the background, the document's first element.
+    let cells = cells_svg(&colours, h.nx, h.ny, origin, cell);
+    let at = svg.find("/>\n").map_or(svg.len(), |i| i + 3);
+    svg.insert_str(at, &cells);
     Ok(svg)
 }

@@ -19,7 +19,7 @@ use kinegen::ParallelRobot;
 
 use crate::interpreted;
 use crate::output::{self, File};
-use crate::plot;
+use crate::plot::{self, XAxis};
 use crate::ratings;
 use crate::robots::{centroid, parse_robot, Reference, RobotChoice, RobotName, R1, R2};
 
@@ -109,7 +109,8 @@ pub struct Sample {
     pub x: Vector2<f64>,
     /// External load (N).
     pub f: Vector2<f64>,
-    /// The position along the path the figures use as abscissa (degrees or sample number).
+    /// The position along the path the figures use as abscissa: the angle on the circle (deg),
+    /// or on the line `p + t` in pass `p` (0-based) at the fraction `t` of the pass travelled.
     pub along: f64,
 }
 
@@ -123,6 +124,8 @@ pub struct PathDef {
     pub along_desc: &'static str,
     /// Where passes change (figure markers).
     pub markers: Vec<f64>,
+    /// The x axis of the figures.
+    pub axis: XAxis,
     /// The samples in path order.
     pub samples: Vec<Sample>,
     /// The paper's Table I row for this path.
@@ -157,6 +160,7 @@ pub fn circle_at(n: usize, centre: Vector2<f64>, scale: f64) -> PathDef {
         ),
         along_desc: "angle on the circle from +x (deg)",
         markers: Vec::new(),
+        axis: XAxis::Turn,
         samples,
         paper: PAPER_CIRCLE,
         figure: 5,
@@ -177,12 +181,12 @@ pub fn repeated_line_at(per_pass: usize, centre: Vector2<f64>, scale: f64) -> Pa
     let mut samples = Vec::with_capacity(4 * per_pass);
     for (pass, f) in loads.iter().enumerate() {
         for k in 0..per_pass {
-            let s = k as f64 / (per_pass - 1) as f64;
-            let s = if pass % 2 == 0 { s } else { 1.0 - s };
+            let t = k as f64 / (per_pass - 1) as f64;
+            let s = if pass % 2 == 0 { t } else { 1.0 - t };
             samples.push(Sample {
                 x: Vector2::new(x0 + length * s, centre.y),
                 f: Vector2::new(f[0], f[1]),
-                along: samples.len() as f64,
+                along: pass as f64 + t,
             });
         }
     }
@@ -194,8 +198,13 @@ pub fn repeated_line_at(per_pass: usize, centre: Vector2<f64>, scale: f64) -> Pa
             plot::number(x0),
             plot::number(x0 + length)
         ),
-        along_desc: "sample (passes: F = [1,0], [0,-1], [-1,0], [0,-1] N)",
-        markers: (1..4).map(|p| (p * per_pass) as f64 - 0.5).collect(),
+        along_desc: "x (mm), pass by pass",
+        markers: vec![1.0, 2.0, 3.0],
+        axis: XAxis::Passes {
+            from: x0,
+            to: x0 + length,
+            labels: loads.iter().map(|f| format!("F = [{}, {}] N", f[0], f[1])).collect(),
+        },
         samples,
         paper: PAPER_LINE,
         figure: 6,

@@ -5,8 +5,11 @@
 use anyhow::{anyhow, Result};
 use kinegen::nalgebra::{SVector, Vector2};
 use kinegen::{ChainGeometry, ParallelRobot};
+use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
 use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// Plot colours (the Tableau 10 palette), one per method or per series.
 pub const PALETTE: [RGBColor; 6] = [
@@ -32,6 +35,149 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
 }
 
+/// What the x axis of a [`Panel`] shows.
+#[derive(Clone, Debug, PartialEq)]
+pub enum XAxis {
+    /// Plain numbers, ticked at round values.
+    Plain,
+    /// An angle around a circle (deg), ticked at 0, 90, 180, 270 and 360.
+    Turn,
+    /// The passes of a line traversed forward and back: the axis value `u` runs from `p` to
+    /// `p + 1` over pass `p` (0-based), and the ticks are labelled with the position `x` (mm),
+    /// from `from` to `to` on even passes and back on odd ones; each pass is captioned with its
+    /// entry of `labels` (e.g. its load).
+    Passes {
+        /// `x` at the start of the first pass (mm).
+        from: f64,
+        /// `x` at its end (mm).
+        to: f64,
+        /// One caption per pass.
+        labels: Vec<String>,
+    },
+}
+
+impl XAxis {
+    /// The x range the axis spans for data spanning `data`.
+    fn range(&self, data: (f64, f64)) -> (f64, f64) {
+        match self {
+            XAxis::Plain => data,
+            XAxis::Turn => (0.0, 360.0),
+            XAxis::Passes { labels, .. } => (0.0, labels.len() as f64),
+        }
+    }
+
+    /// The tick positions over `range`.
+    fn ticks(&self, range: (f64, f64)) -> Vec<f64> {
+        match self {
+            XAxis::Plain => nice_ticks(range, 8),
+            XAxis::Turn => vec![0.0, 90.0, 180.0, 270.0, 360.0],
+            XAxis::Passes { labels, .. } => {
+                (0..=4 * labels.len()).map(|k| k as f64 / 4.0).collect()
+            }
+        }
+    }
+
+    /// The label of the tick at `u`.
+    fn label(&self, u: f64) -> String {
+        match self {
+            XAxis::Plain | XAxis::Turn => number(u),
+            XAxis::Passes { from, to, labels } => {
+                let pass = (u.floor() as usize).min(labels.len().saturating_sub(1));
+                let t = u - pass as f64;
+                let t = if pass % 2 == 0 { t } else { 1.0 - t };
+                number(from + (to - from) * t)
+            }
+        }
+    }
+}
+
+/// A linear f64 axis ticked at given values (plotters' own picks round steps only, never
+/// 0/90/180/270/360 or the positions of a pass).
+struct Ticked {
+    lo: f64,
+    hi: f64,
+    ticks: Vec<f64>,
+}
+
+impl Ranged for Ticked {
+    type FormatOption = DefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, v: &f64, limit: (i32, i32)) -> i32 {
+        let t = (v - self.lo) / (self.hi - self.lo);
+        let length = f64::from(limit.1 - limit.0);
+        if !t.is_finite() {
+            return limit.0;
+        }
+        // As plotters maps its own f64 ranges.
+        if length >= 0.0 {
+            limit.0 + (length * t + 1e-3).floor() as i32
+        } else {
+            limit.0 + (length * t - 1e-3).ceil() as i32
+        }
+    }
+
+    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            Vec::new()
+        } else {
+            self.ticks.clone()
+        }
+    }
+
+    fn range(&self) -> std::ops::Range<f64> {
+        self.lo..self.hi
+    }
+}
+
+/// About `count` round tick values (1-2-5 steps) inside `(lo, hi)`.
+pub fn nice_ticks((lo, hi): (f64, f64), count: usize) -> Vec<f64> {
+    let raw = (hi - lo) / count.max(1) as f64;
+    if !(raw > 0.0 && raw.is_finite()) {
+        return vec![lo];
+    }
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * mag).find(|s| *s >= raw).unwrap_or(raw);
+    let (first, last) = ((lo / step).ceil() as i64, (hi / step).floor() as i64);
+    (first..=last).map(|k| k as f64 * step).collect()
+}
+
+/// Decade ticks (log10 units) inside `(lo, hi)`, with 2 and 5 between them over a short range.
+fn log_ticks((lo, hi): (f64, f64)) -> Vec<f64> {
+    let decades = (lo.floor() as i32)..=(hi.ceil() as i32);
+    let pick = |mantissas: &[f64]| -> Vec<f64> {
+        decades
+            .clone()
+            .flat_map(|e| mantissas.iter().map(move |m| f64::from(e) + m.log10()))
+            .filter(|v| (lo..=hi).contains(v))
+            .collect()
+    };
+    let t = pick(&[1.0]);
+    if t.len() >= 3 {
+        t
+    } else {
+        pick(&[1.0, 2.0, 5.0])
+    }
+}
+
+/// `10^v` as a label: `10⁻³`, or `2×10⁻³` between decades.
+fn power_label(v: f64) -> String {
+    const SUPERSCRIPT: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    let e = (v + 1e-9).floor();
+    let m = 10f64.powf(v - e).round();
+    let digits: String = (e.abs() as i64)
+        .to_string()
+        .chars()
+        .map(|c| SUPERSCRIPT[c.to_digit(10).unwrap_or(0) as usize])
+        .collect();
+    let power = format!("10{}{digits}", if e < 0.0 { "⁻" } else { "" });
+    if m == 1.0 {
+        power
+    } else {
+        format!("{}×{power}", number(m))
+    }
+}
+
 /// One chart of a figure: its curves, axis titles and optional vertical marker lines.
 pub struct Panel {
     /// The chart's caption.
@@ -42,8 +188,13 @@ pub struct Panel {
     pub y_desc: String,
     /// The curves.
     pub series: Vec<Series>,
-    /// x positions of thin grey vertical lines (e.g. where a path's pass changes).
+    /// x positions of thin grey vertical lines (e.g. where a path's pass changes); the curves
+    /// break there.
     pub markers: Vec<f64>,
+    /// What the x axis shows.
+    pub x_axis: XAxis,
+    /// A logarithmic y axis (the points keep their own values, which must be positive).
+    pub y_log: bool,
 }
 
 /// Renders `panels` stacked vertically under a figure title and one legend strip shared by all
@@ -123,23 +274,65 @@ fn draw_legend(area: &DrawingArea<SVGBackend<'_>, Shift>, rows: &[Vec<&Series>])
     Ok(())
 }
 
+/// `points` split where the curve jumps: across a marker, and where one step exceeds a tenth of
+/// the panel's height (a discontinuity, drawn as a break, not as a steep line; a continuous curve
+/// sampled as finely as the paths are moves by far less per step).
+fn pieces(points: &[(f64, f64)], markers: &[f64], height: f64) -> Vec<Vec<(f64, f64)>> {
+    let mut out: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+    for (k, &p) in points.iter().enumerate() {
+        if k > 0 {
+            let q = points[k - 1];
+            let across = markers.iter().any(|&m| (q.0 <= m && m <= p.0) || (p.0 <= m && m <= q.0));
+            let jump = (p.1 - q.1).abs() > 0.1 * height;
+            if across || jump || !p.1.is_finite() {
+                out.push(Vec::new());
+            }
+        }
+        if p.1.is_finite() {
+            if let Some(last) = out.last_mut() {
+                last.push(p);
+            }
+        }
+    }
+    out.retain(|piece| !piece.is_empty());
+    out
+}
+
 fn draw_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, panel: &Panel) -> Result<()> {
-    let (x_range, y_range) = bounds(panel.series.iter().flat_map(|s| s.points.iter().copied()));
-    let y_range = pad(y_range, 0.05);
+    let forward = |y: f64| if panel.y_log { y.log10() } else { y };
+    let points = |s: &Series| -> Vec<(f64, f64)> {
+        s.points.iter().map(|&(x, y)| (x, forward(y))).collect()
+    };
+    let all: Vec<(f64, f64)> = panel.series.iter().flat_map(points).collect();
+    let (x_range, y_data) = bounds(all.iter().copied());
+    let x_range = panel.x_axis.range(x_range);
+    let passes = matches!(panel.x_axis, XAxis::Passes { .. });
+    // Room above the curves for the pass captions.
+    let y_range = if passes {
+        (y_data.0 - 0.05 * (y_data.1 - y_data.0), y_data.1 + 0.16 * (y_data.1 - y_data.0))
+    } else {
+        pad(y_data, 0.05)
+    };
+    let y_ticks = if panel.y_log { log_ticks(y_range) } else { nice_ticks(y_range, 6) };
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, (FONT, 16))
         .margin(8)
         .margin_right(20)
         .x_label_area_size(36)
         .y_label_area_size(64)
-        .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
+        .build_cartesian_2d(
+            Ticked { lo: x_range.0, hi: x_range.1, ticks: panel.x_axis.ticks(x_range) },
+            Ticked { lo: y_range.0, hi: y_range.1, ticks: y_ticks },
+        )
         .map_err(draw_error)?;
+    let y_label = |v: &f64| if panel.y_log { power_label(*v) } else { number(*v) };
     chart
         .configure_mesh()
         .x_desc(panel.x_desc.as_str())
         .y_desc(panel.y_desc.as_str())
-        .light_line_style(RGBColor(235, 235, 235))
-        .max_light_lines(4)
+        .bold_line_style(RGBColor(232, 232, 232))
+        .x_label_formatter(&|u| panel.x_axis.label(*u))
+        .y_label_formatter(&y_label)
         .label_style((FONT, 12))
         .axis_desc_style((FONT, 13))
         .draw()
@@ -152,16 +345,27 @@ fn draw_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, panel: &Panel) -> Resul
             ))
             .map_err(draw_error)?;
     }
+    if let XAxis::Passes { labels, .. } = &panel.x_axis {
+        let style = TextStyle::from((FONT, 12).into_font())
+            .color(&RGBColor(90, 90, 90))
+            .pos(Pos::new(HPos::Center, VPos::Top));
+        for (p, label) in labels.iter().enumerate() {
+            let arrow = if p % 2 == 0 { "→" } else { "←" };
+            let text = format!("pass {} {arrow}  {label}", p + 1);
+            chart
+                .draw_series([Text::new(text, (p as f64 + 0.5, y_range.1), style.clone())])
+                .map_err(draw_error)?;
+        }
+    }
+    let height = y_data.1 - y_data.0;
     for s in &panel.series {
         let style = s.color.stroke_width(2);
-        if s.dashed {
-            chart
-                .draw_series(DashedLineSeries::new(s.points.iter().copied(), 6, 4, style))
-                .map_err(draw_error)?;
-        } else {
-            chart
-                .draw_series(LineSeries::new(s.points.iter().copied(), style))
-                .map_err(draw_error)?;
+        for piece in pieces(&points(s), &panel.markers, height) {
+            if s.dashed {
+                chart.draw_series(DashedLineSeries::new(piece, 6, 4, style)).map_err(draw_error)?;
+            } else {
+                chart.draw_series(LineSeries::new(piece, style)).map_err(draw_error)?;
+            }
         }
     }
     Ok(())
@@ -194,6 +398,7 @@ where
         .chain(ends.iter().chain(&elbows).flatten().map(|p| (p.x, p.y)));
     robot_chart(title, all, |chart| {
         draw_base(chart, &chains)?;
+        link_legend(chart)?;
         for (k, (((x, label), b), p)) in poses.iter().zip(&elbows).zip(&ends).enumerate() {
             let color = PALETTE[k % PALETTE.len()];
             draw_pose(chart, &chains, p, b, color)?;
@@ -268,6 +473,8 @@ pub fn robot_chart_at(
             .configure_mesh()
             .x_desc("x (mm)")
             .y_desc("y (mm)")
+            .x_label_formatter(&|v| number(*v))
+            .y_label_formatter(&|v| number(*v))
             .light_line_style(RGBColor(240, 240, 240))
             .max_light_lines(4)
             .label_style((FONT, 12))
@@ -312,6 +519,27 @@ pub fn draw_base(chart: &mut RobotChart<'_, '_>, chains: &[ChainGeometry]) -> Re
                 + Text::new(format!("A{}", i + 1), (-26, -22), (FONT, 14).into_font())])
             .map_err(draw_error)?;
     }
+    Ok(())
+}
+
+/// Legend entries for the line styles of [`draw_pose`]: solid proximal links, dashed distal ones.
+///
+/// # Errors
+/// A plotters drawing error.
+pub fn link_legend(chart: &mut RobotChart<'_, '_>) -> Result<()> {
+    let grey = RGBColor(90, 90, 90);
+    chart
+        .draw_series(LineSeries::new(std::iter::empty::<(f64, f64)>(), grey))
+        .map_err(draw_error)?
+        .label("solid: proximal links A_i B_i")
+        .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], grey.stroke_width(3)));
+    chart
+        .draw_series(LineSeries::new(std::iter::empty::<(f64, f64)>(), grey))
+        .map_err(draw_error)?
+        .label("dashed: distal links B_i P_i")
+        .legend(move |(x, y)| {
+            DashedPathElement::new([(x, y), (x + 18, y)], 5, 3, grey.stroke_width(2))
+        });
     Ok(())
 }
 

@@ -176,3 +176,24 @@ fn map_exact_layers_bound_the_sampled_worst_case() {
     assert!(stdout.contains(&share(rated_ok)), "{} in\n{stdout}", share(rated_ok));
     assert!(stdout.contains(&format!("feasible at {}", share(preload_ok))), "{stdout}");
 }
+
+/// The heatmaps in `docs/` are what `kinegen map` writes today, byte for byte: refresh them with
+/// `kinegen map --resolution 50 --load 1,1 --preload 5 --preload-signs 1 --out DIR` and copy
+/// `map_inradius.svg`, `map_preload_feasible.svg` and `map_worst_torque.svg` into `docs/`.
+#[test]
+fn docs_map_figures_are_current() {
+    let dir = tempfile::tempdir().unwrap();
+    let output = Command::new(env!("CARGO_BIN_EXE_kinegen"))
+        .args(["map", "--resolution", "50", "--load", "1,1", "--preload", "5"])
+        .args(["--preload-signs", "1", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let docs = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs");
+    for name in ["map_inradius.svg", "map_preload_feasible.svg", "map_worst_torque.svg"] {
+        let new = std::fs::read(dir.path().join(name)).unwrap();
+        let old = std::fs::read(docs.join(name)).unwrap();
+        assert!(new == old, "docs/{name} is stale");
+    }
+}

@@ -99,6 +99,7 @@ fn construction(path: &PathDef, s: usize) -> Result<String> {
     );
     plot::robot_chart(&title, extent.into_iter(), |chart| {
         plot::draw_base(chart, &chains)?;
+        plot::link_legend(chart)?;
         plot::draw_pose(chart, &chains, &[x; 3], &b, PALETTE[0])?;
         chart
             .draw_series([Circle::new((x.x, x.y), 5, PALETTE[0].filled())])
@@ -206,6 +207,8 @@ fn psi_figure(paths: &[PathDef]) -> Result<String> {
             y_desc: "ψ (deg)".to_string(),
             series: psi_series,
             markers: path.markers.clone(),
+            x_axis: path.axis.clone(),
+            y_log: false,
         });
         panels.push(Panel {
             title: format!("{} path: the chains the geometric method selects", path.key),
@@ -213,6 +216,8 @@ fn psi_figure(paths: &[PathDef]) -> Result<String> {
             y_desc: "chain".to_string(),
             series: picked.into(),
             markers: path.markers.clone(),
+            x_axis: path.axis.clone(),
+            y_log: false,
         });
     }
     plot::line_chart("ψ_i along the paths and the selected chains", &panels, 900, 260)

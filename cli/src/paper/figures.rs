@@ -74,6 +74,8 @@ where
             y_desc: format!("τ{} (N·mm)", i + 1),
             series: series(&|s, m| tau(s, m)[i]),
             markers: path.markers.clone(),
+            x_axis: path.axis.clone(),
+            y_log: false,
         })
         .collect();
     let torques = plot::line_chart(
@@ -88,6 +90,8 @@ where
         y_desc: "m(x) (N·mm)".to_string(),
         series: series(&|s, m| tau(s, m).iter().fold(0.0, |a, t| f64::max(a, t.abs()))),
         markers: path.markers.clone(),
+        x_axis: path.axis.clone(),
+        y_log: false,
     };
     let metric = plot::line_chart(
         &format!("Fig. {n}(c) analog: max torque on the {} path", path.key),
@@ -131,12 +135,14 @@ pub(super) fn stiffness(path: &PathDef, stiff: &[Stiffness]) -> Result<String> {
             y_desc: "eigenvalue (N/mm)".to_string(),
             series,
             markers: Vec::new(),
+            x_axis: path.axis.clone(),
+            y_log: false,
         });
     }
     panels.push(Panel {
-        title: "relative gap log10(‖Ks − K‖ / ‖K‖)".to_string(),
+        title: "relative gap ‖Ks − K‖ / ‖K‖ (log scale)".to_string(),
         x_desc: path.along_desc.to_string(),
-        y_desc: "log10 gap".to_string(),
+        y_desc: "‖Ks − K‖ / ‖K‖".to_string(),
         series: stiff
             .iter()
             .enumerate()
@@ -144,10 +150,12 @@ pub(super) fn stiffness(path: &PathDef, stiff: &[Stiffness]) -> Result<String> {
                 label: format!("gap at k = {:.0e}", st.k),
                 color: PALETTE[2 + i],
                 dashed: false,
-                points: along.iter().zip(&st.gap).map(|(&a, g)| (a, g.log10())).collect(),
+                points: along.iter().zip(&st.gap).map(|(&a, g)| (a, *g)).collect(),
             })
             .collect(),
         markers: Vec::new(),
+        x_axis: path.axis.clone(),
+        y_log: true,
     });
     plot::line_chart("Stiffness along the circle: exact K vs the paper's Ks", &panels, 900, 300)
 }
@@ -205,6 +213,8 @@ pub(super) fn active_stiffness(path: &PathDef, solved: &Solved) -> Result<String
             y_desc: "eigenvalue (N/mm)".to_string(),
             series,
             markers: Vec::new(),
+            x_axis: path.axis.clone(),
+            y_log: false,
         });
     }
     plot::line_chart(

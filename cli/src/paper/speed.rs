@@ -13,7 +13,7 @@ use kinegen::reference::LoadedR0;
 
 use super::{PathDef, METHODS};
 use crate::output::File;
-use crate::plot::{self, Panel};
+use crate::plot::{self, Panel, XAxis};
 
 /// Lap periods (s), from at rest (an infinite period: the static problem) to fast.
 pub const PERIODS: [f64; 6] = [f64::INFINITY, 4.0, 2.0, 1.0, 0.5, 0.25];
@@ -126,6 +126,8 @@ pub fn figures(path: &PathDef, laps: &[Lap]) -> Result<Vec<File>> {
         y_desc: "peak (N·mm)".to_string(),
         series: series(&[0, 1, 2, 3], &|m| laps.iter().map(|l| (l.speed, l.peaks()[m])).collect()),
         markers: Vec::new(),
+        x_axis: XAxis::Plain,
+        y_log: false,
     };
     let growth = plot::line_chart(
         "The circle in motion: peak torque against speed (R0 with masses, F = [1, 1] N)",
@@ -143,6 +145,8 @@ pub fn figures(path: &PathDef, laps: &[Lap]) -> Result<Vec<File>> {
             along.iter().zip(&fast.tau).map(|(&a, row)| (a, max_abs(&row[m]))).collect()
         }),
         markers: Vec::new(),
+        x_axis: path.axis.clone(),
+        y_log: false,
     };
     let torque_panels: Vec<Panel> = (0..3)
         .map(|i| Panel {
@@ -153,6 +157,8 @@ pub fn figures(path: &PathDef, laps: &[Lap]) -> Result<Vec<File>> {
                 along.iter().zip(&fast.tau).map(|(&a, row)| (a, row[m][i])).collect()
             }),
             markers: Vec::new(),
+            x_axis: path.axis.clone(),
+            y_log: false,
         })
         .collect();
     let mut panels = vec![lap];
