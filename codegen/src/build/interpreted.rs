@@ -406,3 +406,65 @@ impl Interpreted {
         self.tapes.iter().map(|(_, t)| t.slots()).max().unwrap_or(0)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// SplitMix64 in `[0, 1)`.
+    fn uniform(state: &mut u64) -> f64 {
+        *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = *state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Every tape against the program it was compiled from, run by the lowering's own
+    /// interpreter ([`Program::run`], one value per instruction, nothing reused): slot reuse must
+    /// not change a single value.
+    #[test]
+    fn tapes_reproduce_their_programs_with_fewer_slots() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/fixtures/toml/r1.toml");
+        let robot = super::super::Builder::new().load_valid(&path).expect("r1.toml");
+        let mut k = Kinematics::build(&robot);
+        let interpreted = Interpreted::load(&path).expect("r1.toml");
+        let mut state = 7;
+        for method in METHODS {
+            let program = program(&mut k, method);
+            let tape = interpreted.tape(method.name).expect("a tape per method");
+            let unshared = tape.inputs() + program.instrs.len();
+            assert!(tape.slots() <= unshared, "{}", method.name);
+            if program.instrs.len() > 20 {
+                assert!(tape.slots() < unshared / 2, "{}: {} slots", method.name, tape.slots());
+            }
+            for _ in 0..20 {
+                let inputs: Vec<f64> = (0..tape.inputs()).map(|_| uniform(&mut state)).collect();
+                // The pose near R1's home, the other arguments anywhere in [0, 1).
+                let mut values = vec![0.0; k.pool.symbol_count()];
+                let order = match method.args {
+                    Args::Pose => [&k.input[..]].concat(),
+                    Args::Torques => [&k.input[..], &k.torques].concat(),
+                    Args::TorquesAndStiffnesses => {
+                        [&k.input[..], &k.torques, &k.stiffnesses].concat()
+                    }
+                    Args::AnglesThenPose => [&k.angles[..], &k.input].concat(),
+                    Args::PoseVelocity => [&k.input[..], &k.velocities].concat(),
+                    Args::PoseVelocityAcceleration => {
+                        [&k.input[..], &k.velocities, &k.accelerations].concat()
+                    }
+                };
+                for (id, v) in order.iter().zip(&inputs) {
+                    values[k.pool.as_symbol(*id).expect("a symbol").index()] = *v;
+                }
+                let want = program.run(&values);
+                let mut scratch = vec![f64::NAN; tape.slots()];
+                let mut got = vec![0.0; tape.outputs()];
+                tape.eval::<F64>(&inputs, &mut scratch, &mut got);
+                for (g, w) in got.iter().zip(&want) {
+                    assert!(g == w || (g.is_nan() && w.is_nan()), "{}: {g} vs {w}", method.name);
+                }
+            }
+        }
+    }
+}
