@@ -248,12 +248,18 @@ pub fn solve(path: &PathDef) -> Result<Solved> {
     for (s, sample) in path.samples.iter().enumerate() {
         let mut row = [Vector3::zeros(); 4];
         for (slot, (method, _)) in row.iter_mut().zip(METHODS) {
-            *slot = distribute(&Reference, &sample.x, &sample.f, method).with_context(|| {
-                format!(
-                    "{} sample {s} at ({:.3}, {:.3}) mm, method {method}",
-                    path.key, sample.x.x, sample.x.y
-                )
-            })?;
+            *slot = distribute(&Reference, &sample.x, &sample.f, method)
+                .map_err(|e| anyhow::anyhow!(output::distribution_message(&e)))
+                .with_context(|| {
+                    format!(
+                        "{} sample {} of {} at ({:.3}, {:.3}) mm, method {method}",
+                        path.key,
+                        s + 1,
+                        path.samples.len(),
+                        sample.x.x,
+                        sample.x.y
+                    )
+                })?;
         }
         tau.push(row);
     }

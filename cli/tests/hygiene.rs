@@ -125,19 +125,20 @@ fn user_output_numbers_chains_from_one() {
     let csv = std::fs::read_to_string(paper.join("paper.csv")).unwrap();
     let header = csv.lines().next().unwrap();
     assert!(header.contains("min_norm_tau1") && !header.contains("tau0"), "{header}");
-    // A pose no chain can take: the failing sample is counted from 1, like the figures.
-    let far = dir.path().join("far.toml");
-    std::fs::write(
-        &far,
-        "name = \"Far\"\n[[chain]]\nbase = [0.0, 0.0]\nproximal = 100.0\ndistal = 100.0\n\
-         elbow = \"left\"\n[[chain]]\nbase = [150.0, 0.0]\nproximal = 100.0\ndistal = 100.0\n\
-         elbow = \"right\"\n[[chain]]\nbase = [75.0, 130.0]\nproximal = 100.0\ndistal = 100.0\n\
-         elbow = \"left\"\n",
-    )
-    .unwrap();
-    let out = kinegen().args(["paper", "--robot"]).arg(&far).output().expect("runs");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    if !out.status.success() {
-        assert!(!stderr.contains("sample 0 "), "{stderr}");
+    // A path through a hole of the workspace (|a − b| = 70 mm around each base): the failing
+    // sample and chain are counted from 1, like the figures' A1–A3.
+    let hole = dir.path().join("hole.toml");
+    let mut toml = String::from("name = \"Hole\"\n");
+    for (x, y) in [(80.0, 0.0), (-40.0, 69.282), (-40.0, -69.282)] {
+        toml += &format!(
+            "[[chain]]\nbase = [{x}, {y}]\nproximal = 100.0\ndistal = 30.0\nelbow = \"left\"\n"
+        );
     }
+    std::fs::write(&hole, toml).unwrap();
+    let out = kinegen().args(["paper", "--robot"]).arg(&hole).output().expect("runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "the path crosses the hole");
+    assert!(stderr.contains("circle sample 1 of 360"), "{stderr}");
+    assert!(stderr.contains("chain 1 (A1) cannot reach the pose"), "{stderr}");
+    assert!(!stderr.contains("chain 0"), "{stderr}");
 }

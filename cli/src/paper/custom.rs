@@ -12,7 +12,7 @@
 use std::fmt::Write as _;
 use std::time::Instant;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{anyhow, bail, Context, Result};
 use kinegen::distribution::{distribute, max_abs, Method, TaskDim};
 use kinegen::nalgebra::{Const, SVector, Vector2};
 use kinegen::ParallelRobot;
@@ -207,16 +207,18 @@ where
                 .iter()
                 .map(|&m| {
                     let method = METHODS[m].0;
-                    distribute(robot, &x, &w, method).with_context(|| {
-                        format!(
-                            "{} sample {} of {} at ({}, {}) mm, method {method}",
-                            path.key,
-                            s + 1,
-                            path.samples.len(),
-                            plot::number_with(sample.x.x, 3),
-                            plot::number_with(sample.x.y, 3)
-                        )
-                    })
+                    distribute(robot, &x, &w, method)
+                        .map_err(|e| anyhow!(output::distribution_message(&e)))
+                        .with_context(|| {
+                            format!(
+                                "{} sample {} of {} at ({}, {}) mm, method {method}",
+                                path.key,
+                                s + 1,
+                                path.samples.len(),
+                                plot::number_with(sample.x.x, 3),
+                                plot::number_with(sample.x.y, 3)
+                            )
+                        })
                 })
                 .collect()
         })
