@@ -1,7 +1,7 @@
 //! What `kinegen map` prints and writes besides its figures: the summary and the CSV.
 
 use kinegen::distribution::{Infeasibility, TaskDim};
-use kinegen::nalgebra::{Const, Vector2};
+use kinegen::nalgebra::Const;
 use kinegen::ParallelRobot;
 
 use super::{evaluate, layers, pose, Args, Grid, Metrics, Point, PreloadCell};
@@ -22,8 +22,8 @@ fn share(part: usize, whole: usize) -> f64 {
     }
 }
 
-/// The counts and ranges of the map, and its values at a point robot's base centroid or a pose
-/// robot's home `C = 0`.
+/// The counts and ranges of the map, and its values at the base centroid (the mean of
+/// `A_i − c_i`: `C = 0` for R1 and R2, whose bases sit about the origin).
 pub(super) fn summary<R, const N: usize, const M: usize>(
     robot: &R,
     grid: &Grid,
@@ -121,11 +121,7 @@ where
             cause(Infeasibility::PreloadAndRatings),
         );
     }
-    let (c, place) = if M == 2 {
-        (base_centroid(robot), "the base centroid")
-    } else {
-        (Vector2::zeros(), "home")
-    };
+    let (c, place) = (base_centroid(robot), "the base centroid");
     let gamma = args.gamma.to_radians();
     let x = pose::<M>(c, gamma);
     if let Point::Regular(m) = evaluate(robot, &x, &layers(robot, gamma, args)) {

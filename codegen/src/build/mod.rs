@@ -34,6 +34,11 @@
 //!
 //! Mistakes come back as [`crate::Error::Description`], every one at once,
 //! each with its line and column.
+//!
+//! # Evaluating a description without compiling it
+//! [`Interpreted::load`] reads the same description and compiles every generated method's
+//! straight-line program to a [`Tape`] that runs in any scalar ([`Arithmetic`]), for tools that
+//! meet a robot only at run time (`kinegen map ROBOT.toml`). Every value must be a number.
 
 mod description;
 mod interpreted;
