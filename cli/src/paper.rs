@@ -203,7 +203,11 @@ pub fn repeated_line_at(per_pass: usize, centre: Vector2<f64>, scale: f64) -> Pa
         axis: XAxis::Passes {
             from: x0,
             to: x0 + length,
-            labels: loads.iter().map(|f| format!("F = [{}, {}] N", f[0], f[1])).collect(),
+            // With the minus sign the titles use.
+            labels: loads
+                .iter()
+                .map(|f| format!("F = [{}, {}] N", f[0], f[1]).replace('-', "−"))
+                .collect(),
         },
         samples,
         paper: PAPER_LINE,

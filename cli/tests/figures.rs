@@ -63,7 +63,7 @@ fn paper_figures_read_as_a_paper_would() {
     assert!(ticks.iter().any(|t| t == "150") && ticks.iter().any(|t| t == "250"), "{ticks:?}");
     assert!(!ticks.iter().any(|t| t == "400" || t == "399"), "sample numbers: {ticks:?}");
     for (p, load) in
-        ["F = [1, 0] N", "F = [0, -1] N", "F = [-1, 0] N", "F = [0, -1] N"].iter().enumerate()
+        ["F = [1, 0] N", "F = [0, −1] N", "F = [−1, 0] N", "F = [0, −1] N"].iter().enumerate()
     {
         assert!(ticks
             .iter()
