@@ -11,9 +11,11 @@ use kinegen::nalgebra::{convert, SMatrix, SVector, Vector2};
 use kinegen::{ChainGeometry, Elbow, ParallelRobot, Real};
 use kinegen_codegen::build::{Arithmetic, Interpreted, Tape};
 
-/// Scratch slots kept on the stack; a tape needing more (none of the robots the CLI accepts,
-/// see the test) would fall back to one heap buffer per call.
-const STACK_SLOTS: usize = 384;
+/// The most scratch slots a tape may need: evaluation keeps them on the stack (in the smallest
+/// of 64, 256, 1024 or 4096 that fits, so a small tape does not clear a large buffer), and a
+/// robot with a larger tape is refused rather than allocating per call. The largest robot the CLI
+/// takes, six chains on a platform with masses, needs 584 (its `inverse_dynamics`).
+const MAX_SLOTS: usize = 4096;
 /// The most outputs of one method: `jacobian_and_hessian` with `N = 6`, `M = 3` has
 /// `N·M + M·N·M = 72`.
 const MAX_OUTPUTS: usize = 72;
@@ -108,7 +110,13 @@ impl<const N: usize, const M: usize> RuntimeRobot<N, M> {
         }
         let tape = |name: &str| -> Result<Tape> {
             match robot.tape(name) {
-                Some(t) if t.outputs() <= MAX_OUTPUTS && t.inputs() <= MAX_INPUTS => Ok(t.clone()),
+                Some(t)
+                    if t.outputs() <= MAX_OUTPUTS
+                        && t.inputs() <= MAX_INPUTS
+                        && t.slots() <= MAX_SLOTS =>
+                {
+                    Ok(t.clone())
+                }
                 Some(_) => bail!("`{name}` of {} has more values than the CLI holds", robot.name()),
                 None => bail!("the generator has no method `{name}`"),
             }
@@ -198,17 +206,22 @@ macro_rules! with_robot {
     };
 }
 
+/// Runs `tape` with `S` scratch slots on the stack.
+fn run_in<T: Real, const S: usize>(tape: &Tape, inputs: &[T], out: &mut [T]) {
+    let mut scratch = [convert::<f64, T>(0.0); S];
+    tape.eval::<RealOps<T>>(inputs, &mut scratch, out);
+}
+
 /// Runs `tape` on `inputs` and returns its outputs (the first `tape.outputs()` entries).
 fn run<T: Real>(tape: &Tape, inputs: &[T]) -> [T; MAX_OUTPUTS] {
-    let zero: T = convert(0.0);
-    let mut out = [zero; MAX_OUTPUTS];
-    let out_slice = &mut out[..tape.outputs()];
-    if tape.slots() <= STACK_SLOTS {
-        let mut scratch = [zero; STACK_SLOTS];
-        tape.eval::<RealOps<T>>(inputs, &mut scratch, out_slice);
-    } else {
-        let mut scratch = vec![zero; tape.slots()];
-        tape.eval::<RealOps<T>>(inputs, &mut scratch, out_slice);
+    let mut out = [convert(0.0); MAX_OUTPUTS];
+    let o = &mut out[..tape.outputs()];
+    match tape.slots() {
+        0..=64 => run_in::<T, 64>(tape, inputs, o),
+        65..=256 => run_in::<T, 256>(tape, inputs, o),
+        257..=1024 => run_in::<T, 1024>(tape, inputs, o),
+        // `RuntimeRobot::new` refused anything larger.
+        _ => run_in::<T, MAX_SLOTS>(tape, inputs, o),
     }
     out
 }

@@ -10,7 +10,7 @@ use kinegen::nalgebra::{SMatrix, SVector};
 use kinegen::reference::{LoadedR0, R0, R1, R2};
 use kinegen::ParallelRobot;
 
-use super::{load, RuntimeRobot, STACK_SLOTS};
+use super::{load, RuntimeRobot, MAX_SLOTS};
 
 /// The same geometry as `examples/robots/four_chain.toml`, compiled by the derive.
 #[derive(kinegen::Robot)]
@@ -20,6 +20,82 @@ use super::{load, RuntimeRobot, STACK_SLOTS};
 #[chain(base = [400.0, 400.0], proximal = 250.0, distal = 250.0, elbow = "left")]
 #[chain(base = [0.0, 400.0], proximal = 250.0, distal = 250.0, elbow = "right")]
 struct FourChain;
+
+/// The largest robot the CLI evaluates: six chains on a moving platform with masses, whose
+/// `inverse_dynamics` needs the largest scratch buffer (too large a body for a derive twin in a
+/// unit test: its debug build overflows rustc's stack).
+const SIX_TOML: &str = r#"
+name = "Six"
+task = "pose"
+platform_mass = 0.2
+platform_inertia = 100.0
+[[chain]]
+base = [300.000, 0.000]
+proximal = 200.0
+distal = 200.0
+elbow = "right"
+platform = [60.000, 0.000]
+proximal_mass = 0.1
+distal_mass = 0.1
+proximal_inertia = 100.0
+distal_inertia = 100.0
+rotor_inertia = 10.0
+[[chain]]
+base = [150.000, 259.808]
+proximal = 200.0
+distal = 200.0
+elbow = "left"
+platform = [30.000, 51.962]
+proximal_mass = 0.1
+distal_mass = 0.1
+proximal_inertia = 100.0
+distal_inertia = 100.0
+rotor_inertia = 10.0
+[[chain]]
+base = [-150.000, 259.808]
+proximal = 200.0
+distal = 200.0
+elbow = "right"
+platform = [-30.000, 51.962]
+proximal_mass = 0.1
+distal_mass = 0.1
+proximal_inertia = 100.0
+distal_inertia = 100.0
+rotor_inertia = 10.0
+[[chain]]
+base = [-300.000, 0.000]
+proximal = 200.0
+distal = 200.0
+elbow = "left"
+platform = [-60.000, 0.000]
+proximal_mass = 0.1
+distal_mass = 0.1
+proximal_inertia = 100.0
+distal_inertia = 100.0
+rotor_inertia = 10.0
+[[chain]]
+base = [-150.000, -259.808]
+proximal = 200.0
+distal = 200.0
+elbow = "right"
+platform = [-30.000, -51.962]
+proximal_mass = 0.1
+distal_mass = 0.1
+proximal_inertia = 100.0
+distal_inertia = 100.0
+rotor_inertia = 10.0
+[[chain]]
+base = [150.000, -259.808]
+proximal = 200.0
+distal = 200.0
+elbow = "left"
+platform = [30.000, -51.962]
+proximal_mass = 0.1
+distal_mass = 0.1
+proximal_inertia = 100.0
+distal_inertia = 100.0
+rotor_inertia = 10.0
+"#;
 
 const R2_TOML: &str = r#"
 name = "R2"
@@ -56,7 +132,7 @@ fn repo(path: &str) -> PathBuf {
 
 fn runtime<const N: usize, const M: usize>(path: &Path) -> RuntimeRobot<N, M> {
     let robot = load(path).unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
-    assert!(robot.max_slots() <= STACK_SLOTS, "{} needs {} slots", robot.name(), robot.max_slots());
+    assert!(robot.max_slots() <= MAX_SLOTS, "{} needs {} slots", robot.name(), robot.max_slots());
     RuntimeRobot::new(&robot).expect("sizes")
 }
 
@@ -203,4 +279,42 @@ fn runtime_values_are_refused() {
     let path = repo("tests/fixtures/toml/platform_param.toml");
     let e = load(&path).expect_err("reads `self`").to_string();
     assert!(e.contains("platform_param.toml:") && e.contains("is read from `self`"), "{e}");
+}
+
+/// The six-chain robot through the wrapper, whose scratch buffer sizes differ by tape, against
+/// the same tapes run on a heap buffer of their exact size (the tapes themselves are checked
+/// against their programs in kinegen-codegen).
+#[test]
+fn the_largest_tapes_fit_the_stack_buffers() {
+    use kinegen_codegen::build::F64;
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("six.toml");
+    std::fs::write(&path, SIX_TOML).expect("write six.toml");
+    let robot = load(&path).expect("six.toml");
+    assert!(robot.max_slots() > 256, "not the largest tier: {}", robot.max_slots());
+    let six: RuntimeRobot<6, 3> = runtime(&path);
+    let direct = |name: &str, inputs: &[f64]| -> Vec<f64> {
+        let tape = robot.tape(name).expect("tape");
+        let (mut scratch, mut out) = (vec![0.0; tape.slots()], vec![0.0; tape.outputs()]);
+        tape.eval::<F64>(inputs, &mut scratch, &mut out);
+        out
+    };
+    let mut rng = Rng(11);
+    for _ in 0..50 {
+        let x = SVector::<f64, 3>::new(rng.next() * 40.0 - 20.0, rng.next() * 40.0 - 20.0, 0.1);
+        let (xd, xdd) = (rng.vector::<3>(-50.0, 50.0), rng.vector::<3>(-500.0, 500.0));
+        let all = [x.as_slice(), xd.as_slice(), xdd.as_slice()].concat();
+        close(
+            "inverse_dynamics",
+            six.inverse_dynamics(&x, &xd, &xdd).as_slice(),
+            &direct("inverse_dynamics", &all),
+        );
+        close("mass_matrix", six.mass_matrix(&x).as_slice(), &direct("mass_matrix", x.as_slice()));
+        // Row-major, as the tape writes matrices.
+        close(
+            "jacobian",
+            six.jacobian(&x).transpose().as_slice(),
+            &direct("jacobian", x.as_slice()),
+        );
+    }
 }

@@ -425,10 +425,35 @@ mod tests {
     /// not change a single value.
     #[test]
     fn tapes_reproduce_their_programs_with_fewer_slots() {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/fixtures/toml/r1.toml");
-        let robot = super::super::Builder::new().load_valid(&path).expect("r1.toml");
+        let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/fixtures/toml");
+        check(&fixtures.join("r1.toml"));
+        check(&fixtures.join("loaded_r0.toml"));
+        // Six chains on a platform with masses: the largest programs.
+        let mut six = String::from("name = \"Six\"\ntask = \"pose\"\nplatform_mass = 0.2\n");
+        for i in 0..6 {
+            let a = std::f64::consts::TAU * f64::from(i) / 6.0;
+            let (c, s) = (a.cos(), a.sin());
+            let elbow = if i % 2 == 0 { "right" } else { "left" };
+            six += &format!(
+                "[[chain]]\nbase = [{}, {}]\nproximal = 200.0\ndistal = 200.0\n\
+                 elbow = \"{elbow}\"\nplatform = [{}, {}]\nproximal_mass = 0.1\n\
+                 distal_mass = 0.1\nrotor_inertia = 10.0\n",
+                300.0 * c,
+                300.0 * s,
+                60.0 * c,
+                60.0 * s
+            );
+        }
+        let path = std::env::temp_dir().join(format!("kinegen-six-{}.toml", std::process::id()));
+        std::fs::write(&path, six).expect("a temporary file");
+        check(&path);
+        let _ = std::fs::remove_file(&path);
+    }
+
+    fn check(path: &Path) {
+        let robot = super::super::Builder::new().load_valid(path).expect("a valid robot");
         let mut k = Kinematics::build(&robot);
-        let interpreted = Interpreted::load(&path).expect("r1.toml");
+        let interpreted = Interpreted::load(path).expect("a literal robot");
         let mut state = 7;
         for method in METHODS {
             let program = program(&mut k, method);
@@ -440,7 +465,7 @@ mod tests {
             }
             for _ in 0..20 {
                 let inputs: Vec<f64> = (0..tape.inputs()).map(|_| uniform(&mut state)).collect();
-                // The pose near R1's home, the other arguments anywhere in [0, 1).
+                // Any inputs do: the comparison is exact, NaN for NaN, reachable or not.
                 let mut values = vec![0.0; k.pool.symbol_count()];
                 let order = match method.args {
                     Args::Pose => [&k.input[..]].concat(),
