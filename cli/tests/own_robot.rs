@@ -157,3 +157,35 @@ fn descriptions_the_commands_cannot_evaluate_are_refused_once() {
         "--speed runs on R0 only",
     );
 }
+
+/// R0 from its TOML description, through the run-time evaluation and the scaled paths (s = 1),
+/// gives the table of the compiled R0: the same peaks and means to the printed digit.
+#[test]
+fn paper_on_r0_from_toml_reproduces_the_compiled_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let toml = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/fixtures/toml/reference.toml");
+    let args = |out: &Path| -> Vec<std::ffi::OsString> {
+        ["paper", "--samples", "72", "--line-samples", "20", "--out"]
+            .iter()
+            .map(Into::into)
+            .chain([out.as_os_str().to_owned()])
+            .collect()
+    };
+    let rows = |stdout: &str| -> Vec<String> {
+        stdout
+            .lines()
+            .filter(|l| l.starts_with("circle  ") || l.starts_with("line    "))
+            .map(|l| l.split_whitespace().take(4).collect::<Vec<_>>().join(" "))
+            .collect()
+    };
+    let compiled =
+        Command::new(env!("CARGO_BIN_EXE_kinegen")).args(args(&dir.path().join("a"))).output();
+    let compiled = rows(&ok(&compiled.expect("runs")));
+    let mut from_file = args(&dir.path().join("b"));
+    from_file.extend(["--robot".into(), toml.into_os_string()]);
+    let interpreted = Command::new(env!("CARGO_BIN_EXE_kinegen")).args(from_file).output();
+    let stdout = ok(&interpreted.expect("runs"));
+    assert!(stdout.contains("s = 1.0000"), "{stdout}");
+    assert_eq!(rows(&stdout), compiled);
+    assert_eq!(compiled.len(), 8, "{compiled:?}");
+}
