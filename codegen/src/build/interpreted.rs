@@ -311,6 +311,17 @@ impl Interpreted {
     /// # Errors
     /// As [`Builder::generate_to_string`](super::Builder::generate_to_string), and
     /// [`Error::RuntimeValue`] for a value read from `self` (a run-time robot has no `self`).
+    ///
+    /// # Example
+    /// ```no_run
+    /// use kinegen_codegen::build::{Interpreted, F64};
+    ///
+    /// let robot = Interpreted::load("robot.toml")?;
+    /// let j = robot.tape("jacobian").expect("a generated method");
+    /// let (mut scratch, mut rows) = (vec![0.0; j.slots()], vec![0.0; j.outputs()]);
+    /// j.eval::<F64>(&[200.0, 115.0], &mut scratch, &mut rows); // J row-major, 1/mm
+    /// # Ok::<(), kinegen_codegen::Error>(())
+    /// ```
     pub fn load(path: impl AsRef<Path>) -> Result<Self, Error> {
         let path = path.as_ref();
         let robot = super::Builder::new().load_valid(path)?;
