@@ -9,13 +9,13 @@
 //!   min |r_i| and the worst-case min-max torque over load directions, as SVG heatmaps and a
 //!   CSV; with actuator ratings also the exact wrench-capability inradius and where a load, with
 //!   or without a preload, can be held.
-//!
-//! A robot from a TOML file is evaluated without compiling it: the generator's straight-line
-//! programs run as tapes (`interpreted`), with the same values as the generated code.
 //! - `kinegen forward --robot r1 --theta a,b,c` lists every assembly mode of a reference robot at
 //!   the measured actuator angles (docs/model.md §10), `--figure PATH.svg` draws them.
 //! - `kinegen generate ROBOT.toml` prints the code `build.rs` would generate (`--check FILE`
 //!   fails on a stale copy, `--stats` prints operation counts).
+//!
+//! A robot from a TOML file is evaluated without compiling it: the generator's straight-line
+//! programs run as tapes (`interpreted`), with the same values as the generated code.
 //!
 //! Every command computes everything first and writes its files last, each through a temporary
 //! file; any failure is printed once, with the path involved, and exits with status 1. Output to
