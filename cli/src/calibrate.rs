@@ -67,13 +67,13 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let options = Options { fixed, fit_offsets: !args.no_offsets, ..Options::default() };
     let report = dispatch(&model, &rows, &options)?;
-    print!("{}", report.table);
+    crate::say!("{}", report.table);
     let out = args.output.clone().unwrap_or_else(|| fitted_path(&args.robot));
     let dir = out.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
     let name = out.file_name().context("--output names no file")?.to_string_lossy().into_owned();
     let written = output::write_all(dir, &[File::text(name, model.with_values(&report.fitted))])?;
     for path in written {
-        println!("wrote {}", path.display());
+        crate::say!("wrote {}\n", path.display());
     }
     Ok(())
 }

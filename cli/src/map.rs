@@ -1,5 +1,6 @@
-//! `kinegen map`: a workspace map of a reference robot: R0 (point task, the default), or R1 or
-//! R2 (pose task) at a fixed platform orientation γ.
+//! `kinegen map`: a workspace map of a robot: a TOML description evaluated at run time, or a
+//! reference robot, R0 (point task, the default), R1 or R2 (pose task); a pose robot is mapped at
+//! a fixed platform orientation γ.
 //!
 //! Over a grid of cell centres covering the bounding box of the intersection of the chains'
 //! reach disks, per point: reachable or not ([`check_pose`](ParallelRobot::check_pose)),
@@ -18,13 +19,10 @@
 //! rated min-max utilisation is at most 1, and with a preload where [`preloaded`] holds the load.
 //! The grid is evaluated in parallel (rayon), one row per task.
 
-use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use anyhow::{bail, Result};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use kinegen::distribution::{
     distribute, internal_force_signs, max_abs, min_max, preloaded, rated_min_max, wrench_inradius,
     wrench_inradius_at_moment, DistributionError, Infeasibility, Method, TaskDim,
@@ -32,39 +30,24 @@ use kinegen::distribution::{
 use kinegen::nalgebra::{Const, DMatrix, SMatrix, SVector, Vector2};
 use kinegen::{KinematicsError, ParallelRobot};
 use plotters::style::RGBColor;
-use rayon::prelude::*;
 
 use crate::heatmap::{self, Heatmap, Scale, Value};
+use crate::interpreted;
 use crate::output::{self, File};
 use crate::ratings::{self, Load};
-use crate::robots::{centroid, Reference, R1, R2};
+use crate::robots::{parse_robot, Reference, RobotChoice, RobotName, R1, R2};
 
-/// The robots `kinegen map` knows.
-#[derive(clap::ValueEnum, Copy, Clone, Debug, PartialEq, Eq)]
-pub enum RobotName {
-    /// R0, the reference robot of the paper's point-task problem (equilateral base, 200 mm links).
-    R0,
-    /// R1, the classic 3-RRR with a moving platform.
-    R1,
-    /// R2, a redundant 4-RRR with a moving platform.
-    R2,
-}
+mod grid;
+mod report;
 
-impl RobotName {
-    fn label(self) -> &'static str {
-        match self {
-            RobotName::R0 => "R0",
-            RobotName::R1 => "R1",
-            RobotName::R2 => "R2",
-        }
-    }
-}
+pub use grid::{evaluate_grid, Grid};
 
 /// Arguments of `kinegen map`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Directory for the CSV and the SVG heatmaps (created if missing).
-    #[arg(long, default_value = "target/map")]
+    /// Directory for the CSV and the SVG heatmaps (created if missing; a relative path is taken
+    /// from the current directory).
+    #[arg(long, value_name = "DIR", default_value = "kinegen-out/map")]
     pub out: PathBuf,
     /// Grid points along the longer side of the workspace's bounding box (square cells).
     #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(2..=4000))]
@@ -75,10 +58,14 @@ pub struct Args {
     /// Load directions, evenly spaced over the full turn.
     #[arg(long, default_value_t = 72, value_parser = clap::value_parser!(u32).range(1..=3600))]
     pub directions: u32,
-    /// The robot to map.
-    #[arg(long, value_enum, default_value_t = RobotName::R0)]
-    pub robot: RobotName,
-    /// The platform orientation γ (degrees) a pose robot is mapped at; ignored for R0.
+    /// The robot to map: a TOML description (as `build.rs` compiles; every value a number),
+    /// evaluated without compiling it.
+    #[arg(value_name = "ROBOT.toml", conflicts_with = "robot")]
+    pub file: Option<PathBuf>,
+    /// The robot to map by name (r0, r1, r2) or a TOML description, instead of ROBOT.toml.
+    #[arg(long, value_name = "r0|r1|r2|FILE", default_value = "r0", value_parser = parse_robot)]
+    pub robot: RobotChoice,
+    /// The platform orientation γ (degrees) a pose robot is mapped at; ignored for a point robot.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = parse_angle)]
     pub gamma: f64,
     /// The rating τmax of every actuator (N·mm): |τ_i| ≤ τmax. Maps the inradius ρ (N) of the
@@ -182,71 +169,6 @@ pub struct Layers<const M: usize> {
     pub preload: Option<(f64, usize)>,
 }
 
-/// The evaluated grid: `points[iy * nx + ix]` at the cell centre `(x(ix), y(iy))`.
-pub struct Grid {
-    /// Columns.
-    pub nx: usize,
-    /// Rows.
-    pub ny: usize,
-    /// The x extent of the grid (cell edges), mm.
-    pub x_range: (f64, f64),
-    /// The y extent of the grid (cell edges), mm.
-    pub y_range: (f64, f64),
-    /// Row-major points.
-    pub points: Vec<Point>,
-}
-
-impl Grid {
-    /// The centre of cell `(ix, iy)`, mm.
-    pub fn centre(&self, ix: usize, iy: usize) -> Vector2<f64> {
-        let (x0, x1) = self.x_range;
-        let (y0, y1) = self.y_range;
-        Vector2::new(
-            x0 + (ix as f64 + 0.5) * (x1 - x0) / self.nx as f64,
-            y0 + (iy as f64 + 0.5) * (y1 - y0) / self.ny as f64,
-        )
-    }
-}
-
-/// The bounding box `((x_min, x_max), (y_min, y_max))` of the intersection of the disks
-/// (centre, radius), or `None` if they do not all overlap. For a chain of a point robot the disk
-/// is `|C − A_i| ≤ a_i + b_i`; on a platform at orientation γ it is centred at `A_i − R(γ)c_i`.
-///
-/// The box of a convex intersection of disks is attained at a disk's extreme point (±x, ±y)
-/// that lies in every other disk, or at an intersection point of two circles.
-pub fn reach_box(disks: &[(Vector2<f64>, f64)]) -> Option<((f64, f64), (f64, f64))> {
-    let disks = disks.to_vec();
-    let mut candidates = Vec::new();
-    for &(c, r) in &disks {
-        for d in [Vector2::x(), -Vector2::x(), Vector2::y(), -Vector2::y()] {
-            candidates.push(c + r * d);
-        }
-    }
-    for (i, &(c0, r0)) in disks.iter().enumerate() {
-        for &(c1, r1) in &disks[i + 1..] {
-            let d = c1 - c0;
-            let dist = d.norm();
-            if dist == 0.0 || dist > r0 + r1 || dist < (r0 - r1).abs() {
-                continue;
-            }
-            let along = (r0 * r0 - r1 * r1 + dist * dist) / (2.0 * dist);
-            let h = (r0 * r0 - along * along).max(0.0).sqrt();
-            let mid = c0 + d * (along / dist);
-            let perp = Vector2::new(-d.y, d.x) * (h / dist);
-            candidates.extend([mid + perp, mid - perp]);
-        }
-    }
-    let inside = |p: &Vector2<f64>| disks.iter().all(|&(c, r)| (p - c).norm() <= r * (1.0 + 1e-12));
-    let mut b: Option<((f64, f64), (f64, f64))> = None;
-    for p in candidates.iter().filter(|p| inside(p)) {
-        b = Some(match b {
-            None => ((p.x, p.x), (p.y, p.y)),
-            Some(((x0, x1), (y0, y1))) => ((x0.min(p.x), x1.max(p.x)), (y0.min(p.y), y1.max(p.y))),
-        });
-    }
-    b.filter(|((x0, x1), (y0, y1))| x1 > x0 && y1 > y0)
-}
-
 /// `directions` loads of magnitude `force` (N), evenly spaced over the full turn from `+x`.
 fn loads_for(force: f64, directions: usize) -> Vec<Vector2<f64>> {
     (0..directions)
@@ -263,7 +185,7 @@ fn loads(args: &Args) -> Vec<Vector2<f64>> {
 
 /// The task coordinates of the grid point `c` (mm) at orientation `gamma` (rad): `(x, y)` or
 /// `(x, y, γ)`.
-fn pose<const M: usize>(c: Vector2<f64>, gamma: f64) -> SVector<f64, M> {
+pub(super) fn pose<const M: usize>(c: Vector2<f64>, gamma: f64) -> SVector<f64, M> {
     SVector::from_fn(|i, _| [c.x, c.y, gamma][i])
 }
 
@@ -284,7 +206,7 @@ fn inradius<const N: usize, const M: usize>(j: &SMatrix<f64, N, M>, tau_max: f64
 }
 
 /// Evaluates one grid point of `robot` at `x`.
-fn evaluate<R, const N: usize, const M: usize>(
+pub(super) fn evaluate<R, const N: usize, const M: usize>(
     robot: &R,
     x: &SVector<f64, M>,
     layers: &Layers<M>,
@@ -339,7 +261,7 @@ where
 
 /// The reach disks of `robot`'s chains for its end point `C` at orientation `gamma`, and the
 /// rms attachment distance `L` (1 for a point robot).
-fn disks<R, const N: usize, const M: usize>(
+pub(super) fn disks<R, const N: usize, const M: usize>(
     robot: &R,
     gamma: f64,
 ) -> (Vec<(Vector2<f64>, f64)>, f64)
@@ -359,7 +281,11 @@ where
 }
 
 /// The layers `args` asks for on `robot` at the orientation `gamma` (rad).
-fn layers<R, const N: usize, const M: usize>(robot: &R, gamma: f64, args: &Args) -> Layers<M>
+pub(super) fn layers<R, const N: usize, const M: usize>(
+    robot: &R,
+    gamma: f64,
+    args: &Args,
+) -> Layers<M>
 where
     R: ParallelRobot<N, M>,
 {
@@ -373,76 +299,24 @@ where
     }
 }
 
-/// Evaluates the whole grid in parallel, with a progress bar on a terminal once the run has
-/// taken longer than a moment. `layers.directions` must not be empty.
-///
-/// # Errors
-/// When the chains' reach disks have no common point.
-pub fn evaluate_grid<R, const N: usize, const M: usize>(
-    robot: &R,
-    gamma: f64,
-    resolution: usize,
-    layers: &Layers<M>,
-) -> Result<Grid>
-where
-    R: ParallelRobot<N, M> + Sync,
-    Const<M>: TaskDim,
-{
-    let (disks, _) = disks(robot, gamma);
-    let Some((x_range, y_range)) = reach_box(&disks) else {
-        bail!("the chains' reach disks do not overlap: the robot has no workspace");
-    };
-    let (w, h) = (x_range.1 - x_range.0, y_range.1 - y_range.0);
-    let (nx, ny) = if w >= h {
-        (resolution, ((resolution as f64 * h / w).round() as usize).max(2))
-    } else {
-        (((resolution as f64 * w / h).round() as usize).max(2), resolution)
-    };
-    let mut grid = Grid { nx, ny, x_range, y_range, points: Vec::new() };
-
-    let bar = ProgressBar::with_draw_target(Some(ny as u64), ProgressDrawTarget::hidden());
-    bar.set_style(
-        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} rows ({eta} left)")
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-    );
-    let shown = AtomicBool::new(false);
-    let start = Instant::now();
-    let on_terminal = std::io::stdout().is_terminal();
-    let rows: Vec<Vec<Point>> = (0..ny)
-        .into_par_iter()
-        .map(|iy| {
-            let row = (0..nx)
-                .map(|ix| evaluate(robot, &pose(grid.centre(ix, iy), gamma), layers))
-                .collect();
-            bar.inc(1);
-            if on_terminal
-                && start.elapsed() > Duration::from_millis(300)
-                && !shown.swap(true, Ordering::Relaxed)
-            {
-                bar.set_draw_target(ProgressDrawTarget::stdout());
-            }
-            row
-        })
-        .collect();
-    bar.finish_and_clear();
-    grid.points = rows.into_iter().flatten().collect();
-    Ok(grid)
-}
-
 /// Runs `kinegen map`.
 ///
 /// # Errors
 /// A robot without workspace, a failed figure, or the first file that cannot be written.
 pub fn run(args: &Args) -> Result<()> {
-    match args.robot {
-        RobotName::R0 => run_for(&Reference, args),
-        RobotName::R1 => run_for(&R1, args),
-        RobotName::R2 => run_for(&R2, args),
+    let choice = args.file.clone().map_or_else(|| args.robot.clone(), RobotChoice::File);
+    match choice {
+        RobotChoice::Named(RobotName::R0) => run_for(&Reference, "R0", args),
+        RobotChoice::Named(RobotName::R1) => run_for(&R1, "R1", args),
+        RobotChoice::Named(RobotName::R2) => run_for(&R2, "R2", args),
+        RobotChoice::File(path) => {
+            let robot = interpreted::load(&path)?;
+            crate::with_robot!(&robot, |r| run_for(r, robot.name(), args))
+        }
     }
 }
 
-fn run_for<R, const N: usize, const M: usize>(robot: &R, args: &Args) -> Result<()>
+fn run_for<R, const N: usize, const M: usize>(robot: &R, label: &str, args: &Args) -> Result<()>
 where
     R: ParallelRobot<N, M> + Sync,
     Const<M>: TaskDim,
@@ -450,25 +324,20 @@ where
     let start = Instant::now();
     if let Some(load) = args.load {
         if M == 2 && load.mz.is_some() {
-            bail!("--load takes FX,FY (N) for {}, a point robot: no moment", args.robot.label());
+            bail!("--load takes FX,FY (N) for {label}, a point robot: no moment");
         }
     }
     if args.preload.is_some() && N != M + 1 {
         bail!(
-            "--preload needs exactly one actuator more than task coordinates (R0, R2): {} has {N} \
-             actuators for {M} coordinates, no internal force to preload with",
-            args.robot.label()
+            "--preload needs exactly one actuator more than task coordinates (R0, R2): {label} \
+             has {N} actuators for {M} coordinates, no internal force to preload with"
         );
     }
     let gamma = args.gamma.to_radians();
     let layers = layers(robot, gamma, args);
     let grid = evaluate_grid(robot, gamma, args.resolution as usize, &layers)?;
     let evaluated = start.elapsed();
-    let name = if M == 3 {
-        format!("{} at γ = {}°", args.robot.label(), args.gamma)
-    } else {
-        args.robot.label().to_string()
-    };
+    let name = if M == 3 { format!("{label} at γ = {}°", args.gamma) } else { label.to_string() };
 
     let bases: Vec<[f64; 2]> = robot.chains().iter().map(|c| c.base).collect();
     let figure = |title: String,
@@ -500,7 +369,7 @@ where
     };
     let tau_max = args.tau_max;
     let mut files = vec![
-        File::text("map.csv", csv(&grid)),
+        File::text("map.csv", report::csv(&grid)),
         File::text(
             "map_cond.svg",
             figure(format!("{name} workspace: cond(J)"), "cond(J)", Scale::Log10, &[], &|m| {
@@ -598,13 +467,13 @@ where
     }
     let written = output::write_all(&args.out, &files)?;
 
-    print!("{}", summary(robot, &grid, args, &name));
-    println!("wrote {} files to {}:", written.len(), args.out.display());
+    crate::say!("{}", report::summary(robot, &grid, args, &name));
+    crate::say!("wrote {} files to {}:\n", written.len(), args.out.display());
     for p in &written {
-        println!("  {}", p.display());
+        crate::say!("  {}\n", p.display());
     }
-    println!(
-        "evaluated in {:.3} s, done in {:.3} s",
+    crate::say!(
+        "evaluated in {:.3} s, done in {:.3} s\n",
         evaluated.as_secs_f64(),
         start.elapsed().as_secs_f64()
     );
@@ -616,170 +485,4 @@ const OVERLOADED: RGBColor = RGBColor(232, 128, 128);
 const PRELOAD_FAILS: RGBColor = RGBColor(250, 196, 120);
 const BOTH_FAIL: RGBColor = RGBColor(196, 170, 220);
 
-/// `(exact − sampled) / exact` of the worst-case torque: `≥ 0`, since sampled directions can
-/// only miss the worst one.
-fn gap(m: &Metrics) -> f64 {
-    (m.worst_exact - m.worst) / m.worst_exact
-}
-
-/// `part` of `whole` in percent (0 for none).
-fn share(part: usize, whole: usize) -> f64 {
-    if whole == 0 {
-        0.0
-    } else {
-        100.0 * part as f64 / whole as f64
-    }
-}
-
-/// The counts and ranges of the map, and its values at R0's base centroid or a pose robot's
-/// home `C = 0`.
-fn summary<R, const N: usize, const M: usize>(
-    robot: &R,
-    grid: &Grid,
-    args: &Args,
-    name: &str,
-) -> String
-where
-    R: ParallelRobot<N, M>,
-    Const<M>: TaskDim,
-{
-    let total = grid.points.len();
-    let unreachable = grid.points.iter().filter(|p| **p == Point::Unreachable).count();
-    let singular = grid.points.iter().filter(|p| **p == Point::Singular).count();
-    let reachable = total - unreachable;
-    let regular = reachable - singular;
-    let mut s = format!(
-        "{name} workspace map: {} × {} grid over x {:.2}..{:.2} mm, y {:.2}..{:.2} mm\n\
-         {regular} regular, {singular} singular, {unreachable} unreachable of {total} points\n",
-        grid.nx, grid.ny, grid.x_range.0, grid.x_range.1, grid.y_range.0, grid.y_range.1
-    );
-    let regular: Vec<(usize, &Metrics)> = grid
-        .points
-        .iter()
-        .enumerate()
-        .filter_map(|(i, p)| match p {
-            Point::Regular(m) => Some((i, m)),
-            _ => None,
-        })
-        .collect();
-    let range = |f: &dyn Fn(&Metrics) -> f64| {
-        regular
-            .iter()
-            .map(|(_, m)| f(m))
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)))
-    };
-    let at = |i: usize| grid.centre(i % grid.nx, i / grid.nx);
-    if !regular.is_empty() {
-        let (c0, c1) = range(&|m| m.cond);
-        let (r0, r1) = range(&|m| m.min_arm);
-        let (w0, w1) = range(&|m| m.worst);
-        s += &format!(
-            "over the regular points: cond(J) {c0:.3} .. {c1:.3e}, min |r_i| {r0:.3} .. {r1:.2} mm, \
-             worst-case min-max torque {w0:.2} .. {w1:.3e} N·mm (|F| = {} N)\n",
-            args.force
-        );
-        let (p0, p1) = range(&|m| m.rho);
-        let (e0, e1) = range(&|m| m.worst_exact);
-        let (g0, _) = range(&gap);
-        let (widest, worst_gap) = regular
-            .iter()
-            .map(|&(i, m)| (i, gap(m)))
-            .fold((0, f64::NEG_INFINITY), |b, (i, g)| if g > b.1 { (i, g) } else { b });
-        let p = at(widest);
-        s += &format!(
-            "with τmax = {} N·mm on every actuator: wrench inradius ρ {p0:.4} .. {p1:.4} N, \
-             exact worst-case torque |F|·τmax/ρ {e0:.2} .. {e1:.3e} N·mm\n\
-             sampled ({} directions) vs exact worst case: largest relative difference \
-             (exact − sampled)/exact = {:.4} % at ({:.2}, {:.2}) mm, smallest {:.2e} %\n",
-            args.tau_max,
-            args.directions,
-            100.0 * worst_gap,
-            p.x,
-            p.y,
-            100.0 * g0,
-        );
-        let over = regular.iter().filter(|(_, m)| m.worst > m.worst_exact * (1.0 + 1e-9)).count();
-        if over > 0 {
-            s += &format!(
-                "warning: the sampled worst case exceeds the exact one at {over} points\n"
-            );
-        }
-    }
-    if let Some(load) = args.load {
-        let feasible = regular.iter().filter(|(_, m)| m.rated.is_some_and(|u| u <= 1.0)).count();
-        s += &format!(
-            "rated-feasible for {load} (rated min-max max_i |τ_i|/τmax ≤ 1): {feasible} of \
-             {reachable} reachable points ({:.2} %)\n",
-            share(feasible, reachable)
-        );
-    }
-    if let (Some(load), Some(p)) = (args.load, args.preload) {
-        let count = |f: &dyn Fn(&PreloadCell) -> bool| {
-            regular.iter().filter(|(_, m)| m.preload.as_ref().is_some_and(f)).count()
-        };
-        let feasible = count(&|c| matches!(c, PreloadCell::Feasible(_)));
-        let cause = |k: Infeasibility| count(&|c| *c == PreloadCell::Infeasible(k));
-        s += &format!(
-            "preload {p} N·mm with sign pattern {} for {load}: feasible at {feasible} of \
-             {reachable} reachable points ({:.2} %); infeasible: {} the preload, {} the \
-             ratings, {} not both together\n",
-            args.preload_signs,
-            share(feasible, reachable),
-            cause(Infeasibility::Preload),
-            cause(Infeasibility::Ratings),
-            cause(Infeasibility::PreloadAndRatings),
-        );
-    }
-    let (c, place) =
-        if M == 2 { (centroid(), "the base centroid") } else { (Vector2::zeros(), "home") };
-    let gamma = args.gamma.to_radians();
-    let x = pose::<M>(c, gamma);
-    if let Point::Regular(m) = evaluate(robot, &x, &layers(robot, gamma, args)) {
-        s += &format!(
-            "at {place} C = ({:.2}, {:.2}) mm: cond(J) {:.4}, min |r_i| {:.2} mm, \
-             worst-case min-max torque {:.2} N·mm (exact {:.2}), ρ {:.4} N\n",
-            c.x, c.y, m.cond, m.min_arm, m.worst, m.worst_exact, m.rho
-        );
-    }
-    s
-}
-
-/// One row per grid point; the numeric columns are empty where the point is not regular, the
-/// load and preload columns also when the layer was not asked for.
-fn csv(grid: &Grid) -> String {
-    let mut out = String::from(
-        "ix,iy,x_mm,y_mm,status,cond_j,min_abs_r_mm,worst_min_max_nmm,inradius_n,\
-         worst_exact_nmm,rated_utilisation,preload_status,preload_utilisation\n",
-    );
-    for (i, p) in grid.points.iter().enumerate() {
-        let (ix, iy) = (i % grid.nx, i / grid.nx);
-        let x = grid.centre(ix, iy);
-        let tail = match p {
-            Point::Unreachable => "unreachable,,,,,,,,".to_string(),
-            Point::Singular => "singular,,,,,,,,".to_string(),
-            Point::Regular(m) => {
-                let rated = m.rated.map(|u| u.to_string()).unwrap_or_default();
-                let (status, u) = match m.preload {
-                    None => (String::new(), String::new()),
-                    Some(PreloadCell::Feasible(u)) => ("feasible".to_string(), u.to_string()),
-                    Some(PreloadCell::Infeasible(k)) => (
-                        match k {
-                            Infeasibility::Preload => "preload",
-                            Infeasibility::Ratings => "ratings",
-                            Infeasibility::PreloadAndRatings => "preload_and_ratings",
-                        }
-                        .to_string(),
-                        String::new(),
-                    ),
-                    Some(PreloadCell::NoPattern) => ("no_pattern".to_string(), String::new()),
-                };
-                format!(
-                    "regular,{},{},{},{},{},{rated},{status},{u}",
-                    m.cond, m.min_arm, m.worst, m.rho, m.worst_exact
-                )
-            }
-        };
-        out += &format!("{ix},{iy},{},{},{tail}\n", x.x, x.y);
-    }
-    out
-}
+pub use report::gap;

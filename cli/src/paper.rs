@@ -17,11 +17,14 @@ use kinegen::distribution::{distribute, max_abs, Method};
 use kinegen::nalgebra::{Matrix2, Vector2, Vector3};
 use kinegen::ParallelRobot;
 
+use crate::interpreted;
 use crate::output::{self, File};
+use crate::plot::{self, XAxis};
 use crate::ratings;
-use crate::robots::{centroid, Reference};
+use crate::robots::{centroid, parse_robot, Reference, RobotChoice, RobotName, R1, R2};
 
 pub mod active;
+mod custom;
 mod fig3;
 mod figures;
 pub mod rated;
@@ -32,13 +35,20 @@ pub mod speed;
 /// Arguments of `kinegen paper`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Directory for the CSV, the table and the SVG figures (created if missing).
-    #[arg(long, default_value = "target/paper")]
+    /// The robot: r0 (the paper's table and every figure), or r1, r2 or a TOML description (the
+    /// paper's two paths scaled to its workspace: centred on the base centroid c, scaled by the
+    /// radius of the largest disk about c every chain reaches relative to R0's, 169.06 mm; a pose
+    /// robot at γ = 0 under a pure force).
+    #[arg(long, value_name = "r0|r1|r2|FILE", default_value = "r0", value_parser = parse_robot)]
+    pub robot: RobotChoice,
+    /// Directory for the CSV, the table and the SVG figures (created if missing; a relative
+    /// path is taken from the current directory).
+    #[arg(long, value_name = "DIR", default_value = "kinegen-out/paper")]
     pub out: PathBuf,
-    /// Samples on the circular path (the paper's setting and the default: 360).
+    /// Samples on the circular path (360 is the paper's setting).
     #[arg(long, default_value_t = 360, value_parser = clap::value_parser!(u32).range(3..=1_000_000))]
     pub samples: u32,
-    /// Samples per pass of the repeated linear path, end points included (default: 100).
+    /// Samples per pass of the repeated linear path, end points included.
     #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u32).range(2..=1_000_000))]
     pub line_samples: u32,
     /// Also run the circle in motion: R0 with moving masses at rest and at lap periods of 4, 2,
@@ -99,7 +109,8 @@ pub struct Sample {
     pub x: Vector2<f64>,
     /// External load (N).
     pub f: Vector2<f64>,
-    /// The position along the path the figures use as abscissa (degrees or sample number).
+    /// The position along the path the figures use as abscissa: the angle on the circle (deg),
+    /// or on the line `p + t` in pass `p` (0-based) at the fraction `t` of the pass travelled.
     pub along: f64,
 }
 
@@ -113,6 +124,8 @@ pub struct PathDef {
     pub along_desc: &'static str,
     /// Where passes change (figure markers).
     pub markers: Vec<f64>,
+    /// The x axis of the figures.
+    pub axis: XAxis,
     /// The samples in path order.
     pub samples: Vec<Sample>,
     /// The paper's Table I row for this path.
@@ -123,12 +136,17 @@ pub struct PathDef {
 
 /// The circular path: diameter 100 mm about `c`, `n` samples, `F = [1, 1]` N.
 pub fn circle(n: usize) -> PathDef {
-    let c = centroid();
+    circle_at(n, centroid(), 1.0)
+}
+
+/// The circle of [`circle`] scaled by `scale` about `centre` (mm): diameter `100·scale` mm.
+pub fn circle_at(n: usize, centre: Vector2<f64>, scale: f64) -> PathDef {
+    let radius = 50.0 * scale;
     let samples = (0..n)
         .map(|k| {
             let t = std::f64::consts::TAU * k as f64 / n as f64;
             Sample {
-                x: c + 50.0 * Vector2::new(t.cos(), t.sin()),
+                x: centre + radius * Vector2::new(t.cos(), t.sin()),
                 f: Vector2::new(1.0, 1.0),
                 along: t.to_degrees(),
             }
@@ -136,9 +154,13 @@ pub fn circle(n: usize) -> PathDef {
         .collect();
     PathDef {
         key: "circle",
-        title: format!("circle: diameter 100 mm about c, {n} samples, F = [1, 1] N"),
+        title: format!(
+            "circle: diameter {} mm about c, {n} samples, F = [1, 1] N",
+            plot::number(2.0 * radius)
+        ),
         along_desc: "angle on the circle from +x (deg)",
         markers: Vec::new(),
+        axis: XAxis::Turn,
         samples,
         paper: PAPER_CIRCLE,
         figure: 5,
@@ -148,28 +170,45 @@ pub fn circle(n: usize) -> PathDef {
 /// The repeated linear path: `x` from 150 to 250 mm at `y = c.y`, forward, back, forward, back,
 /// `per_pass` samples each (end points included), `F = [1, 0], [0, −1], [−1, 0], [0, −1]` N.
 pub fn repeated_line(per_pass: usize) -> PathDef {
-    let y = centroid().y;
+    repeated_line_at(per_pass, centroid(), 1.0)
+}
+
+/// The line of [`repeated_line`] scaled by `scale` about `centre` (mm): `x` from
+/// `centre.x − 50·scale` to `centre.x + 50·scale` at `y = centre.y`.
+pub fn repeated_line_at(per_pass: usize, centre: Vector2<f64>, scale: f64) -> PathDef {
+    let (x0, length) = (centre.x - 50.0 * scale, 100.0 * scale);
     let loads = [[1.0, 0.0], [0.0, -1.0], [-1.0, 0.0], [0.0, -1.0]];
     let mut samples = Vec::with_capacity(4 * per_pass);
     for (pass, f) in loads.iter().enumerate() {
         for k in 0..per_pass {
-            let s = k as f64 / (per_pass - 1) as f64;
-            let s = if pass % 2 == 0 { s } else { 1.0 - s };
+            let t = k as f64 / (per_pass - 1) as f64;
+            let s = if pass % 2 == 0 { t } else { 1.0 - t };
             samples.push(Sample {
-                x: Vector2::new(150.0 + 100.0 * s, y),
+                x: Vector2::new(x0 + length * s, centre.y),
                 f: Vector2::new(f[0], f[1]),
-                along: samples.len() as f64,
+                along: pass as f64 + t,
             });
         }
     }
     PathDef {
         key: "line",
         title: format!(
-            "repeated line: x 150 → 250 mm at y = c.y, 4 passes × {per_pass} samples, \
-             F = [1, 0], [0, −1], [−1, 0], [0, −1] N"
+            "repeated line: x {} → {} mm at y = c.y, 4 passes × {per_pass} samples, \
+             F = [1, 0], [0, −1], [−1, 0], [0, −1] N",
+            plot::number(x0),
+            plot::number(x0 + length)
         ),
-        along_desc: "sample (passes: F = [1,0], [0,-1], [-1,0], [0,-1] N)",
-        markers: (1..4).map(|p| (p * per_pass) as f64 - 0.5).collect(),
+        along_desc: "x (mm), pass by pass",
+        markers: vec![1.0, 2.0, 3.0],
+        axis: XAxis::Passes {
+            from: x0,
+            to: x0 + length,
+            // With the minus sign the titles use.
+            labels: loads
+                .iter()
+                .map(|f| format!("F = [{}, {}] N", f[0], f[1]).replace('-', "−"))
+                .collect(),
+        },
         samples,
         paper: PAPER_LINE,
         figure: 6,
@@ -213,12 +252,18 @@ pub fn solve(path: &PathDef) -> Result<Solved> {
     for (s, sample) in path.samples.iter().enumerate() {
         let mut row = [Vector3::zeros(); 4];
         for (slot, (method, _)) in row.iter_mut().zip(METHODS) {
-            *slot = distribute(&Reference, &sample.x, &sample.f, method).with_context(|| {
-                format!(
-                    "{} sample {s} at ({:.3}, {:.3}) mm, method {method}",
-                    path.key, sample.x.x, sample.x.y
-                )
-            })?;
+            *slot = distribute(&Reference, &sample.x, &sample.f, method)
+                .map_err(|e| anyhow::anyhow!(output::distribution_message(&e)))
+                .with_context(|| {
+                    format!(
+                        "{} sample {} of {} at ({:.3}, {:.3}) mm, method {method}",
+                        path.key,
+                        s + 1,
+                        path.samples.len(),
+                        sample.x.x,
+                        sample.x.y
+                    )
+                })?;
         }
         tau.push(row);
     }
@@ -277,6 +322,18 @@ fn eigenvalues(m: &Matrix2<f64>) -> [f64; 2] {
 /// A failed distribution or stiffness evaluation (nothing is written then), or the first file
 /// that cannot be written.
 pub fn run(args: &Args) -> Result<()> {
+    match &args.robot {
+        RobotChoice::Named(RobotName::R0) => run_r0(args),
+        RobotChoice::Named(RobotName::R1) => custom::run(&R1, "R1", args),
+        RobotChoice::Named(RobotName::R2) => custom::run(&R2, "R2", args),
+        RobotChoice::File(path) => {
+            let robot = interpreted::load(path)?;
+            crate::with_robot!(&robot, |r| custom::run(r, robot.name(), args))
+        }
+    }
+}
+
+fn run_r0(args: &Args) -> Result<()> {
     let start = Instant::now();
     let paths = [circle(args.samples as usize), repeated_line(args.line_samples as usize)];
     let solved = paths.iter().map(solve).collect::<Result<Vec<_>>>()?;
@@ -324,14 +381,14 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let computed = start.elapsed();
 
-    print!("{table}");
+    crate::say!("{table}");
     let written = output::write_all(&args.out, &files)?;
-    println!("\nwrote {} files to {}:", written.len(), args.out.display());
+    crate::say!("\nwrote {} files to {}:\n", written.len(), args.out.display());
     for p in &written {
-        println!("  {}", p.display());
+        crate::say!("  {}\n", p.display());
     }
-    println!(
-        "computed in {:.0} ms, done in {:.0} ms",
+    crate::say!(
+        "computed in {:.0} ms, done in {:.0} ms\n",
         computed.as_secs_f64() * 1e3,
         start.elapsed().as_secs_f64() * 1e3
     );

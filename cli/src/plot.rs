@@ -3,10 +3,12 @@
 //! emitted as SVG `<text>` and laid out by the viewer).
 
 use anyhow::{anyhow, Result};
-use kinegen::nalgebra::Vector2;
+use kinegen::nalgebra::{SVector, Vector2};
 use kinegen::{ChainGeometry, ParallelRobot};
 use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// Plot colours (the Tableau 10 palette), one per method or per series.
 pub const PALETTE: [RGBColor; 6] = [
@@ -19,6 +21,11 @@ pub const PALETTE: [RGBColor; 6] = [
 ];
 
 const FONT: &str = "sans-serif";
+
+mod axis;
+
+use axis::{log_ticks, power_label, Ticked};
+pub use axis::{nice_ticks, number, number_with, XAxis};
 
 /// One curve of a line chart.
 pub struct Series {
@@ -42,8 +49,13 @@ pub struct Panel {
     pub y_desc: String,
     /// The curves.
     pub series: Vec<Series>,
-    /// x positions of thin grey vertical lines (e.g. where a path's pass changes).
+    /// x positions of thin grey vertical lines (e.g. where a path's pass changes); the curves
+    /// break there.
     pub markers: Vec<f64>,
+    /// What the x axis shows.
+    pub x_axis: XAxis,
+    /// A logarithmic y axis (the points keep their own values, which must be positive).
+    pub y_log: bool,
 }
 
 /// Renders `panels` stacked vertically under a figure title and one legend strip shared by all
@@ -123,23 +135,65 @@ fn draw_legend(area: &DrawingArea<SVGBackend<'_>, Shift>, rows: &[Vec<&Series>])
     Ok(())
 }
 
+/// `points` split where the curve jumps: across a marker, and where one step exceeds a tenth of
+/// the panel's height (a discontinuity, drawn as a break, not as a steep line; a continuous curve
+/// sampled as finely as the paths are moves by far less per step).
+fn pieces(points: &[(f64, f64)], markers: &[f64], height: f64) -> Vec<Vec<(f64, f64)>> {
+    let mut out: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+    for (k, &p) in points.iter().enumerate() {
+        if k > 0 {
+            let q = points[k - 1];
+            let across = markers.iter().any(|&m| (q.0 <= m && m <= p.0) || (p.0 <= m && m <= q.0));
+            let jump = (p.1 - q.1).abs() > 0.1 * height;
+            if across || jump || !p.1.is_finite() {
+                out.push(Vec::new());
+            }
+        }
+        if p.1.is_finite() {
+            if let Some(last) = out.last_mut() {
+                last.push(p);
+            }
+        }
+    }
+    out.retain(|piece| !piece.is_empty());
+    out
+}
+
 fn draw_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, panel: &Panel) -> Result<()> {
-    let (x_range, y_range) = bounds(panel.series.iter().flat_map(|s| s.points.iter().copied()));
-    let y_range = pad(y_range, 0.05);
+    let forward = |y: f64| if panel.y_log { y.log10() } else { y };
+    let points = |s: &Series| -> Vec<(f64, f64)> {
+        s.points.iter().map(|&(x, y)| (x, forward(y))).collect()
+    };
+    let all: Vec<(f64, f64)> = panel.series.iter().flat_map(points).collect();
+    let (x_range, y_data) = bounds(all.iter().copied());
+    let x_range = panel.x_axis.range(x_range);
+    let passes = matches!(panel.x_axis, XAxis::Passes { .. });
+    // Room above the curves for the pass captions.
+    let y_range = if passes {
+        (y_data.0 - 0.05 * (y_data.1 - y_data.0), y_data.1 + 0.16 * (y_data.1 - y_data.0))
+    } else {
+        pad(y_data, 0.05)
+    };
+    let y_ticks = if panel.y_log { log_ticks(y_range) } else { nice_ticks(y_range, 6) };
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, (FONT, 16))
         .margin(8)
         .margin_right(20)
         .x_label_area_size(36)
         .y_label_area_size(64)
-        .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
+        .build_cartesian_2d(
+            Ticked { lo: x_range.0, hi: x_range.1, ticks: panel.x_axis.ticks(x_range) },
+            Ticked { lo: y_range.0, hi: y_range.1, ticks: y_ticks },
+        )
         .map_err(draw_error)?;
+    let y_label = |v: &f64| if panel.y_log { power_label(*v) } else { number(*v) };
     chart
         .configure_mesh()
         .x_desc(panel.x_desc.as_str())
         .y_desc(panel.y_desc.as_str())
-        .light_line_style(RGBColor(235, 235, 235))
-        .max_light_lines(4)
+        .bold_line_style(RGBColor(232, 232, 232))
+        .x_label_formatter(&|u| panel.x_axis.label(*u))
+        .y_label_formatter(&y_label)
         .label_style((FONT, 12))
         .axis_desc_style((FONT, 13))
         .draw()
@@ -152,47 +206,72 @@ fn draw_panel(area: &DrawingArea<SVGBackend<'_>, Shift>, panel: &Panel) -> Resul
             ))
             .map_err(draw_error)?;
     }
+    if let XAxis::Passes { labels, .. } = &panel.x_axis {
+        let style = TextStyle::from((FONT, 12).into_font())
+            .color(&RGBColor(90, 90, 90))
+            .pos(Pos::new(HPos::Center, VPos::Top));
+        for (p, label) in labels.iter().enumerate() {
+            let arrow = if p % 2 == 0 { "→" } else { "←" };
+            let text = format!("pass {} {arrow}  {label}", p + 1);
+            chart
+                .draw_series([Text::new(text, (p as f64 + 0.5, y_range.1), style.clone())])
+                .map_err(draw_error)?;
+        }
+    }
+    let height = y_data.1 - y_data.0;
     for s in &panel.series {
         let style = s.color.stroke_width(2);
-        if s.dashed {
-            chart
-                .draw_series(DashedLineSeries::new(s.points.iter().copied(), 6, 4, style))
-                .map_err(draw_error)?;
-        } else {
-            chart
-                .draw_series(LineSeries::new(s.points.iter().copied(), style))
-                .map_err(draw_error)?;
+        for piece in pieces(&points(s), &panel.markers, height) {
+            if s.dashed {
+                chart.draw_series(DashedLineSeries::new(piece, 6, 4, style)).map_err(draw_error)?;
+            } else {
+                chart.draw_series(LineSeries::new(piece, style)).map_err(draw_error)?;
+            }
         }
     }
     Ok(())
 }
 
-/// Renders the robot over a path: the base triangle and joints, the path, and the chains drawn
-/// at each of `poses` (end-effector positions, mm), in true proportions.
+/// Renders the robot over a path: the base outline and joints, the path of the end point `C`
+/// (mm), and the chains drawn at each of `poses` (task coordinates), in true proportions. For a
+/// pose robot the platform is drawn through the attachment points.
 ///
 /// # Errors
 /// A plotters drawing error.
-pub fn robot_over_path<R: ParallelRobot<3, 2>>(
+pub fn robot_over_path<R, const N: usize, const M: usize>(
     title: &str,
     robot: &R,
     path: &[Vector2<f64>],
-    poses: &[(Vector2<f64>, String)],
-) -> Result<String> {
+    poses: &[(SVector<f64, M>, String)],
+) -> Result<String>
+where
+    R: ParallelRobot<N, M>,
+{
     let chains = robot.chains();
-    let elbows: Vec<[Vector2<f64>; 3]> =
+    let elbows: Vec<[Vector2<f64>; N]> =
         poses.iter().map(|(x, _)| robot.passive_joints(x)).collect();
+    let ends: Vec<[Vector2<f64>; N]> =
+        poses.iter().map(|(x, _)| robot.attachment_points(x)).collect();
     let all = chains
         .iter()
         .map(|c| (c.base[0], c.base[1]))
-        .chain(path.iter().chain(poses.iter().map(|(x, _)| x)).map(|p| (p.x, p.y)))
-        .chain(elbows.iter().flatten().map(|p| (p.x, p.y)));
+        .chain(path.iter().map(|p| (p.x, p.y)))
+        .chain(ends.iter().chain(&elbows).flatten().map(|p| (p.x, p.y)));
     robot_chart(title, all, |chart| {
         draw_base(chart, &chains)?;
-        for (k, ((x, label), b)) in poses.iter().zip(&elbows).enumerate() {
+        link_legend(chart)?;
+        for (k, (((x, label), b), p)) in poses.iter().zip(&elbows).zip(&ends).enumerate() {
             let color = PALETTE[k % PALETTE.len()];
-            draw_pose(chart, &chains, x, b, color)?;
+            draw_pose(chart, &chains, p, b, color)?;
+            if M == 3 {
+                let mut outline: Vec<(f64, f64)> = p.iter().map(|p| (p.x, p.y)).collect();
+                outline.push(outline[0]);
+                chart
+                    .draw_series(LineSeries::new(outline, color.stroke_width(1)))
+                    .map_err(draw_error)?;
+            }
             chart
-                .draw_series([Circle::new((x.x, x.y), 5, color.filled())])
+                .draw_series([Circle::new((x[0], x[1]), 5, color.filled())])
                 .map_err(draw_error)?
                 .label(label.as_str())
                 .legend(move |(x, y)| {
@@ -255,6 +334,8 @@ pub fn robot_chart_at(
             .configure_mesh()
             .x_desc("x (mm)")
             .y_desc("y (mm)")
+            .x_label_formatter(&|v| number(*v))
+            .y_label_formatter(&|v| number(*v))
             .light_line_style(RGBColor(240, 240, 240))
             .max_light_lines(4)
             .label_style((FONT, 12))
@@ -302,22 +383,43 @@ pub fn draw_base(chart: &mut RobotChart<'_, '_>, chains: &[ChainGeometry]) -> Re
     Ok(())
 }
 
+/// Legend entries for the line styles of [`draw_pose`]: solid proximal links, dashed distal ones.
+///
+/// # Errors
+/// A plotters drawing error.
+pub fn link_legend(chart: &mut RobotChart<'_, '_>) -> Result<()> {
+    let grey = RGBColor(90, 90, 90);
+    chart
+        .draw_series(LineSeries::new(std::iter::empty::<(f64, f64)>(), grey))
+        .map_err(draw_error)?
+        .label("solid: proximal links A_i B_i")
+        .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], grey.stroke_width(3)));
+    chart
+        .draw_series(LineSeries::new(std::iter::empty::<(f64, f64)>(), grey))
+        .map_err(draw_error)?
+        .label("dashed: distal links B_i P_i")
+        .legend(move |(x, y)| {
+            DashedPathElement::new([(x, y), (x + 18, y)], 5, 3, grey.stroke_width(2))
+        });
+    Ok(())
+}
+
 /// One pose of the robot in `color`: proximal links solid from `A_i` to the elbows `b` (mm),
-/// distal links dashed from the elbows to the end point `x` (mm), the elbows as dots.
+/// distal links dashed from the elbows to their ends `p` (mm: the end point `C` for a point
+/// robot, the attachment points for a pose robot), the elbows as dots.
 ///
 /// # Errors
 /// A plotters drawing error.
 pub fn draw_pose(
     chart: &mut RobotChart<'_, '_>,
     chains: &[ChainGeometry],
-    x: &Vector2<f64>,
-    b: &[Vector2<f64>; 3],
+    p: &[Vector2<f64>],
+    b: &[Vector2<f64>],
     color: RGBColor,
 ) -> Result<()> {
-    let c = (x.x, x.y);
-    for (chain, b) in chains.iter().zip(b) {
+    for ((chain, b), p) in chains.iter().zip(b).zip(p) {
         let a = (chain.base[0], chain.base[1]);
-        let b = (b.x, b.y);
+        let (b, c) = ((b.x, b.y), (p.x, p.y));
         chart.draw_series(LineSeries::new([a, b], color.stroke_width(3))).map_err(draw_error)?;
         chart
             .draw_series(DashedLineSeries::new([b, c], 5, 3, color.stroke_width(2)))

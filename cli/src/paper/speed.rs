@@ -13,7 +13,7 @@ use kinegen::reference::LoadedR0;
 
 use super::{PathDef, METHODS};
 use crate::output::File;
-use crate::plot::{self, Panel};
+use crate::plot::{self, Panel, XAxis};
 
 /// Lap periods (s), from at rest (an infinite period: the static problem) to fast.
 pub const PERIODS: [f64; 6] = [f64::INFINITY, 4.0, 2.0, 1.0, 0.5, 0.25];
@@ -124,8 +124,10 @@ pub fn figures(path: &PathDef, laps: &[Lap]) -> Result<Vec<File>> {
         title: "peak of max_i |τ_i| along the circle".to_string(),
         x_desc: "end-effector speed (mm/s)".to_string(),
         y_desc: "peak (N·mm)".to_string(),
-        series: series(&|m| laps.iter().map(|l| (l.speed, l.peaks()[m])).collect()),
+        series: series(&[0, 1, 2, 3], &|m| laps.iter().map(|l| (l.speed, l.peaks()[m])).collect()),
         markers: Vec::new(),
+        x_axis: XAxis::Plain,
+        y_log: false,
     };
     let growth = plot::line_chart(
         "The circle in motion: peak torque against speed (R0 with masses, F = [1, 1] N)",
@@ -139,20 +141,24 @@ pub fn figures(path: &PathDef, laps: &[Lap]) -> Result<Vec<File>> {
         title: format!("max_i |τ_i| per method, lap of {} s ({:.0} mm/s)", fast.period, fast.speed),
         x_desc: path.along_desc.to_string(),
         y_desc: "max_i |τ_i| (N·mm)".to_string(),
-        series: series(&|m| {
+        series: series(&[0, 1, 2, 3], &|m| {
             along.iter().zip(&fast.tau).map(|(&a, row)| (a, max_abs(&row[m]))).collect()
         }),
         markers: Vec::new(),
+        x_axis: path.axis.clone(),
+        y_log: false,
     };
     let torque_panels: Vec<Panel> = (0..3)
         .map(|i| Panel {
             title: format!("actuator {}", i + 1),
             x_desc: path.along_desc.to_string(),
             y_desc: format!("τ{} (N·mm)", i + 1),
-            series: series(&|m| {
+            series: series(&[0, 1, 2, 3], &|m| {
                 along.iter().zip(&fast.tau).map(|(&a, row)| (a, row[m][i])).collect()
             }),
             markers: Vec::new(),
+            x_axis: path.axis.clone(),
+            y_log: false,
         })
         .collect();
     let mut panels = vec![lap];

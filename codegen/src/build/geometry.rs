@@ -8,10 +8,11 @@ use std::path::Path;
 use quote::quote;
 
 use super::description::{self, diagnostic};
+use super::interpreted::{Tape, F64};
 use crate::error::Error;
 use crate::front::{self, Item, RawValue};
 use crate::kinematics::Kinematics;
-use crate::lower::{lower, Program};
+use crate::lower::lower;
 use crate::model::{RuntimeExpr, ValidRobot, Value};
 
 /// Every geometric number of a TOML description (bases, link lengths, platform attachments) as a
@@ -19,7 +20,8 @@ use crate::model::{RuntimeExpr, ValidRobot, Value};
 ///
 /// The parameters are numbered chain by chain: base `x`, base `y`, proximal, distal, and for the
 /// pose task platform `x`, `y` (so `P = 4N` or `6N`), named `chain 1 base x` and so on, in mm.
-/// Evaluation interprets the same straight-line programs the generator would emit, in `f64`.
+/// Evaluation runs the same straight-line programs the generator would emit, as [`Tape`]s in
+/// `f64`.
 #[derive(Clone, Debug)]
 pub struct GeometryModel {
     source: String,
@@ -29,12 +31,9 @@ pub struct GeometryModel {
     nominal: Vec<f64>,
     /// Where each parameter's number is written in `source`.
     spans: Vec<Range<usize>>,
-    /// Symbol indices of the task coordinates and of the parameters in the programs.
-    input: Vec<usize>,
-    params: Vec<usize>,
-    symbols: usize,
-    angles: Program,
-    jacobian: Program,
+    /// The tapes of `θ` and `∂θ/∂p`, whose inputs are the task coordinates then the parameters.
+    angles: Tape,
+    jacobian: Tape,
 }
 
 impl GeometryModel {
@@ -105,12 +104,14 @@ impl GeometryModel {
         let jacobian_out: Vec<_> = k.ik_parameter_jacobian.iter().flatten().copied().collect();
         let angles = lower(&k.pool, &angles_out);
         let jacobian = lower(&k.pool, &jacobian_out);
-        let index = |id| k.pool.as_symbol(id).expect("a symbol").index();
-        let input = k.input.iter().map(|&id| index(id)).collect();
-        let params: Vec<usize> =
-            k.params[..k.geometry_params].iter().map(|(id, _)| index(*id)).collect();
-        debug_assert_eq!(params.len(), nominal.len());
-        let symbols = k.pool.symbol_count();
+        let symbol = |id| k.pool.as_symbol(id).expect("a symbol");
+        let inputs: Vec<_> = k
+            .input
+            .iter()
+            .map(|&id| symbol(id))
+            .chain(k.params[..k.geometry_params].iter().map(|(id, _)| symbol(*id)))
+            .collect();
+        debug_assert_eq!(inputs.len(), k.input.len() + nominal.len());
         Ok(GeometryModel {
             source: source.to_string(),
             chains: robot.chains.len(),
@@ -118,11 +119,8 @@ impl GeometryModel {
             names,
             nominal,
             spans,
-            input,
-            params,
-            symbols,
-            angles,
-            jacobian,
+            angles: Tape::compile(&angles, &inputs),
+            jacobian: Tape::compile(&jacobian, &inputs),
         })
     }
 
@@ -151,7 +149,7 @@ impl GeometryModel {
     /// # Panics
     /// If `p` does not have one value per parameter or `x` one per task coordinate.
     pub fn angles(&self, p: &[f64], x: &[f64]) -> Vec<f64> {
-        self.angles.run(&self.values(p, x))
+        self.run(&self.angles, p, x)
     }
 
     /// `∂θ/∂p` at `x` (rad/mm), `N × P` row-major.
@@ -159,7 +157,7 @@ impl GeometryModel {
     /// # Panics
     /// As [`angles`](Self::angles).
     pub fn angle_jacobian(&self, p: &[f64], x: &[f64]) -> Vec<f64> {
-        self.jacobian.run(&self.values(p, x))
+        self.run(&self.jacobian, p, x)
     }
 
     /// The description with every parameter's number replaced by `p` (shortest round-trip
@@ -183,17 +181,14 @@ impl GeometryModel {
         out
     }
 
-    fn values(&self, p: &[f64], x: &[f64]) -> Vec<f64> {
-        assert_eq!(p.len(), self.params.len(), "one value per parameter");
-        assert_eq!(x.len(), self.input.len(), "one value per task coordinate");
-        let mut v = vec![0.0; self.symbols];
-        for (&s, &value) in self.input.iter().zip(x) {
-            v[s] = value;
-        }
-        for (&s, &value) in self.params.iter().zip(p) {
-            v[s] = value;
-        }
-        v
+    fn run(&self, tape: &Tape, p: &[f64], x: &[f64]) -> Vec<f64> {
+        assert_eq!(p.len(), self.nominal.len(), "one value per parameter");
+        assert_eq!(x.len(), self.dimension, "one value per task coordinate");
+        let inputs: Vec<f64> = x.iter().chain(p).copied().collect();
+        let mut scratch = vec![0.0; tape.slots()];
+        let mut out = vec![0.0; tape.outputs()];
+        tape.eval::<F64>(&inputs, &mut scratch, &mut out);
+        out
     }
 }
 

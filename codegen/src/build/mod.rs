@@ -38,9 +38,17 @@
 //! [`compile_robot_or_report`] (or [`crate::Error::report_to_cargo`] after a [`Builder`])
 //! hands them to Cargo as `cargo::error=` instructions: the build fails with
 //! `robot.toml:line:column: message` lines and no panic.
+//!
+//! # Evaluating a description without compiling it
+//! [`Interpreted::load`] reads the same description and compiles every generated method's
+//! straight-line program to a [`Tape`] that runs in any scalar ([`Arithmetic`]), for tools that
+//! meet a robot only at run time (`kinegen map ROBOT.toml`). Every value must be a number.
+//! [`GeometryModel`] turns every geometric number into a parameter and evaluates the actuator
+//! angles and their parameter Jacobian, for `kinegen calibrate ROBOT.toml SAMPLES.csv`.
 
 mod description;
 mod geometry;
+mod interpreted;
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -50,6 +58,8 @@ use std::sync::Mutex;
 use proc_macro2::TokenStream;
 use quote::{quote, ToTokens};
 use syn::ext::IdentExt;
+
+pub use interpreted::{Arithmetic, Interpreted, InterpretedChain, Tape, F64};
 
 use crate::error::Error;
 

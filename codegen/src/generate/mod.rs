@@ -39,7 +39,7 @@ pub fn functions(robot: &ValidRobot) -> Vec<GeneratedFunction> {
     METHODS.iter().map(|method| GeneratedFunction { method, program: program(&mut k, method) }).collect()
 }
 
-fn program(k: &mut Kinematics, method: &Method) -> Program {
+pub(crate) fn program(k: &mut Kinematics, method: &Method) -> Program {
     let outputs = (method.outputs)(k);
     lowered(k, &outputs)
 }
