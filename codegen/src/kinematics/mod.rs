@@ -152,17 +152,9 @@ impl Kinematics {
                 let jg = lin_sub(&mut pool, q[0], c.jacobian_row[1], q[1], c.jacobian_row[0]);
                 c.jacobian_row.push(jg);
             }
-            // H_k[i][p] = ∂²θ_i/∂X_k∂X_p is symmetric in (k, p): differentiate the upper
-            // triangle and mirror it, so CSE does not have to prove the two paths equal.
-            let m = input.len();
-            let mut h = vec![vec![pool.constant(0.0); m]; m];
-            for (k, &xk) in input.iter().enumerate() {
-                for (p, &jp) in c.jacobian_row.iter().enumerate().skip(k) {
-                    h[k][p] = pool.diff(jp, xk);
-                    h[p][k] = h[k][p];
-                }
+            if let Some(q) = q {
+                c.hessian = pose_hessian(&mut pool, &c.hessian, &c.jacobian_row, q);
             }
-            c.hessian = h;
             c.platform_offset = q;
             c.base = [ax, ay];
             c.lengths = [a, b];
@@ -363,6 +355,7 @@ fn build_chain(
             p.mul(num, inv_d2h)
         })
         .to_vec();
+    let hessian = point_hessian(p, [dx, dy], [dx2, dy2], [hh, rest, g], [a2, diff], sigma, inv_d2h);
     // f_i = τ_i / r_i = −σ·b·τ_i / H.
     let inv_r = p.recip(r);
     let line_force = p.mul(tau, inv_r);
@@ -371,7 +364,7 @@ fn build_chain(
     let moment = p.sub(cs1, cs0);
     ChainExprs {
         attachment: c,
-        hessian: Vec::new(),
+        hessian,
         line_force,
         line: [s[0], s[1], moment],
         passive,
@@ -387,6 +380,72 @@ fn build_chain(
         link_angle,
         jacobian_row,
     }
+}
+
+/// `∂J_i/∂P` of a point-task row `J_i = (H·perp(d) − σρ·d)/w`, `w = D²H`, `ρ = D² − g`, in
+/// closed form (docs/model.md §3): `[[ν dx² − μ dx dy − β, μ dx² + ν dx dy + α], [same, ν dy² +
+/// μ dx dy − β]]` with `α = 1/D²`, `β = σρ/w`, `μ = −2α²` and
+/// `ν = −(σ/w)((a² − b²)α − ρ(a² − g)/H²)`.
+///
+/// Symbolic differentiation of `J_i` gets the same values, but as `∂n/w − n·∂w/w²` with two
+/// gradients per entry; this form shares four scalars between the three distinct entries and
+/// reuses `J`'s reciprocal `1/w` for `1/D²` and `1/H`.
+fn point_hessian(
+    p: &mut ExprPool,
+    d: [ExprId; 2],
+    d_sq: [ExprId; 2],
+    [hh, rest, g]: [ExprId; 3],
+    [a2, a2_b2]: [ExprId; 2],
+    sigma: f64,
+    inv_w: ExprId,
+) -> Vec<Vec<ExprId>> {
+    let dxdy = p.mul(d[0], d[1]);
+    let alpha = p.mul(hh, inv_w);
+    let sig = p.constant(sigma);
+    let srest = p.mul(sig, rest);
+    let beta = p.mul(srest, inv_w);
+    let alpha2 = p.powi(alpha, 2);
+    let m2 = p.constant(-2.0);
+    let mu = p.mul(m2, alpha2);
+    // Hash-consing makes this `D²` of the caller.
+    let d2 = p.add(d_sq[0], d_sq[1]);
+    let inv_h = p.mul(d2, inv_w);
+    let inv_h2 = p.powi(inv_h, 2);
+    let a2g = p.sub(a2, g);
+    let ra = p.mul(rest, a2g);
+    let rah = p.mul(ra, inv_h2);
+    let ab = p.mul(a2_b2, alpha);
+    let inner = p.sub(ab, rah);
+    let nsig = p.constant(-sigma);
+    let nsw = p.mul(nsig, inv_w);
+    let nu = p.mul(nsw, inner);
+    let mxy = p.mul(mu, dxdy);
+    let ndx = p.mul(nu, d_sq[0]);
+    let ndy = p.mul(nu, d_sq[1]);
+    let xx = p.sub(ndx, mxy);
+    let xx = p.sub(xx, beta);
+    let yy = p.add(ndy, mxy);
+    let yy = p.sub(yy, beta);
+    let mdx = p.mul(mu, d_sq[0]);
+    let nxy = p.mul(nu, dxdy);
+    let xy = p.add(mdx, nxy);
+    let xy = p.add(xy, alpha);
+    vec![vec![xx, xy], vec![xy, yy]]
+}
+
+/// The pose task's `∂J_i/∂X` from the point-task one `hp = ∂J_i/∂P` by the chain rule, with
+/// `∂P/∂γ = perp(q)` and `∂perp(q)/∂γ = −q`: `H[k][γ] = hp[k]·perp(q)` for `k ∈ {x, y}` and
+/// `H[γ][γ] = perp(q)ᵀ hp perp(q) − J_P·q`.
+fn pose_hessian(p: &mut ExprPool, hp: &[Vec<ExprId>], j: &[ExprId], q: [ExprId; 2]) -> Vec<Vec<ExprId>> {
+    let kg = [0, 1].map(|k| lin_sub(p, hp[k][1], q[0], hp[k][0], q[1]));
+    let curv = lin_sub(p, kg[1], q[0], kg[0], q[1]);
+    let jq = lin(p, j[0], q[0], j[1], q[1]);
+    let gg = p.sub(curv, jq);
+    vec![
+        vec![hp[0][0], hp[0][1], kg[0]],
+        vec![hp[1][0], hp[1][1], kg[1]],
+        vec![kg[0], kg[1], gg],
+    ]
 }
 
 /// `k1·v1 + k2·v2`.
