@@ -2,19 +2,20 @@
 # Instructions per evaluation under callgrind, loop overhead subtracted, and the divisions,
 # square roots and calls in each sweep's machine code. See README.md.
 #
-#   bench/callgrind.sh [REPS] [FUNCTION[:METHOD] ...]      (default: 100 j jh k)
+#   bench/callgrind.sh [REPS] [FUNCTION[:METHOD] ...]      (default: 100 j jh k j:wf jh:wf k:wf)
 #
 # FUNCTION is R0's `ik j jh k minmax` or R1's `r1j r1jh r1k`; R1's are measured against the
 # `r1none` loop (`r1none:x4` for lanes), R0's against `none` (`none:x4`).
 #
-# BIN overrides the binary (default target/release/callgrind_loop, built if missing).
+# BIN overrides the binary (default $CARGO_TARGET_DIR/release/callgrind_loop, or target/…; built if
+# missing). METHOD `wf` is wrenfold's generated code (j, jh, k only).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 reps=${1:-100}
 shift || true
 functions=("$@")
-[ ${#functions[@]} -gt 0 ] || functions=(j jh k)
-bin=${BIN:-target/release/callgrind_loop}
+[ ${#functions[@]} -gt 0 ] || functions=(j jh k j:wf jh:wf k:wf)
+bin=${BIN:-${CARGO_TARGET_DIR:-target}/release/callgrind_loop}
 [ -x "$bin" ] || cargo build --release -p kinegen-bench --bin callgrind_loop
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT

@@ -11,18 +11,20 @@
 //! and `objdump -d -C` finds each loop by name (R1's are `r1j_generated`, `r1jh_x4`, …). Functions called inside a sweep are inlined into
 //! it as they would be in a user's loop.
 
+use std::cell::RefCell;
 use std::hint::black_box;
 
+use kinegen::batch::Batch;
 use kinegen::distribution::min_max;
 use kinegen::forward::assembly_modes;
-use kinegen::nalgebra::{Matrix3x2, Vector2, Vector3};
+use kinegen::nalgebra::{Matrix2, Matrix3x2, Vector2, Vector3};
 use kinegen::simba::simd::{SimdValue, WideF64x4};
 use kinegen::ParallelRobot;
 use serde::Serialize;
 
 use crate::limits::LimitsInputs;
 use crate::robot::{self, LoadedR0, LoadedR1, Reference, R1};
-use crate::{diff, dual, hand};
+use crate::{diff, dual, hand, wrenfold};
 
 /// Four poses in SIMD lanes.
 pub type Lanes = WideF64x4;
@@ -111,6 +113,13 @@ pub enum Method {
     Generated,
     /// The same over `WideF64x4`, four poses per call; timed per pose.
     GeneratedX4,
+    /// `kinegen::batch::Batch::new()` over the whole sweep: the generated code on four lanes in
+    /// the widest path detected at run time (AVX2 on this machine, without `RUSTFLAGS`), into a
+    /// preallocated slice; timed per pose.
+    Batch,
+    /// wrenfold 0.5.3's generated Rust from docs/model.md §3's formulas as written
+    /// ([`crate::wrenfold`]).
+    Wrenfold,
     /// num-dual forward-mode AD over the hand-written trig inverse kinematics.
     NumDual,
     /// Central differences over the hand-written trig inverse kinematics.
@@ -123,20 +132,25 @@ pub enum Method {
 
 impl Method {
     /// Every method, in column order.
-    pub const ALL: [Method; 6] = [
+    pub const ALL: [Method; 8] = [
         Method::Generated,
         Method::GeneratedX4,
+        Method::Batch,
+        Method::Wrenfold,
         Method::NumDual,
         Method::CentralDiff,
         Method::Hand,
         Method::HandFused,
     ];
 
-    /// The short name (`gen`, `x4`, `dual`, `cd`, `hand`, `fused`), the callgrind loop's suffix.
+    /// The short name (`gen`, `x4`, `batch`, `wf`, `dual`, `cd`, `hand`, `fused`), the callgrind loop's
+    /// suffix.
     pub fn name(self) -> &'static str {
         match self {
             Method::Generated => "gen",
             Method::GeneratedX4 => "x4",
+            Method::Batch => "batch",
+            Method::Wrenfold => "wf",
             Method::NumDual => "dual",
             Method::CentralDiff => "cd",
             Method::Hand => "hand",
@@ -149,6 +163,8 @@ impl Method {
         match self {
             Method::Generated => "kinegen f64",
             Method::GeneratedX4 => "kinegen f64x4",
+            Method::Batch => "kinegen batch",
+            Method::Wrenfold => "wrenfold",
             Method::NumDual => "num-dual",
             Method::CentralDiff => "central diff",
             Method::Hand => "hand nalgebra",
@@ -187,6 +203,8 @@ pub struct Inputs {
     pub tau: Vector3<f64>,
     /// `τ` in every lane.
     pub tau_lanes: Vector3<Lanes>,
+    /// `τ` once per pose (the batch API takes torques per pose).
+    pub taus: Vec<Vector3<f64>>,
     /// `k` of `K` (N·mm/rad).
     pub k: Vector3<f64>,
     /// `k` in every lane.
@@ -303,6 +321,7 @@ impl Inputs {
             load_lanes: load.map(Lanes::splat),
             tau,
             tau_lanes: tau.map(Lanes::splat),
+            taus: vec![tau; n],
             k,
             k_lanes: k.map(Lanes::splat),
             forward,
@@ -376,6 +395,8 @@ sweeps! {
     j_generated: poses => |x, inp| Reference.jacobian(x);
     /// Generated `J`, four poses per call.
     j_x4: lanes => |x, inp| Reference.jacobian(x);
+    /// wrenfold's `J`.
+    j_wf: poses => |x, inp| wrenfold::jacobian(x);
     /// num-dual `J`.
     j_dual: poses => |x, inp| dual::jacobian(x);
     /// Central-difference `J`.
@@ -388,6 +409,8 @@ sweeps! {
     jh_generated: poses => |x, inp| Reference.jacobian_and_hessian(x);
     /// Generated `J` and `H`, four poses per call.
     jh_x4: lanes => |x, inp| Reference.jacobian_and_hessian(x);
+    /// wrenfold's `J` and `H`.
+    jh_wf: poses => |x, inp| wrenfold::jacobian_and_hessian(x);
     /// num-dual `J` and `H`.
     jh_dual: poses => |x, inp| dual::jacobian_and_hessian(x);
     /// Central-difference `J` and `H`.
@@ -396,6 +419,8 @@ sweeps! {
     k_generated: poses => |x, inp| Reference.stiffness(x, black_box(&inp.tau), black_box(&inp.k));
     /// Generated `K`, four poses per call.
     k_x4: lanes => |x, inp| Reference.stiffness(x, black_box(&inp.tau_lanes), black_box(&inp.k_lanes));
+    /// wrenfold's `K`.
+    k_wf: poses => |x, inp| wrenfold::stiffness(x, black_box(&inp.tau), black_box(&inp.k));
     /// num-dual `K`.
     k_dual: poses => |x, inp| dual::stiffness(x, black_box(&inp.tau), black_box(&inp.k));
     /// Central-difference `K`.
@@ -457,6 +482,59 @@ sweeps! {
     r1dyn_cd: r1_motion => |m, inp| diff::inverse_dynamics(&LoadedR1, &m.0, &m.1, &m.2);
 }
 
+thread_local! {
+    /// The batch sweeps' output slices, allocated once: the API writes into the caller's memory.
+    static BATCH_OUT: RefCell<BatchOut> = RefCell::new(BatchOut::default());
+}
+
+/// One output slice per batch function.
+#[derive(Default)]
+struct BatchOut {
+    j: Vec<Matrix3x2<f64>>,
+    jh: Vec<(Matrix3x2<f64>, [Matrix3x2<f64>; 2])>,
+    k: Vec<Matrix2<f64>>,
+}
+
+/// Runs `f` on the batch output buffers, each sized to `n`.
+fn with_batch_out(n: usize, f: impl FnOnce(&mut BatchOut)) {
+    BATCH_OUT.with(|b| {
+        let mut b = b.borrow_mut();
+        b.j.resize(n, Matrix3x2::zeros());
+        b.jh.resize(n, (Matrix3x2::zeros(), [Matrix3x2::zeros(); 2]));
+        b.k.resize(n, Matrix2::zeros());
+        f(&mut b);
+    });
+}
+
+/// `J` of every pose by [`Batch::new`].
+#[inline(never)]
+pub fn j_batch(inp: &Inputs) {
+    with_batch_out(inp.poses.len(), |o| {
+        black_box(Batch::new().jacobians(&Reference, black_box(&inp.poses), &mut o.j)).ok();
+        black_box(&o.j);
+    });
+}
+
+/// `J` and `H` of every pose by [`Batch::new`].
+#[inline(never)]
+pub fn jh_batch(inp: &Inputs) {
+    with_batch_out(inp.poses.len(), |o| {
+        let poses = black_box(&inp.poses);
+        black_box(Batch::new().jacobians_and_hessians(&Reference, poses, &mut o.jh)).ok();
+        black_box(&o.jh);
+    });
+}
+
+/// `K` of every pose by [`Batch::new`], each pose with the same `τ`.
+#[inline(never)]
+pub fn k_batch(inp: &Inputs) {
+    with_batch_out(inp.poses.len(), |o| {
+        let (poses, taus, k) = (black_box(&inp.poses), black_box(&inp.taus), black_box(&inp.k));
+        black_box(Batch::new().stiffnesses(&Reference, poses, taus, k, &mut o.k)).ok();
+        black_box(&o.k);
+    });
+}
+
 /// Every case, in table order.
 pub fn cases() -> Vec<Case> {
     use Function as F;
@@ -468,16 +546,22 @@ pub fn cases() -> Vec<Case> {
         case(F::Ik, M::Hand, ik_hand),
         case(F::J, M::Generated, j_generated),
         case(F::J, M::GeneratedX4, j_x4),
+        case(F::J, M::Batch, j_batch),
+        case(F::J, M::Wrenfold, j_wf),
         case(F::J, M::NumDual, j_dual),
         case(F::J, M::CentralDiff, j_cd),
         case(F::J, M::Hand, j_hand),
         case(F::J, M::HandFused, j_fused),
         case(F::Jh, M::Generated, jh_generated),
         case(F::Jh, M::GeneratedX4, jh_x4),
+        case(F::Jh, M::Batch, jh_batch),
+        case(F::Jh, M::Wrenfold, jh_wf),
         case(F::Jh, M::NumDual, jh_dual),
         case(F::Jh, M::CentralDiff, jh_cd),
         case(F::K, M::Generated, k_generated),
         case(F::K, M::GeneratedX4, k_x4),
+        case(F::K, M::Batch, k_batch),
+        case(F::K, M::Wrenfold, k_wf),
         case(F::K, M::NumDual, k_dual),
         case(F::K, M::CentralDiff, k_cd),
         case(F::MinMax, M::Generated, minmax_generated),

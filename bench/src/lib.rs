@@ -44,6 +44,7 @@ pub mod limits;
 mod report;
 pub mod robot;
 mod timing;
+pub mod wrenfold;
 
 pub use cases::{Function, Inputs, Method};
 pub use counts::{op_counts, OpCount};

@@ -11,9 +11,10 @@ fn quick_report_has_every_row_and_cell() {
     assert_eq!(report.rows.len(), Function::ALL.len());
     let cells = |f| report.row(f).expect("row").cells.len();
     assert_eq!(cells(Function::Ik), 3);
-    assert_eq!(cells(Function::J), 6);
-    assert_eq!(cells(Function::Jh), 4);
-    assert_eq!(cells(Function::K), 4);
+    // J, J+H, K: kinegen f64, f64x4 and batch, wrenfold, num-dual, central diff (+ two hand Js).
+    assert_eq!(cells(Function::J), 8);
+    assert_eq!(cells(Function::Jh), 6);
+    assert_eq!(cells(Function::K), 6);
     assert_eq!(cells(Function::MinMax), 2);
     assert_eq!(cells(Function::ForwardStep), 2);
     assert_eq!(cells(Function::Modes), 1);
@@ -28,6 +29,8 @@ fn quick_report_has_every_row_and_cell() {
     let text = report.to_string();
     for needle in [
         "kinegen f64x4",
+        "kinegen batch",
+        "wrenfold",
         "num-dual",
         "central diff",
         "J+H",

@@ -207,11 +207,14 @@ pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
         let signature = ctx.signature(method, true);
         let statements = body.statements;
         let value = ctx.value(method, &body.outputs);
+        // `inline(always)`: a body inlined into its caller's loop is compiled with the caller's
+        // target features, which is how `kinegen::batch` runs it on AVX2 lanes without
+        // `RUSTFLAGS` (the inliner declines the larger bodies otherwise).
         fns.extend(quote! {
             #[doc = #doc]
             #[doc = ""]
             #[doc = #ops]
-            #[inline]
+            #[inline(always)]
             #signature {
                 #[allow(unused_imports)]
                 use #rt::__private as __rt;

@@ -1,5 +1,5 @@
 //! The robot's symbolic quantities (docs/model.md §3, §9) built in one expression graph: `P`, `B`, `s`,
-//! `θ`, `r`, `φ`, `ψ`, `J`, `H` by symbolic differentiation of `J`, `K` and `Ks`.
+//! `θ`, `r`, `φ`, `ψ`, `J`, `H` (closed form from `J`'s reciprocal), `K` and `Ks`.
 //!
 //! Each chain's point-task quantities are built at its end point `P_i`: `C` for the point task,
 //! `C + R(γ)c_i` for the pose task (docs/model.md §9), where `γ` enters through one shared `sin γ`/`cos γ`.

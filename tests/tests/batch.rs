@@ -1,0 +1,154 @@
+//! `kinegen::batch` against the scalar generated functions, on every dispatch path this machine
+//! can run (`Batch::forced`): bit-for-bit for `J`, `J+H`, `K` and the moment arms of the point
+//! robot R0 (the same IEEE operations in the same order, no contraction), and within a few ulps
+//! where the lanes' `sin`, `cos` and `atan2` are `wide`'s polynomials instead of libm (the
+//! inverse kinematics, and every pose-task quantity, which goes through `sin γ`, `cos γ`).
+//! Lengths that are not a multiple of four exercise the padded tail; poses outside the
+//! workspace must come out non-finite exactly where the scalar ones do.
+
+use kinegen::batch::{Batch, LengthMismatch, Simd};
+use kinegen::nalgebra::{Matrix2, Matrix3, Matrix3x2, SMatrix, Vector2, Vector3};
+use kinegen::reference::{R0, R1};
+use kinegen::ParallelRobot;
+use kinegen_tests::sample::SplitMix;
+
+/// Every path this machine runs, `Scalar` first.
+fn paths() -> Vec<Batch> {
+    let paths: Vec<Batch> = Simd::ALL.into_iter().filter_map(Batch::forced).collect();
+    assert!(paths.len() >= 2, "scalar and portable are always available");
+    paths
+}
+
+/// `n` points around R0's workspace, some outside it (unreachable: non-finite results).
+fn r0_poses(n: usize) -> Vec<Vector2<f64>> {
+    let mut rng = SplitMix(0x5eed_ba7c);
+    (0..n).map(|_| Vector2::new(-50.0 + 500.0 * rng.unit(), -50.0 + 450.0 * rng.unit())).collect()
+}
+
+/// `n` poses of R1 (x, y within 40 mm, γ within ±0.3 rad).
+fn r1_poses(n: usize) -> Vec<Vector3<f64>> {
+    let mut rng = SplitMix(0x7e1_u64);
+    (0..n)
+        .map(|_| {
+            Vector3::new(80.0 * rng.unit() - 40.0, 80.0 * rng.unit() - 40.0, 0.6 * rng.unit() - 0.3)
+        })
+        .collect()
+}
+
+/// Bit-for-bit, NaN matching NaN.
+fn same<const R: usize, const C: usize>(a: &SMatrix<f64, R, C>, b: &SMatrix<f64, R, C>) -> bool {
+    a.iter().zip(b.iter()).all(|(x, y)| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()))
+}
+
+/// `|a − b| ≤ tol · max(1, ‖b‖∞)` entrywise, non-finite where `b` is.
+fn near<const R: usize, const C: usize>(
+    a: &SMatrix<f64, R, C>,
+    b: &SMatrix<f64, R, C>,
+    tol: f64,
+) -> bool {
+    let scale = b.iter().filter(|v| v.is_finite()).fold(1.0f64, |m, v| m.max(v.abs()));
+    a.iter().zip(b.iter()).all(|(x, y)| {
+        if y.is_finite() {
+            (x - y).abs() <= tol * scale
+        } else {
+            !x.is_finite()
+        }
+    })
+}
+
+#[test]
+fn r0_batch_is_bit_for_bit_the_scalar_code_on_every_path() {
+    let (tau, k) = (Vector3::new(120.0, -80.0, 40.0), Vector3::new(1.0e4, 1.2e4, 0.8e4));
+    for n in [0, 1, 3, 4, 7, 64, 101] {
+        let poses = r0_poses(n);
+        let taus: Vec<_> = (0..n).map(|p| tau * (1.0 + p as f64 / 8.0)).collect();
+        for batch in paths() {
+            let what = format!("{:?}, {n} poses", batch.simd());
+            let mut j = vec![Matrix3x2::zeros(); n];
+            let mut jh = vec![(Matrix3x2::zeros(), [Matrix3x2::zeros(); 2]); n];
+            let mut ks = vec![Matrix2::zeros(); n];
+            let mut r = vec![Vector3::zeros(); n];
+            batch.jacobians(&R0, &poses, &mut j).unwrap();
+            batch.jacobians_and_hessians(&R0, &poses, &mut jh).unwrap();
+            batch.stiffnesses(&R0, &poses, &taus, &k, &mut ks).unwrap();
+            batch.moment_arms(&R0, &poses, &mut r).unwrap();
+            for (p, x) in poses.iter().enumerate() {
+                assert!(same(&j[p], &R0.jacobian(x)), "J at {x:?} ({what})");
+                let (sj, sh) = R0.jacobian_and_hessian(x);
+                assert!(same(&jh[p].0, &sj), "J of J+H at {x:?} ({what})");
+                assert!(same(&jh[p].1[0], &sh[0]) && same(&jh[p].1[1], &sh[1]), "H at {x:?}");
+                assert!(same(&ks[p], &R0.stiffness(x, &taus[p], &k)), "K at {x:?} ({what})");
+                assert!(same(&r[p], &R0.moment_arms(x)), "r at {x:?} ({what})");
+            }
+        }
+    }
+}
+
+#[test]
+fn unreachable_poses_stay_in_their_own_lane() {
+    let poses = r0_poses(101);
+    let outside = poses.iter().filter(|x| !R0.jacobian(x).iter().all(|v| v.is_finite())).count();
+    let inside = poses.len() - outside;
+    assert!(outside > 5 && inside > 5, "the sample straddles the boundary: {outside} / {inside}");
+}
+
+#[test]
+fn inverse_kinematics_within_a_few_ulps_on_every_path() {
+    // wide's atan2 is a polynomial good to about 2 ulps; angles are at most π, so 1e-14 rad
+    // is about ten of the largest ulps.
+    let poses = r0_poses(37);
+    for batch in paths() {
+        let mut theta = vec![Vector3::zeros(); poses.len()];
+        batch.inverse_kinematics(&R0, &poses, &mut theta).unwrap();
+        for (t, x) in theta.iter().zip(&poses) {
+            assert!(near(t, &R0.inverse_kinematics(x), 1e-14), "θ at {x:?} ({:?})", batch.simd());
+        }
+    }
+}
+
+#[test]
+fn pose_robot_batches_agree_with_the_scalar_code() {
+    // Through sin γ and cos γ from wide's polynomials (a few ulps off libm), relative to the
+    // largest entry; 1e-13 is what the bench's lane checks use.
+    let (tau, k) = (Vector3::new(50.0, 60.0, -70.0), Vector3::new(1.0e4, 1.0e4, 1.0e4));
+    let poses = r1_poses(23);
+    let taus = vec![tau; poses.len()];
+    for batch in paths() {
+        let mut j = vec![Matrix3::zeros(); poses.len()];
+        let mut jh = vec![(Matrix3::zeros(), [Matrix3::zeros(); 3]); poses.len()];
+        let mut ks = vec![Matrix3::zeros(); poses.len()];
+        batch.jacobians(&R1, &poses, &mut j).unwrap();
+        batch.jacobians_and_hessians(&R1, &poses, &mut jh).unwrap();
+        batch.stiffnesses(&R1, &poses, &taus, &k, &mut ks).unwrap();
+        for (p, x) in poses.iter().enumerate() {
+            let what = format!("at {x:?} ({:?})", batch.simd());
+            assert!(near(&j[p], &R1.jacobian(x), 1e-13), "J {what}");
+            let (sj, sh) = R1.jacobian_and_hessian(x);
+            assert!(near(&jh[p].0, &sj, 1e-13), "J of J+H {what}");
+            for (d, (b, s)) in jh[p].1.iter().zip(&sh).enumerate() {
+                assert!(near(b, s, 1e-13), "H_{d} {what}");
+            }
+            assert!(near(&ks[p], &R1.stiffness(x, &tau, &k), 1e-13), "K {what}");
+        }
+    }
+}
+
+#[test]
+fn mismatched_slices_are_an_error_and_write_nothing() {
+    let poses = r0_poses(5);
+    let mut j = vec![Matrix3x2::repeat(7.0); 4];
+    let err = Batch::new().jacobians(&R0, &poses, &mut j).unwrap_err();
+    assert_eq!(err, LengthMismatch { poses: 5, other: 4 });
+    assert!(j.iter().all(|m| m == &Matrix3x2::repeat(7.0)));
+    let mut ks = vec![Matrix2::zeros(); 5];
+    let taus = vec![Vector3::zeros(); 6];
+    let err = Batch::new().stiffnesses(&R0, &poses, &taus, &Vector3::zeros(), &mut ks);
+    assert_eq!(err, Err(LengthMismatch { poses: 5, other: 6 }));
+}
+
+#[test]
+fn detection_picks_an_available_path() {
+    let simd = Simd::detect();
+    assert!(simd.is_available() && simd != Simd::Scalar);
+    assert_eq!(Batch::new().simd(), simd);
+}
