@@ -1,22 +1,21 @@
 //! Slices of poses at once, on the widest SIMD lanes the CPU offers, chosen at run time.
 //!
-//! The generated functions are generic over the scalar, so they run on four `f64` lanes
-//! ([`WideF64x4`]) as well as on `f64`. A plain build for x86-64 targets SSE2 only, where four
-//! lanes are two 128-bit halves and every two-operand instruction needs a register copy; the same
-//! code compiled for AVX2 runs on 256-bit registers with three-operand instructions. A [`Batch`]
-//! packs the poses four at a time and runs the generated function over them in the best
-//! [`Simd`] path available: AVX2 (detected at run time, no `RUSTFLAGS` needed), or the portable
-//! lanes of the build's own target features, or one pose at a time over `f64`.
+//! A [`Batch`] evaluates a generated function at four poses side by side: four inlined copies
+//! of the same straight-line body, whose results are gathered lane by lane. The compiler's
+//! superword vectoriser turns the four copies into one body over four-lane registers (one
+//! `vsqrtpd` for a chain's square root at four poses). Compiled for AVX2, which the CPU is asked
+//! for at run time, that is 256-bit code without `RUSTFLAGS`; [`Simd::Portable`] is the same
+//! loop at the build's own target features, and [`Simd::Scalar`] one pose at a time.
 //!
-//! Every path computes the same IEEE operations in the same order (the compiler never contracts a
-//! multiply and an add into an FMA on its own), so `J`, `J+H`, `K` and the moment arms are
-//! bit-for-bit the scalar results. The inverse kinematics is the exception: the lanes' `atan2` is
-//! [`wide`](https://docs.rs/wide)'s polynomial, a few ulps from libm's.
-//!
-//! The module needs the `std` feature (run-time CPU detection, and simba's lanes).
+//! Every path computes the same IEEE operations in the same order on each pose (vectorising
+//! does not reassociate, and Rust never contracts a multiply and an add into an FMA), and calls
+//! the same libm for `atan2`, `sin` and `cos`, so every path gives the scalar results bit for
+//! bit.
 //!
 //! Results go into caller-provided slices: the loops do not allocate. A pose that is unreachable
 //! or singular gives non-finite entries in its own output only, as for the scalar functions.
+//! Run-time detection needs the `std` feature; without it [`Simd::Avx2`] is not available and
+//! [`Batch::new`] takes the portable path.
 //!
 //! ```
 //! use kinegen::batch::{Batch, Simd};
@@ -36,15 +35,15 @@
 use core::fmt;
 
 use nalgebra::{SMatrix, SVector};
-use simba::simd::{SimdValue, WideF64x4};
 
 use crate::ParallelRobot;
 
-/// Four `f64` lanes: the element type of the packed paths.
-pub type Lanes = WideF64x4;
-
 /// How many poses one packed evaluation takes.
 pub const LANES: usize = 4;
+
+/// The most `f64` entries one result may have for the packed paths (results with more, such as
+/// `J+H` of a robot with more than ten chains and a pose task, take the scalar loop).
+const MAX_ENTRIES: usize = 128;
 
 /// A way of evaluating a batch.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
@@ -52,11 +51,11 @@ pub const LANES: usize = 4;
 pub enum Simd {
     /// One pose at a time over `f64`.
     Scalar,
-    /// Four poses at a time over [`WideF64x4`], compiled for the build's target features (SSE2
-    /// on a default x86-64 build).
+    /// Four poses side by side, compiled for the build's target features (SSE2, two lanes, on a
+    /// default x86-64 build).
     Portable,
-    /// Four poses at a time over [`WideF64x4`] compiled for AVX2 and FMA (x86 and x86-64, where
-    /// the CPU has both; detected at run time).
+    /// Four poses side by side compiled for AVX2 and FMA (x86 and x86-64 with `std`, where the
+    /// CPU has both; detected at run time).
     Avx2,
 }
 
@@ -82,12 +81,12 @@ impl Simd {
     }
 }
 
-#[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+#[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
 fn avx2_detected() -> bool {
     std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
 }
 
-#[cfg(not(any(target_arch = "x86", target_arch = "x86_64")))]
+#[cfg(not(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64"))))]
 fn avx2_detected() -> bool {
     false
 }
@@ -107,67 +106,37 @@ impl fmt::Display for LengthMismatch {
     }
 }
 
+#[cfg(feature = "std")]
 impl std::error::Error for LengthMismatch {}
 
-/// A value of packed lanes that splits into one value per pose.
-trait Unpack: Sized {
-    /// The per-pose value.
-    type One;
-    /// Lane `l`.
-    fn lane(&self, l: usize) -> Self::One;
-}
+/// A value made of `f64`s only: the packed paths move results through a lane-major scratch
+/// buffer one `f64` at a time.
+///
+/// # Safety
+/// `size_of::<Self>()` is a multiple of 8, the alignment is 8, and every 8-byte word at an
+/// offset that is a multiple of 8 is an initialised `f64` (no padding, no other fields).
+unsafe trait F64s: Copy {}
 
-impl<const R: usize, const C: usize> Unpack for SMatrix<Lanes, R, C> {
-    type One = SMatrix<f64, R, C>;
-    #[inline(always)]
-    fn lane(&self, l: usize) -> Self::One {
-        self.map(|v| v.extract(l))
-    }
-}
+// SAFETY: `SMatrix<f64, R, C>` is `ArrayStorage<f64, R, C>`, a `[[f64; R]; C]` (`repr(C)`).
+unsafe impl<const R: usize, const C: usize> F64s for SMatrix<f64, R, C> {}
+// SAFETY: an array of such values has no padding between or after them.
+unsafe impl<A: F64s, const K: usize> F64s for [A; K] {}
+// SAFETY: two fields of alignment 8 and sizes multiple of 8 leave no padding, whatever their
+// order; the order does not matter (the scratch round trip reads and writes the same offsets).
+unsafe impl<A: F64s, B: F64s> F64s for (A, B) {}
 
-impl<A: Unpack, const K: usize> Unpack for [A; K] {
-    type One = [A::One; K];
-    #[inline(always)]
-    fn lane(&self, l: usize) -> Self::One {
-        core::array::from_fn(|k| self[k].lane(l))
-    }
-}
-
-impl<A: Unpack, B: Unpack> Unpack for (A, B) {
-    type One = (A::One, B::One);
-    #[inline(always)]
-    fn lane(&self, l: usize) -> Self::One {
-        (self.0.lane(l), self.1.lane(l))
-    }
-}
-
-/// Rows `r` of four consecutive items packed into lanes; a short tail repeats its last item (its
-/// lanes are computed and not written).
-#[inline(always)]
-fn pack<const R: usize, const C: usize>(chunk: &[SMatrix<f64, R, C>]) -> SMatrix<Lanes, R, C> {
-    let at = |l: usize| &chunk[l.min(chunk.len() - 1)];
-    SMatrix::from_fn(|r, c| {
-        Lanes::from([at(0)[(r, c)], at(1)[(r, c)], at(2)[(r, c)], at(3)[(r, c)]])
-    })
-}
-
-/// One generated function as the packed loop calls it, on one pose or on four. The methods are
-/// `#[inline(always)]` so that the generated body lands inside [`packed_avx2`] and is compiled
-/// for AVX2 there (a closure, or a call the inliner declines, would run baseline code).
+/// One generated function as the packed loop calls it. `#[inline(always)]` (and the generated
+/// methods' own `#[inline(always)]`) puts the body inside [`packed_avx2`], compiled for AVX2.
 trait Kernel<const M: usize, const E: usize> {
     /// The per-pose result.
-    type One;
-    /// The result of four poses.
-    type Packed: Unpack<One = Self::One>;
-    /// At one pose `x` with its extra input `e`.
+    type One: F64s;
+    /// At the pose `x` with its extra input `e`.
     fn one(&self, x: &SVector<f64, M>, e: &SVector<f64, E>) -> Self::One;
-    /// At four poses.
-    fn lanes(&self, x: &SVector<Lanes, M>, e: &SVector<Lanes, E>) -> Self::Packed;
 }
 
-/// A [`Kernel`] per generated function: `$name(robot, x)` on both scalars.
+/// A [`Kernel`] per generated function with the pose as its only input.
 macro_rules! kernels {
-    ($($(#[$doc:meta])* $kernel:ident: $method:ident -> $One:ty, $Packed:ty;)*) => {$(
+    ($($(#[$doc:meta])* $kernel:ident: $method:ident -> $One:ty;)*) => {$(
         $(#[$doc])*
         struct $kernel<'a, R, const N: usize>(&'a R);
 
@@ -175,13 +144,8 @@ macro_rules! kernels {
             for $kernel<'_, R, N>
         {
             type One = $One;
-            type Packed = $Packed;
             #[inline(always)]
             fn one(&self, x: &SVector<f64, M>, _: &SVector<f64, 0>) -> $One {
-                self.0.$method(x)
-            }
-            #[inline(always)]
-            fn lanes(&self, x: &SVector<Lanes, M>, _: &SVector<Lanes, 0>) -> $Packed {
                 self.0.$method(x)
             }
         }
@@ -190,37 +154,52 @@ macro_rules! kernels {
 
 kernels! {
     /// `θ`.
-    Ik: inverse_kinematics -> SVector<f64, N>, SVector<Lanes, N>;
+    Ik: inverse_kinematics -> SVector<f64, N>;
     /// `r`.
-    Arms: moment_arms -> SVector<f64, N>, SVector<Lanes, N>;
+    Arms: moment_arms -> SVector<f64, N>;
     /// `J`.
-    Jac: jacobian -> SMatrix<f64, N, M>, SMatrix<Lanes, N, M>;
+    Jac: jacobian -> SMatrix<f64, N, M>;
     /// `J` and `H`.
-    JacHess: jacobian_and_hessian -> (SMatrix<f64, N, M>, [SMatrix<f64, N, M>; M]),
-        (SMatrix<Lanes, N, M>, [SMatrix<Lanes, N, M>; M]);
+    JacHess: jacobian_and_hessian -> (SMatrix<f64, N, M>, [SMatrix<f64, N, M>; M]);
 }
 
 /// `K` with per-pose torques (the extra input) and fixed actuator stiffnesses.
 struct Stiff<'a, R, const N: usize> {
     robot: &'a R,
     k: SVector<f64, N>,
-    k_lanes: SVector<Lanes, N>,
 }
 
 impl<R: ParallelRobot<N, M>, const N: usize, const M: usize> Kernel<M, N> for Stiff<'_, R, N> {
     type One = SMatrix<f64, M, M>;
-    type Packed = SMatrix<Lanes, M, M>;
     #[inline(always)]
     fn one(&self, x: &SVector<f64, M>, tau: &SVector<f64, N>) -> Self::One {
         self.robot.stiffness(x, tau, &self.k)
     }
-    #[inline(always)]
-    fn lanes(&self, x: &SVector<Lanes, M>, tau: &SVector<Lanes, N>) -> Self::Packed {
-        self.robot.stiffness(x, tau, &self.k_lanes)
+}
+
+/// The extra input of pose `p` (zeros where there is none).
+#[inline(always)]
+fn extra_at<const E: usize>(extra: &[SVector<f64, E>], p: usize) -> SVector<f64, E> {
+    extra.get(p).copied().unwrap_or_else(SVector::zeros)
+}
+
+/// The scalar loop.
+#[inline(always)]
+fn scalar<const M: usize, const E: usize, K: Kernel<M, E>>(
+    poses: &[SVector<f64, M>],
+    extra: &[SVector<f64, E>],
+    out: &mut [K::One],
+    kernel: &K,
+    offset: usize,
+) {
+    for (p, (x, o)) in poses.iter().zip(out.iter_mut()).enumerate() {
+        *o = kernel.one(x, &extra_at(extra, offset + p));
     }
 }
 
-/// The packed loop: the kernel on four poses (and four of the per-pose extras) at a time.
+/// The packed loop: four inlined evaluations per step, their results moved through a
+/// lane-major scratch buffer (entry `e` of the four poses side by side) so that the vectoriser
+/// sees four isomorphic bodies ending in four adjacent stores.
 #[inline(always)]
 fn packed<const M: usize, const E: usize, K: Kernel<M, E>>(
     poses: &[SVector<f64, M>],
@@ -228,22 +207,47 @@ fn packed<const M: usize, const E: usize, K: Kernel<M, E>>(
     out: &mut [K::One],
     kernel: &K,
 ) {
-    let chunks = poses.chunks(LANES).zip(out.chunks_mut(LANES));
-    for (k, (p, o)) in chunks.enumerate() {
-        let e =
-            if extra.is_empty() { SVector::zeros() } else { pack(&extra[k * LANES..][..p.len()]) };
-        let v = kernel.lanes(&pack(p), &e);
+    let entries = core::mem::size_of::<K::One>() / 8;
+    if entries > MAX_ENTRIES {
+        return scalar(poses, extra, out, kernel, 0);
+    }
+    let mut scratch = [[0.0f64; LANES]; MAX_ENTRIES];
+    let zeros = [SVector::<f64, E>::zeros(); LANES];
+    let chunks = poses.chunks_exact(LANES).zip(out.chunks_exact_mut(LANES));
+    for (c, (x, o)) in chunks.enumerate() {
+        // Every check before the four bodies, so that they are one basic block (the vectoriser
+        // works within one).
+        let p = c * LANES;
+        let e = if E == 0 { Some(&zeros[..]) } else { extra.get(p..p + LANES) };
+        let (Ok(x), Some(Ok(e))) = (<&[_; LANES]>::try_from(x), e.map(<&[_; LANES]>::try_from))
+        else {
+            continue;
+        };
+        for l in 0..LANES {
+            let v = kernel.one(&x[l], &e[l]);
+            let v = (&v as *const K::One).cast::<f64>();
+            for (e, s) in scratch[..entries].iter_mut().enumerate() {
+                // SAFETY: `K::One: F64s`, so its `entries` words are initialised `f64`s.
+                s[l] = unsafe { v.add(e).read() };
+            }
+        }
         for (l, slot) in o.iter_mut().enumerate() {
-            *slot = v.lane(l);
+            let w = (slot as *mut K::One).cast::<f64>();
+            for (e, s) in scratch[..entries].iter().enumerate() {
+                // SAFETY: as above; every word of `*slot` is overwritten with an `f64`.
+                unsafe { w.add(e).write(s[l]) };
+            }
         }
     }
+    let done = poses.len() / LANES * LANES;
+    scalar(&poses[done..], extra, &mut out[done..], kernel, done);
 }
 
 /// [`packed`] compiled for AVX2 and FMA.
 ///
 /// # Safety
 /// The CPU must have AVX2 and FMA ([`Simd::Avx2`]`.is_available()`).
-#[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+#[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn packed_avx2<const M: usize, const E: usize, K: Kernel<M, E>>(
     poses: &[SVector<f64, M>],
@@ -300,18 +304,13 @@ impl Batch {
             return Err(mismatch(extra.len()));
         }
         match self.simd {
-            Simd::Scalar => {
-                let zero = SVector::zeros();
-                for (k, (x, o)) in poses.iter().zip(out.iter_mut()).enumerate() {
-                    *o = kernel.one(x, extra.get(k).unwrap_or(&zero));
-                }
-            }
+            Simd::Scalar => scalar(poses, extra, out, kernel, 0),
             Simd::Portable => packed(poses, extra, out, kernel),
-            #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+            #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
             // SAFETY: a `Batch` holds `Simd::Avx2` only where `is_available` said the CPU has
             // AVX2 and FMA (`new` and `forced` are its only constructors).
             Simd::Avx2 => unsafe { packed_avx2(poses, extra, out, kernel) },
-            #[cfg(not(any(target_arch = "x86", target_arch = "x86_64")))]
+            #[cfg(not(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64"))))]
             Simd::Avx2 => packed(poses, extra, out, kernel),
         }
         Ok(())
@@ -399,7 +398,7 @@ impl Batch {
     where
         R: ParallelRobot<N, M>,
     {
-        let kernel = Stiff { robot, k: *k, k_lanes: k.map(Lanes::splat) };
+        let kernel = Stiff { robot, k: *k };
         self.run(poses, taus, out, &kernel)
     }
 }

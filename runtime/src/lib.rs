@@ -48,7 +48,7 @@
 //! [`motion`] adds the loads of motion (mass matrix, Coriolis and weights, generated from the
 //! declared bodies' energy) for a robot that moves.
 //! [`batch`] evaluates slices of poses on the widest SIMD lanes the CPU offers, detected at run
-//! time (needs `std`).
+//! time.
 //! [`forward`] goes from measured actuator angles back to the pose: [`forward::solve`] (the
 //! checked Gauss–Newton loop over the generated [`ParallelRobot::forward_step`]) and
 //! `forward::assembly_modes` (every pose that closes the loops; needs the `alloc` feature, on
@@ -69,7 +69,6 @@ extern crate alloc;
 // Lets the derive's `::kinegen::…` paths resolve inside this crate (for `reference`).
 extern crate self as kinegen;
 
-#[cfg(feature = "std")]
 pub mod batch;
 mod checked;
 pub mod distribution;

@@ -1,8 +1,6 @@
 //! `kinegen::batch` against the scalar generated functions, on every dispatch path this machine
-//! can run (`Batch::forced`): bit-for-bit for `J`, `J+H`, `K` and the moment arms of the point
-//! robot R0 (the same IEEE operations in the same order, no contraction), and within a few ulps
-//! where the lanes' `sin`, `cos` and `atan2` are `wide`'s polynomials instead of libm (the
-//! inverse kinematics, and every pose-task quantity, which goes through `sin γ`, `cos γ`).
+//! can run (`Batch::forced`): bit for bit (the same IEEE operations in the same order, no
+//! contraction, the same libm calls), for the point robot R0 and the pose robot R1.
 //! Lengths that are not a multiple of four exercise the padded tail; poses outside the
 //! workspace must come out non-finite exactly where the scalar ones do.
 
@@ -38,22 +36,6 @@ fn r1_poses(n: usize) -> Vec<Vector3<f64>> {
 /// Bit-for-bit, NaN matching NaN.
 fn same<const R: usize, const C: usize>(a: &SMatrix<f64, R, C>, b: &SMatrix<f64, R, C>) -> bool {
     a.iter().zip(b.iter()).all(|(x, y)| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()))
-}
-
-/// `|a − b| ≤ tol · max(1, ‖b‖∞)` entrywise, non-finite where `b` is.
-fn near<const R: usize, const C: usize>(
-    a: &SMatrix<f64, R, C>,
-    b: &SMatrix<f64, R, C>,
-    tol: f64,
-) -> bool {
-    let scale = b.iter().filter(|v| v.is_finite()).fold(1.0f64, |m, v| m.max(v.abs()));
-    a.iter().zip(b.iter()).all(|(x, y)| {
-        if y.is_finite() {
-            (x - y).abs() <= tol * scale
-        } else {
-            !x.is_finite()
-        }
-    })
 }
 
 #[test]
@@ -93,23 +75,19 @@ fn unreachable_poses_stay_in_their_own_lane() {
 }
 
 #[test]
-fn inverse_kinematics_within_a_few_ulps_on_every_path() {
-    // wide's atan2 is a polynomial good to about 2 ulps; angles are at most π, so 1e-14 rad
-    // is about ten of the largest ulps.
+fn inverse_kinematics_bit_for_bit_on_every_path() {
     let poses = r0_poses(37);
     for batch in paths() {
         let mut theta = vec![Vector3::zeros(); poses.len()];
         batch.inverse_kinematics(&R0, &poses, &mut theta).unwrap();
         for (t, x) in theta.iter().zip(&poses) {
-            assert!(near(t, &R0.inverse_kinematics(x), 1e-14), "θ at {x:?} ({:?})", batch.simd());
+            assert!(same(t, &R0.inverse_kinematics(x)), "θ at {x:?} ({:?})", batch.simd());
         }
     }
 }
 
 #[test]
-fn pose_robot_batches_agree_with_the_scalar_code() {
-    // Through sin γ and cos γ from wide's polynomials (a few ulps off libm), relative to the
-    // largest entry; 1e-13 is what the bench's lane checks use.
+fn pose_robot_batches_are_bit_for_bit_the_scalar_code() {
     let (tau, k) = (Vector3::new(50.0, 60.0, -70.0), Vector3::new(1.0e4, 1.0e4, 1.0e4));
     let poses = r1_poses(23);
     let taus = vec![tau; poses.len()];
@@ -122,13 +100,13 @@ fn pose_robot_batches_agree_with_the_scalar_code() {
         batch.stiffnesses(&R1, &poses, &taus, &k, &mut ks).unwrap();
         for (p, x) in poses.iter().enumerate() {
             let what = format!("at {x:?} ({:?})", batch.simd());
-            assert!(near(&j[p], &R1.jacobian(x), 1e-13), "J {what}");
+            assert!(same(&j[p], &R1.jacobian(x)), "J {what}");
             let (sj, sh) = R1.jacobian_and_hessian(x);
-            assert!(near(&jh[p].0, &sj, 1e-13), "J of J+H {what}");
+            assert!(same(&jh[p].0, &sj), "J of J+H {what}");
             for (d, (b, s)) in jh[p].1.iter().zip(&sh).enumerate() {
-                assert!(near(b, s, 1e-13), "H_{d} {what}");
+                assert!(same(b, s), "H_{d} {what}");
             }
-            assert!(near(&ks[p], &R1.stiffness(x, &tau, &k), 1e-13), "K {what}");
+            assert!(same(&ks[p], &R1.stiffness(x, &tau, &k)), "K {what}");
         }
     }
 }
