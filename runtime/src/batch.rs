@@ -201,7 +201,7 @@ fn scalar<const M: usize, const E: usize, K: Kernel<M, E>>(
 /// lane-major scratch buffer (entry `e` of the four poses side by side) so that the vectoriser
 /// sees four isomorphic bodies ending in four adjacent stores.
 #[inline(always)]
-fn packed<const M: usize, const E: usize, K: Kernel<M, E>>(
+fn packed<const M: usize, const E: usize, K: Kernel<M, E>, S: Scatter>(
     poses: &[SVector<f64, M>],
     extra: &[SVector<f64, E>],
     out: &mut [K::One],
@@ -231,16 +231,86 @@ fn packed<const M: usize, const E: usize, K: Kernel<M, E>>(
                 s[l] = unsafe { v.add(e).read() };
             }
         }
-        for (l, slot) in o.iter_mut().enumerate() {
-            let w = (slot as *mut K::One).cast::<f64>();
+        S::scatter(&scratch, entries, o);
+    }
+    let done = poses.len() / LANES * LANES;
+    scalar(&poses[done..], extra, &mut out[done..], kernel, done);
+}
+
+/// How the packed loop moves four results from the lane-major scratch into the output.
+trait Scatter {
+    /// Writes entry `e` of pose `l`, `scratch[e][l]`, into `out[l]`, for `e < entries`.
+    fn scatter<O: F64s>(scratch: &[[f64; LANES]; MAX_ENTRIES], entries: usize, out: &mut [O]);
+}
+
+/// One `f64` at a time.
+struct Plain;
+
+impl Scatter for Plain {
+    #[inline(always)]
+    fn scatter<O: F64s>(scratch: &[[f64; LANES]; MAX_ENTRIES], entries: usize, out: &mut [O]) {
+        for (l, slot) in out.iter_mut().enumerate() {
+            let w = (slot as *mut O).cast::<f64>();
             for (e, s) in scratch[..entries].iter().enumerate() {
-                // SAFETY: as above; every word of `*slot` is overwritten with an `f64`.
+                // SAFETY: `O: F64s`, so every word of `*slot` is overwritten with an `f64`.
                 unsafe { w.add(e).write(s[l]) };
             }
         }
     }
-    let done = poses.len() / LANES * LANES;
-    scalar(&poses[done..], extra, &mut out[done..], kernel, done);
+}
+
+/// 4×4 transposes in 256-bit registers: one store per four entries of a pose instead of four.
+#[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+struct Transpose;
+
+#[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+impl Scatter for Transpose {
+    #[inline(always)]
+    fn scatter<O: F64s>(scratch: &[[f64; LANES]; MAX_ENTRIES], entries: usize, out: &mut [O]) {
+        // SAFETY: only reached from `packed_avx2`, which runs where AVX2 is available.
+        unsafe { transpose_avx2(scratch, entries, out) }
+    }
+}
+
+/// [`Transpose`]'s body.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn transpose_avx2<O: F64s>(
+    scratch: &[[f64; LANES]; MAX_ENTRIES],
+    entries: usize,
+    out: &mut [O],
+) {
+    #[cfg(target_arch = "x86")]
+    use core::arch::x86::*;
+    #[cfg(target_arch = "x86_64")]
+    use core::arch::x86_64::*;
+    let Ok(out) = <&mut [O; LANES]>::try_from(out) else { return };
+    let w = out.each_mut().map(|o| (o as *mut O).cast::<f64>());
+    let mut e = 0;
+    while e + 4 <= entries {
+        // SAFETY: rows `e..e + 4` of the scratch exist (`entries ≤ MAX_ENTRIES`), and words
+        // `e..e + 4` of every `O` are `f64`s (`O: F64s`, `e + 4 ≤ entries`).
+        unsafe {
+            let r = [0, 1, 2, 3].map(|k| _mm256_loadu_pd(scratch[e + k].as_ptr()));
+            let (t0, t1) = (_mm256_unpacklo_pd(r[0], r[1]), _mm256_unpackhi_pd(r[0], r[1]));
+            let (t2, t3) = (_mm256_unpacklo_pd(r[2], r[3]), _mm256_unpackhi_pd(r[2], r[3]));
+            _mm256_storeu_pd(w[0].add(e), _mm256_permute2f128_pd(t0, t2, 0x20));
+            _mm256_storeu_pd(w[1].add(e), _mm256_permute2f128_pd(t1, t3, 0x20));
+            _mm256_storeu_pd(w[2].add(e), _mm256_permute2f128_pd(t0, t2, 0x31));
+            _mm256_storeu_pd(w[3].add(e), _mm256_permute2f128_pd(t1, t3, 0x31));
+        }
+        e += 4;
+    }
+    for (e, s) in scratch[..entries].iter().enumerate().skip(e) {
+        for (l, w) in w.iter().enumerate() {
+            // SAFETY: as above, `e < entries`.
+            unsafe { w.add(e).write(s[l]) };
+        }
+    }
 }
 
 /// [`packed`] compiled for AVX2 and FMA.
@@ -255,7 +325,13 @@ unsafe fn packed_avx2<const M: usize, const E: usize, K: Kernel<M, E>>(
     out: &mut [K::One],
     kernel: &K,
 ) {
-    packed(poses, extra, out, kernel)
+    // The transposes pay off for the larger results (`J+H`); on small ones (`J`, `θ`) they
+    // cost the vectoriser the four-pose packing of the bodies themselves, as measured.
+    if core::mem::size_of::<K::One>() / 8 >= 12 {
+        packed::<M, E, K, Transpose>(poses, extra, out, kernel)
+    } else {
+        packed::<M, E, K, Plain>(poses, extra, out, kernel)
+    }
 }
 
 /// Evaluates generated functions over slices of poses in one [`Simd`] path.
@@ -305,13 +381,13 @@ impl Batch {
         }
         match self.simd {
             Simd::Scalar => scalar(poses, extra, out, kernel, 0),
-            Simd::Portable => packed(poses, extra, out, kernel),
+            Simd::Portable => packed::<M, E, K, Plain>(poses, extra, out, kernel),
             #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
             // SAFETY: a `Batch` holds `Simd::Avx2` only where `is_available` said the CPU has
             // AVX2 and FMA (`new` and `forced` are its only constructors).
             Simd::Avx2 => unsafe { packed_avx2(poses, extra, out, kernel) },
             #[cfg(not(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64"))))]
-            Simd::Avx2 => packed(poses, extra, out, kernel),
+            Simd::Avx2 => packed::<M, E, K, Plain>(poses, extra, out, kernel),
         }
         Ok(())
     }
