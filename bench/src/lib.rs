@@ -9,6 +9,9 @@
 //! 3. num-dual forward-mode AD over a hand-written trig inverse kinematics;
 //! 4. central differences over the same inverse kinematics;
 //! 5. a hand-written closed-form nalgebra `J` (and one with the algebra fused by hand);
+//! 6. `kinegen::batch` over the whole slice of poses (`J`, `J+H`, `K`), on the widest lanes the
+//!    CPU offers at run time;
+//! 7. wrenfold 0.5.3's generated Rust for the same formulas ([`wrenfold`]);
 //!
 //! side by side in one run, with each one's ratio to (1), and the generator's operation counts.
 //! A second, small table does the same for R1 (docs/model.md §9, task "pose"): `J`, `J` with `H`
