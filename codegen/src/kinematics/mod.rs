@@ -47,6 +47,9 @@ pub struct ChainExprs {
     pub jacobian_row: Vec<ExprId>,
     /// `∂J_i/∂X_k`, indexed `[k][p]`: `hessian[k][p] = ∂J_ip/∂X_k`.
     pub hessian: Vec<Vec<ExprId>>,
+    /// The chain's term of `K` for the point task, `k_i J_iᵀJ_i + τ_i ∂J_iᵀ/∂x` (2×2, N/mm), in
+    /// the closed form of docs/model.md §3 (no `J` or `H` entries needed).
+    pub point_stiffness: [[ExprId; 2]; 2],
     /// `f_i = τ_i / r_i`, the force along the distal line (N).
     pub line_force: ExprId,
     /// Planar Plücker coordinates of the distal line: `[s_x, s_y, cross(P_i, s_i)]` (moment about
@@ -146,7 +149,8 @@ impl Kinematics {
                 None => [input[0], input[1]],
             };
             let sigma = chain.elbow.sigma();
-            let mut c = build_chain(&mut pool, end, [ax, ay], a, b, sigma, torques[i]);
+            let mut c =
+                build_chain(&mut pool, end, [ax, ay], a, b, sigma, [torques[i], stiffnesses[i]]);
             if let Some(q) = q {
                 // ∂θ_i/∂γ = ∇_P θ_i · ∂P_i/∂γ = J_i · perp(q_i) = cross(q_i, s_i)/r_i.
                 let jg = lin_sub(&mut pool, q[0], c.jacobian_row[1], q[1], c.jacobian_row[0]);
@@ -272,11 +276,17 @@ fn build_stiffness(
             screw[2][2] = p.sub(screw[2][2], t);
         }
     }
+    let point = chains.iter().all(|c| c.platform_offset.is_none());
     let mut stiffness = vec![vec![zero; m]; m];
     let mut screw_stiffness = vec![vec![zero; m]; m];
     for a in 0..m {
         for b in a..m {
-            stiffness[a][b] = p.add(passive[a][b], active[a][b]);
+            stiffness[a][b] = if point {
+                // The closed form per chain (no `J` or `H` entries).
+                p.sum(chains.iter().map(|c| c.point_stiffness[a][b]))
+            } else {
+                p.add(passive[a][b], active[a][b])
+            };
             screw_stiffness[a][b] = p.add(passive[a][b], screw[a][b]);
             // Both are symmetric (H_i is a Hessian); the lower triangle reuses the upper.
             stiffness[b][a] = stiffness[a][b];
@@ -295,7 +305,7 @@ fn build_chain(
     a: ExprId,
     b: ExprId,
     sigma: f64,
-    tau: ExprId,
+    [tau, k]: [ExprId; 2],
 ) -> ChainExprs {
     let sig = p.constant(sigma);
     let half = p.constant(0.5);
@@ -355,7 +365,9 @@ fn build_chain(
             p.mul(num, inv_d2h)
         })
         .to_vec();
-    let hessian = point_hessian(p, [dx, dy], [dx2, dy2], [hh, rest, g], [a2, diff], sigma, inv_d2h);
+    let (hessian, [alpha, beta, nu]) =
+        point_hessian(p, [dx, dy], [dx2, dy2], [hh, rest, g], [a2, diff], sigma, inv_d2h);
+    let point_stiffness = point_stiffness(p, [dx, dy], [dx2, dy2], [alpha, beta, nu], [tau, k]);
     // f_i = τ_i / r_i = −σ·b·τ_i / H.
     let inv_r = p.recip(r);
     let line_force = p.mul(tau, inv_r);
@@ -365,6 +377,7 @@ fn build_chain(
     ChainExprs {
         attachment: c,
         hessian,
+        point_stiffness,
         line_force,
         line: [s[0], s[1], moment],
         passive,
@@ -398,7 +411,7 @@ fn point_hessian(
     [a2, a2_b2]: [ExprId; 2],
     sigma: f64,
     inv_w: ExprId,
-) -> Vec<Vec<ExprId>> {
+) -> (Vec<Vec<ExprId>>, [ExprId; 3]) {
     let dxdy = p.mul(d[0], d[1]);
     let alpha = p.mul(hh, inv_w);
     let sig = p.constant(sigma);
@@ -430,7 +443,48 @@ fn point_hessian(
     let nxy = p.mul(nu, dxdy);
     let xy = p.add(mdx, nxy);
     let xy = p.add(xy, alpha);
-    vec![vec![xx, xy], vec![xy, yy]]
+    (vec![vec![xx, xy], vec![xy, yy]], [alpha, beta, nu])
+}
+
+/// A point-task chain's term of `K`, `k J Jᵀ + τ H`, from the scalars of [`point_hessian`]. With
+/// `J = α perp(d) − β d` and `H = ν d dᵀ + α² Q − β I`, `Q = [[2 dx dy, dy² − dx²], [dy² − dx²,
+/// −2 dx dy]] = −(perp(d) dᵀ + d perp(d)ᵀ)`, and `perp(d) perp(d)ᵀ = D² I − d dᵀ`, `αD² = 1`:
+/// `k J Jᵀ + τ H = c₁ d dᵀ + c₀ I + c₃ Q` with `c₁ = kβ² + τν − kα²`, `c₀ = kα − τβ`,
+/// `c₃ = α(kβ + τα)`. Neither `J` nor `H` is formed.
+fn point_stiffness(
+    p: &mut ExprPool,
+    d: [ExprId; 2],
+    d_sq: [ExprId; 2],
+    [alpha, beta, nu]: [ExprId; 3],
+    [tau, k]: [ExprId; 2],
+) -> [[ExprId; 2]; 2] {
+    let ka = p.mul(k, alpha);
+    let kb = p.mul(k, beta);
+    let kbb = p.mul(kb, beta);
+    let tn = p.mul(tau, nu);
+    let kaa = p.mul(ka, alpha);
+    let c1 = p.add(kbb, tn);
+    let c1 = p.sub(c1, kaa);
+    let tb = p.mul(tau, beta);
+    let c0 = p.sub(ka, tb);
+    let ta = p.mul(tau, alpha);
+    let kbta = p.add(kb, ta);
+    let c3 = p.mul(alpha, kbta);
+    let dxdy = p.mul(d[0], d[1]);
+    let c3xy = p.mul(c3, dxdy);
+    let two = p.constant(2.0);
+    let q = p.mul(two, c3xy);
+    let c1x = p.mul(c1, d_sq[0]);
+    let xx = p.add(c1x, c0);
+    let xx = p.add(xx, q);
+    let c1y = p.mul(c1, d_sq[1]);
+    let yy = p.add(c1y, c0);
+    let yy = p.sub(yy, q);
+    let c1xy = p.mul(c1, dxdy);
+    let dd = p.sub(d_sq[1], d_sq[0]);
+    let c3dd = p.mul(c3, dd);
+    let xy = p.add(c1xy, c3dd);
+    [[xx, xy], [xy, yy]]
 }
 
 /// The pose task's `∂J_i/∂X` from the point-task one `hp = ∂J_i/∂P` by the chain rule, with
