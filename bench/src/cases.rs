@@ -11,17 +11,16 @@
 //! and `objdump -d -C` finds each loop by name (R1's are `r1j_generated`, `r1jh_x4`, …). Functions called inside a sweep are inlined into
 //! it as they would be in a user's loop.
 
-use std::cell::RefCell;
 use std::hint::black_box;
 
-use kinegen::batch::Batch;
 use kinegen::distribution::min_max;
 use kinegen::forward::assembly_modes;
-use kinegen::nalgebra::{Matrix2, Matrix3x2, Vector2, Vector3};
+use kinegen::nalgebra::{Matrix3x2, Vector2, Vector3};
 use kinegen::simba::simd::{SimdValue, WideF64x4};
 use kinegen::ParallelRobot;
 use serde::Serialize;
 
+use crate::batch_cases::{j_batch, jh_batch, k_batch};
 use crate::limits::LimitsInputs;
 use crate::robot::{self, LoadedR0, LoadedR1, Reference, R1};
 use crate::{diff, dual, hand, wrenfold};
@@ -480,59 +479,6 @@ sweeps! {
     r1dyn_x4: r1_motion_lanes => |m, inp| LoadedR1.inverse_dynamics(&m.0, &m.1, &m.2);
     /// R1's `W_dyn` by central differences of the generated `M` and `V`.
     r1dyn_cd: r1_motion => |m, inp| diff::inverse_dynamics(&LoadedR1, &m.0, &m.1, &m.2);
-}
-
-thread_local! {
-    /// The batch sweeps' output slices, allocated once: the API writes into the caller's memory.
-    static BATCH_OUT: RefCell<BatchOut> = RefCell::new(BatchOut::default());
-}
-
-/// One output slice per batch function.
-#[derive(Default)]
-struct BatchOut {
-    j: Vec<Matrix3x2<f64>>,
-    jh: Vec<(Matrix3x2<f64>, [Matrix3x2<f64>; 2])>,
-    k: Vec<Matrix2<f64>>,
-}
-
-/// Runs `f` on the batch output buffers, each sized to `n`.
-fn with_batch_out(n: usize, f: impl FnOnce(&mut BatchOut)) {
-    BATCH_OUT.with(|b| {
-        let mut b = b.borrow_mut();
-        b.j.resize(n, Matrix3x2::zeros());
-        b.jh.resize(n, (Matrix3x2::zeros(), [Matrix3x2::zeros(); 2]));
-        b.k.resize(n, Matrix2::zeros());
-        f(&mut b);
-    });
-}
-
-/// `J` of every pose by [`Batch::new`].
-#[inline(never)]
-pub fn j_batch(inp: &Inputs) {
-    with_batch_out(inp.poses.len(), |o| {
-        black_box(Batch::new().jacobians(&Reference, black_box(&inp.poses), &mut o.j)).ok();
-        black_box(&o.j);
-    });
-}
-
-/// `J` and `H` of every pose by [`Batch::new`].
-#[inline(never)]
-pub fn jh_batch(inp: &Inputs) {
-    with_batch_out(inp.poses.len(), |o| {
-        let poses = black_box(&inp.poses);
-        black_box(Batch::new().jacobians_and_hessians(&Reference, poses, &mut o.jh)).ok();
-        black_box(&o.jh);
-    });
-}
-
-/// `K` of every pose by [`Batch::new`], each pose with the same `τ`.
-#[inline(never)]
-pub fn k_batch(inp: &Inputs) {
-    with_batch_out(inp.poses.len(), |o| {
-        let (poses, taus, k) = (black_box(&inp.poses), black_box(&inp.taus), black_box(&inp.k));
-        black_box(Batch::new().stiffnesses(&Reference, poses, taus, k, &mut o.k)).ok();
-        black_box(&o.k);
-    });
 }
 
 /// Every case, in table order.

@@ -37,6 +37,7 @@
 //! under criterion; the `callgrind_loop` binary runs one sweep repeatedly for instruction counts
 //! (see the crate's README).
 
+mod batch_cases;
 pub mod cases;
 pub mod cli;
 pub mod counts;
