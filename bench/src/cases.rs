@@ -20,9 +20,10 @@ use kinegen::simba::simd::{SimdValue, WideF64x4};
 use kinegen::ParallelRobot;
 use serde::Serialize;
 
+use crate::batch_cases::{j_batch, jh_batch, k_batch};
 use crate::limits::LimitsInputs;
 use crate::robot::{self, LoadedR0, LoadedR1, Reference, R1};
-use crate::{diff, dual, hand};
+use crate::{diff, dual, hand, wrenfold};
 
 /// Four poses in SIMD lanes.
 pub type Lanes = WideF64x4;
@@ -111,6 +112,13 @@ pub enum Method {
     Generated,
     /// The same over `WideF64x4`, four poses per call; timed per pose.
     GeneratedX4,
+    /// `kinegen::batch::Batch::new()` over the whole sweep: the generated code on four lanes in
+    /// the widest path detected at run time (AVX2 on this machine, without `RUSTFLAGS`), into a
+    /// preallocated slice; timed per pose.
+    Batch,
+    /// wrenfold 0.5.3's generated Rust from docs/model.md §3's formulas as written
+    /// ([`crate::wrenfold`]).
+    Wrenfold,
     /// num-dual forward-mode AD over the hand-written trig inverse kinematics.
     NumDual,
     /// Central differences over the hand-written trig inverse kinematics.
@@ -123,20 +131,25 @@ pub enum Method {
 
 impl Method {
     /// Every method, in column order.
-    pub const ALL: [Method; 6] = [
+    pub const ALL: [Method; 8] = [
         Method::Generated,
         Method::GeneratedX4,
+        Method::Batch,
+        Method::Wrenfold,
         Method::NumDual,
         Method::CentralDiff,
         Method::Hand,
         Method::HandFused,
     ];
 
-    /// The short name (`gen`, `x4`, `dual`, `cd`, `hand`, `fused`), the callgrind loop's suffix.
+    /// The short name (`gen`, `x4`, `batch`, `wf`, `dual`, `cd`, `hand`, `fused`), the callgrind loop's
+    /// suffix.
     pub fn name(self) -> &'static str {
         match self {
             Method::Generated => "gen",
             Method::GeneratedX4 => "x4",
+            Method::Batch => "batch",
+            Method::Wrenfold => "wf",
             Method::NumDual => "dual",
             Method::CentralDiff => "cd",
             Method::Hand => "hand",
@@ -149,6 +162,8 @@ impl Method {
         match self {
             Method::Generated => "kinegen f64",
             Method::GeneratedX4 => "kinegen f64x4",
+            Method::Batch => "kinegen batch",
+            Method::Wrenfold => "wrenfold",
             Method::NumDual => "num-dual",
             Method::CentralDiff => "central diff",
             Method::Hand => "hand nalgebra",
@@ -187,6 +202,8 @@ pub struct Inputs {
     pub tau: Vector3<f64>,
     /// `τ` in every lane.
     pub tau_lanes: Vector3<Lanes>,
+    /// `τ` once per pose (the batch API takes torques per pose).
+    pub taus: Vec<Vector3<f64>>,
     /// `k` of `K` (N·mm/rad).
     pub k: Vector3<f64>,
     /// `k` in every lane.
@@ -303,6 +320,7 @@ impl Inputs {
             load_lanes: load.map(Lanes::splat),
             tau,
             tau_lanes: tau.map(Lanes::splat),
+            taus: vec![tau; n],
             k,
             k_lanes: k.map(Lanes::splat),
             forward,
@@ -376,6 +394,8 @@ sweeps! {
     j_generated: poses => |x, inp| Reference.jacobian(x);
     /// Generated `J`, four poses per call.
     j_x4: lanes => |x, inp| Reference.jacobian(x);
+    /// wrenfold's `J`.
+    j_wf: poses => |x, inp| wrenfold::jacobian(x);
     /// num-dual `J`.
     j_dual: poses => |x, inp| dual::jacobian(x);
     /// Central-difference `J`.
@@ -388,6 +408,8 @@ sweeps! {
     jh_generated: poses => |x, inp| Reference.jacobian_and_hessian(x);
     /// Generated `J` and `H`, four poses per call.
     jh_x4: lanes => |x, inp| Reference.jacobian_and_hessian(x);
+    /// wrenfold's `J` and `H`.
+    jh_wf: poses => |x, inp| wrenfold::jacobian_and_hessian(x);
     /// num-dual `J` and `H`.
     jh_dual: poses => |x, inp| dual::jacobian_and_hessian(x);
     /// Central-difference `J` and `H`.
@@ -396,6 +418,8 @@ sweeps! {
     k_generated: poses => |x, inp| Reference.stiffness(x, black_box(&inp.tau), black_box(&inp.k));
     /// Generated `K`, four poses per call.
     k_x4: lanes => |x, inp| Reference.stiffness(x, black_box(&inp.tau_lanes), black_box(&inp.k_lanes));
+    /// wrenfold's `K`.
+    k_wf: poses => |x, inp| wrenfold::stiffness(x, black_box(&inp.tau), black_box(&inp.k));
     /// num-dual `K`.
     k_dual: poses => |x, inp| dual::stiffness(x, black_box(&inp.tau), black_box(&inp.k));
     /// Central-difference `K`.
@@ -468,16 +492,22 @@ pub fn cases() -> Vec<Case> {
         case(F::Ik, M::Hand, ik_hand),
         case(F::J, M::Generated, j_generated),
         case(F::J, M::GeneratedX4, j_x4),
+        case(F::J, M::Batch, j_batch),
+        case(F::J, M::Wrenfold, j_wf),
         case(F::J, M::NumDual, j_dual),
         case(F::J, M::CentralDiff, j_cd),
         case(F::J, M::Hand, j_hand),
         case(F::J, M::HandFused, j_fused),
         case(F::Jh, M::Generated, jh_generated),
         case(F::Jh, M::GeneratedX4, jh_x4),
+        case(F::Jh, M::Batch, jh_batch),
+        case(F::Jh, M::Wrenfold, jh_wf),
         case(F::Jh, M::NumDual, jh_dual),
         case(F::Jh, M::CentralDiff, jh_cd),
         case(F::K, M::Generated, k_generated),
         case(F::K, M::GeneratedX4, k_x4),
+        case(F::K, M::Batch, k_batch),
+        case(F::K, M::Wrenfold, k_wf),
         case(F::K, M::NumDual, k_dual),
         case(F::K, M::CentralDiff, k_cd),
         case(F::MinMax, M::Generated, minmax_generated),

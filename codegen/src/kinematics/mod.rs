@@ -1,5 +1,5 @@
 //! The robot's symbolic quantities (docs/model.md §3, §9) built in one expression graph: `P`, `B`, `s`,
-//! `θ`, `r`, `φ`, `ψ`, `J`, `H` by symbolic differentiation of `J`, `K` and `Ks`.
+//! `θ`, `r`, `φ`, `ψ`, `J`, `H` (closed form from `J`'s reciprocal), `K` and `Ks`.
 //!
 //! Each chain's point-task quantities are built at its end point `P_i`: `C` for the point task,
 //! `C + R(γ)c_i` for the pose task (docs/model.md §9), where `γ` enters through one shared `sin γ`/`cos γ`.
@@ -17,9 +17,11 @@
 
 mod dynamics;
 mod forward;
+mod hessian;
 
 use std::collections::HashMap;
 
+use self::hessian::{point_hessian, point_stiffness, pose_hessian};
 use crate::expr::{ExprId, ExprPool};
 use crate::model::{RuntimeExpr, Task, ValidRobot, Value};
 
@@ -47,6 +49,9 @@ pub struct ChainExprs {
     pub jacobian_row: Vec<ExprId>,
     /// `∂J_i/∂X_k`, indexed `[k][p]`: `hessian[k][p] = ∂J_ip/∂X_k`.
     pub hessian: Vec<Vec<ExprId>>,
+    /// The chain's term of `K` for the point task, `k_i J_iᵀJ_i + τ_i ∂J_iᵀ/∂x` (2×2, N/mm), in
+    /// the closed form of docs/model.md §3 (no `J` or `H` entries needed).
+    pub point_stiffness: [[ExprId; 2]; 2],
     /// `f_i = τ_i / r_i`, the force along the distal line (N).
     pub line_force: ExprId,
     /// Planar Plücker coordinates of the distal line: `[s_x, s_y, cross(P_i, s_i)]` (moment about
@@ -153,23 +158,16 @@ impl Kinematics {
                 None => [input[0], input[1]],
             };
             let sigma = chain.elbow.sigma();
-            let mut c = build_chain(&mut pool, end, [ax, ay], a, b, sigma, torques[i]);
+            let mut c =
+                build_chain(&mut pool, end, [ax, ay], a, b, sigma, [torques[i], stiffnesses[i]]);
             if let Some(q) = q {
                 // ∂θ_i/∂γ = ∇_P θ_i · ∂P_i/∂γ = J_i · perp(q_i) = cross(q_i, s_i)/r_i.
                 let jg = lin_sub(&mut pool, q[0], c.jacobian_row[1], q[1], c.jacobian_row[0]);
                 c.jacobian_row.push(jg);
             }
-            // H_k[i][p] = ∂²θ_i/∂X_k∂X_p is symmetric in (k, p): differentiate the upper
-            // triangle and mirror it, so CSE does not have to prove the two paths equal.
-            let m = input.len();
-            let mut h = vec![vec![pool.constant(0.0); m]; m];
-            for (k, &xk) in input.iter().enumerate() {
-                for (p, &jp) in c.jacobian_row.iter().enumerate().skip(k) {
-                    h[k][p] = pool.diff(jp, xk);
-                    h[p][k] = h[k][p];
-                }
+            if let Some(q) = q {
+                c.hessian = pose_hessian(&mut pool, &c.hessian, &c.jacobian_row, q);
             }
-            c.hessian = h;
             c.platform_offset = q;
             c.base = [ax, ay];
             c.lengths = [a, b];
@@ -320,11 +318,17 @@ fn build_stiffness(
             screw[2][2] = p.sub(screw[2][2], t);
         }
     }
+    let point = chains.iter().all(|c| c.platform_offset.is_none());
     let mut stiffness = vec![vec![zero; m]; m];
     let mut screw_stiffness = vec![vec![zero; m]; m];
     for a in 0..m {
         for b in a..m {
-            stiffness[a][b] = p.add(passive[a][b], active[a][b]);
+            stiffness[a][b] = if point {
+                // The closed form per chain (no `J` or `H` entries).
+                p.sum(chains.iter().map(|c| c.point_stiffness[a][b]))
+            } else {
+                p.add(passive[a][b], active[a][b])
+            };
             screw_stiffness[a][b] = p.add(passive[a][b], screw[a][b]);
             // Both are symmetric (H_i is a Hessian); the lower triangle reuses the upper.
             stiffness[b][a] = stiffness[a][b];
@@ -343,7 +347,7 @@ fn build_chain(
     a: ExprId,
     b: ExprId,
     sigma: f64,
-    tau: ExprId,
+    [tau, k]: [ExprId; 2],
 ) -> ChainExprs {
     let sig = p.constant(sigma);
     let half = p.constant(0.5);
@@ -403,6 +407,9 @@ fn build_chain(
             p.mul(num, inv_d2h)
         })
         .to_vec();
+    let (hessian, [alpha, beta, nu]) =
+        point_hessian(p, [dx, dy], [dx2, dy2], [hh, rest, g], [a2, diff], sigma, inv_d2h);
+    let point_stiffness = point_stiffness(p, [dx, dy], [dx2, dy2], [alpha, beta, nu], [tau, k]);
     // f_i = τ_i / r_i = −σ·b·τ_i / H.
     let inv_r = p.recip(r);
     let line_force = p.mul(tau, inv_r);
@@ -411,7 +418,8 @@ fn build_chain(
     let moment = p.sub(cs1, cs0);
     ChainExprs {
         attachment: c,
-        hessian: Vec::new(),
+        hessian,
+        point_stiffness,
         line_force,
         line: [s[0], s[1], moment],
         passive,

@@ -1,0 +1,480 @@
+//! Slices of poses at once, on the widest SIMD lanes the CPU offers, chosen at run time.
+//!
+//! A [`Batch`] evaluates a generated function at four poses side by side: four inlined copies
+//! of the same straight-line body, whose results are gathered lane by lane. The compiler's
+//! superword vectoriser turns the four copies into one body over four-lane registers (one
+//! `vsqrtpd` for a chain's square root at four poses). Compiled for AVX2, which the CPU is asked
+//! for at run time, that is 256-bit code without `RUSTFLAGS`; [`Simd::Portable`] is the same
+//! loop at the build's own target features, and [`Simd::Scalar`] one pose at a time.
+//!
+//! Every path computes the same IEEE operations in the same order on each pose (vectorising
+//! does not reassociate, and Rust never contracts a multiply and an add into an FMA), and calls
+//! the same libm for `atan2`, `sin` and `cos`, so every path gives the scalar results bit for
+//! bit.
+//!
+//! Results go into caller-provided slices: the loops do not allocate. A pose that is unreachable
+//! or singular gives non-finite entries in its own output only, as for the scalar functions.
+//! Run-time detection needs the `std` feature; without it [`Simd::Avx2`] is not available and
+//! [`Batch::new`] takes the portable path.
+//!
+//! ```
+//! use kinegen::batch::{Batch, Simd};
+//! use kinegen::nalgebra::{Matrix3x2, Vector2};
+//! use kinegen::reference::R0;
+//! use kinegen::ParallelRobot;
+//!
+//! let poses: Vec<Vector2<f64>> = (0..10).map(|k| Vector2::new(180.0 + k as f64, 110.0)).collect();
+//! let mut j = vec![Matrix3x2::zeros(); poses.len()];
+//! Batch::new().jacobians(&R0, &poses, &mut j)?;
+//! assert_eq!(j[3], R0.jacobian(&poses[3]));
+//! // The portable path, whatever the CPU:
+//! Batch::forced(Simd::Portable).unwrap().jacobians(&R0, &poses, &mut j)?;
+//! # Ok::<(), kinegen::batch::LengthMismatch>(())
+//! ```
+
+use core::fmt;
+
+use nalgebra::{SMatrix, SVector};
+
+use crate::ParallelRobot;
+
+/// How many poses one packed evaluation takes.
+pub const LANES: usize = 4;
+
+/// The most `f64` entries one result may have for the packed paths (results with more, such as
+/// `J+H` of a robot with more than ten chains and a pose task, take the scalar loop).
+const MAX_ENTRIES: usize = 128;
+
+/// A way of evaluating a batch.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Simd {
+    /// One pose at a time over `f64`.
+    Scalar,
+    /// Four poses side by side, compiled for the build's target features (SSE2, two lanes, on a
+    /// default x86-64 build).
+    Portable,
+    /// Four poses side by side compiled for AVX2 and FMA (x86 and x86-64 with `std`, where the
+    /// CPU has both; detected at run time).
+    Avx2,
+}
+
+impl Simd {
+    /// Every path, narrowest first.
+    pub const ALL: [Simd; 3] = [Simd::Scalar, Simd::Portable, Simd::Avx2];
+
+    /// Whether this CPU and build can run the path.
+    pub fn is_available(self) -> bool {
+        match self {
+            Simd::Scalar | Simd::Portable => true,
+            Simd::Avx2 => avx2_detected(),
+        }
+    }
+
+    /// The widest available path.
+    pub fn detect() -> Simd {
+        if Simd::Avx2.is_available() {
+            Simd::Avx2
+        } else {
+            Simd::Portable
+        }
+    }
+}
+
+#[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+fn avx2_detected() -> bool {
+    std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+}
+
+#[cfg(not(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64"))))]
+fn avx2_detected() -> bool {
+    false
+}
+
+/// An input slice and an output slice of different lengths.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub struct LengthMismatch {
+    /// The number of poses.
+    pub poses: usize,
+    /// The length of the slice that differs.
+    pub other: usize,
+}
+
+impl fmt::Display for LengthMismatch {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} poses but a slice of {} entries", self.poses, self.other)
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for LengthMismatch {}
+
+/// A value made of `f64`s only: the packed paths move results through a lane-major scratch
+/// buffer one `f64` at a time.
+///
+/// # Safety
+/// `size_of::<Self>()` is a multiple of 8, the alignment is 8, and every 8-byte word at an
+/// offset that is a multiple of 8 is an initialised `f64` (no padding, no other fields).
+unsafe trait F64s: Copy {}
+
+// SAFETY: `SMatrix<f64, R, C>` is `ArrayStorage<f64, R, C>`, a `[[f64; R]; C]` (`repr(C)`).
+unsafe impl<const R: usize, const C: usize> F64s for SMatrix<f64, R, C> {}
+// SAFETY: an array of such values has no padding between or after them.
+unsafe impl<A: F64s, const K: usize> F64s for [A; K] {}
+// SAFETY: two fields of alignment 8 and sizes multiple of 8 leave no padding, whatever their
+// order; the order does not matter (the scratch round trip reads and writes the same offsets).
+unsafe impl<A: F64s, B: F64s> F64s for (A, B) {}
+
+/// One generated function as the packed loop calls it. `#[inline(always)]` (and the generated
+/// methods' own `#[inline(always)]`) puts the body inside [`packed_avx2`], compiled for AVX2.
+trait Kernel<const M: usize, const E: usize> {
+    /// The per-pose result.
+    type One: F64s;
+    /// At the pose `x` with its extra input `e`.
+    fn one(&self, x: &SVector<f64, M>, e: &SVector<f64, E>) -> Self::One;
+}
+
+/// A [`Kernel`] per generated function with the pose as its only input.
+macro_rules! kernels {
+    ($($(#[$doc:meta])* $kernel:ident: $method:ident -> $One:ty;)*) => {$(
+        $(#[$doc])*
+        struct $kernel<'a, R, const N: usize>(&'a R);
+
+        impl<R: ParallelRobot<N, M>, const N: usize, const M: usize> Kernel<M, 0>
+            for $kernel<'_, R, N>
+        {
+            type One = $One;
+            #[inline(always)]
+            fn one(&self, x: &SVector<f64, M>, _: &SVector<f64, 0>) -> $One {
+                self.0.$method(x)
+            }
+        }
+    )*};
+}
+
+kernels! {
+    /// `θ`.
+    Ik: inverse_kinematics -> SVector<f64, N>;
+    /// `r`.
+    Arms: moment_arms -> SVector<f64, N>;
+    /// `J`.
+    Jac: jacobian -> SMatrix<f64, N, M>;
+    /// `J` and `H`.
+    JacHess: jacobian_and_hessian -> (SMatrix<f64, N, M>, [SMatrix<f64, N, M>; M]);
+}
+
+/// `K` with per-pose torques (the extra input) and fixed actuator stiffnesses.
+struct Stiff<'a, R, const N: usize> {
+    robot: &'a R,
+    k: SVector<f64, N>,
+}
+
+impl<R: ParallelRobot<N, M>, const N: usize, const M: usize> Kernel<M, N> for Stiff<'_, R, N> {
+    type One = SMatrix<f64, M, M>;
+    #[inline(always)]
+    fn one(&self, x: &SVector<f64, M>, tau: &SVector<f64, N>) -> Self::One {
+        self.robot.stiffness(x, tau, &self.k)
+    }
+}
+
+/// The extra input of pose `p` (zeros where there is none).
+#[inline(always)]
+fn extra_at<const E: usize>(extra: &[SVector<f64, E>], p: usize) -> SVector<f64, E> {
+    extra.get(p).copied().unwrap_or_else(SVector::zeros)
+}
+
+/// The scalar loop.
+#[inline(always)]
+fn scalar<const M: usize, const E: usize, K: Kernel<M, E>>(
+    poses: &[SVector<f64, M>],
+    extra: &[SVector<f64, E>],
+    out: &mut [K::One],
+    kernel: &K,
+    offset: usize,
+) {
+    for (p, (x, o)) in poses.iter().zip(out.iter_mut()).enumerate() {
+        *o = kernel.one(x, &extra_at(extra, offset + p));
+    }
+}
+
+/// The packed loop: four inlined evaluations per step, their results moved through a
+/// lane-major scratch buffer (entry `e` of the four poses side by side) so that the vectoriser
+/// sees four isomorphic bodies ending in four adjacent stores.
+#[inline(always)]
+fn packed<const M: usize, const E: usize, K: Kernel<M, E>, S: Scatter>(
+    poses: &[SVector<f64, M>],
+    extra: &[SVector<f64, E>],
+    out: &mut [K::One],
+    kernel: &K,
+) {
+    let entries = core::mem::size_of::<K::One>() / 8;
+    if entries > MAX_ENTRIES {
+        return scalar(poses, extra, out, kernel, 0);
+    }
+    let mut scratch = [[0.0f64; LANES]; MAX_ENTRIES];
+    let zeros = [SVector::<f64, E>::zeros(); LANES];
+    let chunks = poses.chunks_exact(LANES).zip(out.chunks_exact_mut(LANES));
+    for (c, (x, o)) in chunks.enumerate() {
+        // Every check before the four bodies, so that they are one basic block (the vectoriser
+        // works within one).
+        let p = c * LANES;
+        let e = if E == 0 { Some(&zeros[..]) } else { extra.get(p..p + LANES) };
+        let (Ok(x), Some(Ok(e))) = (<&[_; LANES]>::try_from(x), e.map(<&[_; LANES]>::try_from))
+        else {
+            continue;
+        };
+        for l in 0..LANES {
+            let v = kernel.one(&x[l], &e[l]);
+            let v = (&v as *const K::One).cast::<f64>();
+            for (e, s) in scratch[..entries].iter_mut().enumerate() {
+                // SAFETY: `K::One: F64s`, so its `entries` words are initialised `f64`s.
+                s[l] = unsafe { v.add(e).read() };
+            }
+        }
+        S::scatter(&scratch, entries, o);
+    }
+    let done = poses.len() / LANES * LANES;
+    scalar(&poses[done..], extra, &mut out[done..], kernel, done);
+}
+
+/// How the packed loop moves four results from the lane-major scratch into the output.
+trait Scatter {
+    /// Writes entry `e` of pose `l`, `scratch[e][l]`, into `out[l]`, for `e < entries`.
+    fn scatter<O: F64s>(scratch: &[[f64; LANES]; MAX_ENTRIES], entries: usize, out: &mut [O]);
+}
+
+/// One `f64` at a time.
+struct Plain;
+
+impl Scatter for Plain {
+    #[inline(always)]
+    fn scatter<O: F64s>(scratch: &[[f64; LANES]; MAX_ENTRIES], entries: usize, out: &mut [O]) {
+        for (l, slot) in out.iter_mut().enumerate() {
+            let w = (slot as *mut O).cast::<f64>();
+            for (e, s) in scratch[..entries].iter().enumerate() {
+                // SAFETY: `O: F64s`, so every word of `*slot` is overwritten with an `f64`.
+                unsafe { w.add(e).write(s[l]) };
+            }
+        }
+    }
+}
+
+/// 4×4 transposes in 256-bit registers: one store per four entries of a pose instead of four.
+#[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+struct Transpose;
+
+#[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+impl Scatter for Transpose {
+    #[inline(always)]
+    fn scatter<O: F64s>(scratch: &[[f64; LANES]; MAX_ENTRIES], entries: usize, out: &mut [O]) {
+        // SAFETY: only reached from `packed_avx2`, which runs where AVX2 is available.
+        unsafe { transpose_avx2(scratch, entries, out) }
+    }
+}
+
+/// [`Transpose`]'s body.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn transpose_avx2<O: F64s>(
+    scratch: &[[f64; LANES]; MAX_ENTRIES],
+    entries: usize,
+    out: &mut [O],
+) {
+    #[cfg(target_arch = "x86")]
+    use core::arch::x86::*;
+    #[cfg(target_arch = "x86_64")]
+    use core::arch::x86_64::*;
+    let Ok(out) = <&mut [O; LANES]>::try_from(out) else { return };
+    let w = out.each_mut().map(|o| (o as *mut O).cast::<f64>());
+    let mut e = 0;
+    while e + 4 <= entries {
+        // SAFETY: rows `e..e + 4` of the scratch exist (`entries ≤ MAX_ENTRIES`), and words
+        // `e..e + 4` of every `O` are `f64`s (`O: F64s`, `e + 4 ≤ entries`).
+        unsafe {
+            let r = [0, 1, 2, 3].map(|k| _mm256_loadu_pd(scratch[e + k].as_ptr()));
+            let (t0, t1) = (_mm256_unpacklo_pd(r[0], r[1]), _mm256_unpackhi_pd(r[0], r[1]));
+            let (t2, t3) = (_mm256_unpacklo_pd(r[2], r[3]), _mm256_unpackhi_pd(r[2], r[3]));
+            _mm256_storeu_pd(w[0].add(e), _mm256_permute2f128_pd(t0, t2, 0x20));
+            _mm256_storeu_pd(w[1].add(e), _mm256_permute2f128_pd(t1, t3, 0x20));
+            _mm256_storeu_pd(w[2].add(e), _mm256_permute2f128_pd(t0, t2, 0x31));
+            _mm256_storeu_pd(w[3].add(e), _mm256_permute2f128_pd(t1, t3, 0x31));
+        }
+        e += 4;
+    }
+    for (e, s) in scratch[..entries].iter().enumerate().skip(e) {
+        for (l, w) in w.iter().enumerate() {
+            // SAFETY: as above, `e < entries`.
+            unsafe { w.add(e).write(s[l]) };
+        }
+    }
+}
+
+/// [`packed`] compiled for AVX2 and FMA.
+///
+/// # Safety
+/// The CPU must have AVX2 and FMA ([`Simd::Avx2`]`.is_available()`).
+#[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn packed_avx2<const M: usize, const E: usize, K: Kernel<M, E>>(
+    poses: &[SVector<f64, M>],
+    extra: &[SVector<f64, E>],
+    out: &mut [K::One],
+    kernel: &K,
+) {
+    // The transposes pay off for the larger results (`J+H`); on small ones (`J`, `θ`) they
+    // cost the vectoriser the four-pose packing of the bodies themselves, as measured.
+    if core::mem::size_of::<K::One>() / 8 >= 12 {
+        packed::<M, E, K, Transpose>(poses, extra, out, kernel)
+    } else {
+        packed::<M, E, K, Plain>(poses, extra, out, kernel)
+    }
+}
+
+/// Evaluates generated functions over slices of poses in one [`Simd`] path.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub struct Batch {
+    simd: Simd,
+}
+
+impl Default for Batch {
+    fn default() -> Self {
+        Batch::new()
+    }
+}
+
+impl Batch {
+    /// The widest path this CPU runs ([`Simd::detect`]).
+    pub fn new() -> Batch {
+        Batch { simd: Simd::detect() }
+    }
+
+    /// Exactly `simd`, or `None` where this CPU or build cannot run it (forcing the fallbacks,
+    /// for tests and comparisons).
+    pub fn forced(simd: Simd) -> Option<Batch> {
+        simd.is_available().then_some(Batch { simd })
+    }
+
+    /// The path in use.
+    pub fn simd(&self) -> Simd {
+        self.simd
+    }
+
+    /// Runs `kernel` over `poses` and the per-pose `extra` (empty for none) into `out`.
+    #[inline(always)]
+    fn run<const M: usize, const E: usize, K: Kernel<M, E>>(
+        &self,
+        poses: &[SVector<f64, M>],
+        extra: &[SVector<f64, E>],
+        out: &mut [K::One],
+        kernel: &K,
+    ) -> Result<(), LengthMismatch> {
+        let mismatch = |other: usize| LengthMismatch { poses: poses.len(), other };
+        if out.len() != poses.len() {
+            return Err(mismatch(out.len()));
+        }
+        if E > 0 && extra.len() != poses.len() {
+            return Err(mismatch(extra.len()));
+        }
+        match self.simd {
+            Simd::Scalar => scalar(poses, extra, out, kernel, 0),
+            Simd::Portable => packed::<M, E, K, Plain>(poses, extra, out, kernel),
+            #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+            // SAFETY: a `Batch` holds `Simd::Avx2` only where `is_available` said the CPU has
+            // AVX2 and FMA (`new` and `forced` are its only constructors).
+            Simd::Avx2 => unsafe { packed_avx2(poses, extra, out, kernel) },
+            #[cfg(not(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64"))))]
+            Simd::Avx2 => packed::<M, E, K, Plain>(poses, extra, out, kernel),
+        }
+        Ok(())
+    }
+
+    /// `θ = IK(x)` (rad) at every pose into `out`.
+    ///
+    /// # Errors
+    /// [`LengthMismatch`] if `out` is not as long as `poses` (nothing is written).
+    pub fn inverse_kinematics<R, const N: usize, const M: usize>(
+        &self,
+        robot: &R,
+        poses: &[SVector<f64, M>],
+        out: &mut [SVector<f64, N>],
+    ) -> Result<(), LengthMismatch>
+    where
+        R: ParallelRobot<N, M>,
+    {
+        self.run(poses, &[], out, &Ik(robot))
+    }
+
+    /// The signed moment arms `r_i` (mm) at every pose into `out`.
+    ///
+    /// # Errors
+    /// [`LengthMismatch`] if `out` is not as long as `poses`.
+    pub fn moment_arms<R, const N: usize, const M: usize>(
+        &self,
+        robot: &R,
+        poses: &[SVector<f64, M>],
+        out: &mut [SVector<f64, N>],
+    ) -> Result<(), LengthMismatch>
+    where
+        R: ParallelRobot<N, M>,
+    {
+        self.run(poses, &[], out, &Arms(robot))
+    }
+
+    /// `J` (`θ̇ = J ẋ`) at every pose into `out`.
+    ///
+    /// # Errors
+    /// [`LengthMismatch`] if `out` is not as long as `poses`.
+    pub fn jacobians<R, const N: usize, const M: usize>(
+        &self,
+        robot: &R,
+        poses: &[SVector<f64, M>],
+        out: &mut [SMatrix<f64, N, M>],
+    ) -> Result<(), LengthMismatch>
+    where
+        R: ParallelRobot<N, M>,
+    {
+        self.run(poses, &[], out, &Jac(robot))
+    }
+
+    /// `J` and `H_k = ∂J/∂X_k` at every pose into `out`, as
+    /// [`ParallelRobot::jacobian_and_hessian`].
+    ///
+    /// # Errors
+    /// [`LengthMismatch`] if `out` is not as long as `poses`.
+    #[allow(clippy::type_complexity)]
+    pub fn jacobians_and_hessians<R, const N: usize, const M: usize>(
+        &self,
+        robot: &R,
+        poses: &[SVector<f64, M>],
+        out: &mut [(SMatrix<f64, N, M>, [SMatrix<f64, N, M>; M])],
+    ) -> Result<(), LengthMismatch>
+    where
+        R: ParallelRobot<N, M>,
+    {
+        self.run(poses, &[], out, &JacHess(robot))
+    }
+
+    /// The stiffness `K` at every pose, for that pose's torques `taus[p]` (N·mm) and the actuator
+    /// stiffnesses `k` (N·mm/rad), into `out`, as [`ParallelRobot::stiffness`].
+    ///
+    /// # Errors
+    /// [`LengthMismatch`] if `taus` or `out` is not as long as `poses`.
+    pub fn stiffnesses<R, const N: usize, const M: usize>(
+        &self,
+        robot: &R,
+        poses: &[SVector<f64, M>],
+        taus: &[SVector<f64, N>],
+        k: &SVector<f64, N>,
+        out: &mut [SMatrix<f64, M, M>],
+    ) -> Result<(), LengthMismatch>
+    where
+        R: ParallelRobot<N, M>,
+    {
+        let kernel = Stiff { robot, k: *k };
+        self.run(poses, taus, out, &kernel)
+    }
+}
