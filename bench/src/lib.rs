@@ -101,6 +101,7 @@ pub fn run(options: &Options) -> Report {
             op_counts: counts::r1_op_counts(),
         },
         limits: limits_section(&inputs, &lim, ml, &solvers, ms),
+        parameters: parameters::measure(&inputs, options),
     }
 }
 

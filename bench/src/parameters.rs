@@ -190,7 +190,7 @@ impl fmt::Display for ParameterSection {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(
             f,
-            "R0 with its 12 geometric values as parameters (docs/model.md §13), ns per pose; \
+            "R0 with its 12 geometric values as parameters, ns per pose; \
              differences: central, h = 1e-4 mm"
         )?;
         writeln!(

@@ -10,6 +10,7 @@ use serde::Serialize;
 use crate::cases::{Function, Method};
 use crate::counts::OpCount;
 use crate::limits::{Accuracy, Bench, LimitsFunction, Solver};
+use crate::parameters::ParameterSection;
 
 /// One timed cell: a function computed by a method.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -121,6 +122,8 @@ pub struct Report {
     pub r1: Section,
     /// The actuator-ratings table and the preload solver comparison.
     pub limits: LimitsSection,
+    /// The parameter derivatives (docs/model.md §13).
+    pub parameters: ParameterSection,
 }
 
 /// One timed cell of the ratings table: a function on a robot.
@@ -430,6 +433,8 @@ impl fmt::Display for Report {
         writeln!(f)?;
         write!(f, "{}", self.r1)?;
         writeln!(f)?;
-        write!(f, "{}", self.limits)
+        write!(f, "{}", self.limits)?;
+        writeln!(f)?;
+        write!(f, "{}", self.parameters)
     }
 }

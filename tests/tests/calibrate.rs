@@ -249,3 +249,49 @@ fn bad_input_gives_typed_errors_and_leaves_the_robot() {
         "chain A1 cannot reach the pose of sample 4 with the starting geometry"
     );
 }
+
+/// Encoders that report in [0, 2π) instead of (−π, π], or after whole turns, give the same fit:
+/// residuals are wrapped.
+#[test]
+fn whole_turns_in_the_readings_change_nothing() {
+    let mut rng = SplitMix(36);
+    let (built, offsets) = perturbed(&nominal(), &mut rng, 1.0, 0.5);
+    let samples = measure(&built, &offsets, &point_poses(&mut rng, 30), 0.0, &mut rng);
+    let turned: Vec<Sample<3, 2>> = samples
+        .iter()
+        .enumerate()
+        .map(|(k, s)| Sample {
+            pose: s.pose,
+            angles: s.angles.map(|a| a + 2.0 * PI * ((k % 3) as f64 - 1.0)),
+        })
+        .collect();
+    let (mut a, mut b) = (nominal(), nominal());
+    let ca = fit(&mut a, &samples, &Options::default()).expect("fit");
+    let cb = fit(&mut b, &turned, &Options::default()).expect("fit");
+    assert!((a.parameters() - b.parameters()).amax() < 1e-9);
+    assert!((ca.offsets - cb.offsets).amax() < 1e-12);
+    assert!((b.parameters() - built.parameters()).amax() < 1e-9);
+}
+
+/// A sample where a chain is stretched straight (a singular pose: `∂θ/∂p` is infinite there) is
+/// a typed error, not a hang in the SVD.
+#[test]
+fn a_sample_at_a_singular_pose_is_an_error() {
+    let mut rng = SplitMix(37);
+    let (built, offsets) = perturbed(&nominal(), &mut rng, 0.0, 0.0);
+    let mut samples = measure(&built, &offsets, &point_poses(&mut rng, 30), 0.0, &mut rng);
+    // Chain 0 stretched: 400 mm from its base, at 30°.
+    let x = Vector2::new(400.0 * 30f64.to_radians().cos(), 400.0 * 30f64.to_radians().sin());
+    samples[5] = Sample { pose: x, angles: built.inverse_kinematics(&x) };
+    let mut model = nominal();
+    let result = fit(&mut model, &samples, &Options::default());
+    assert!(
+        matches!(
+            result,
+            Err(CalibrationError::Degenerate { .. }
+                | CalibrationError::Unreachable { sample: 5, chain: 0 })
+        ),
+        "{result:?}"
+    );
+    assert_eq!(model, nominal());
+}

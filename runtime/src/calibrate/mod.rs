@@ -228,6 +228,12 @@ pub enum CalibrationError {
         /// How many parameters the robot has.
         parameters: usize,
     },
+    /// The residual Jacobian became non-finite (a sample at a singular pose of the geometry
+    /// reached) or could not be decomposed.
+    Degenerate {
+        /// The iteration it happened at.
+        iterations: usize,
+    },
     /// The iteration cap was reached before the step fell below 1e-12 relative.
     NoConvergence {
         /// Iterations taken.
@@ -257,6 +263,11 @@ impl fmt::Display for CalibrationError {
             CalibrationError::InvalidFixed { index, parameters } => write!(
                 f,
                 "fixed parameter index {index} is out of range: the robot has {parameters} parameters"
+            ),
+            CalibrationError::Degenerate { iterations } => write!(
+                f,
+                "at iteration {iterations} a sample sits at a singular pose of the geometry reached \
+                 (its parameter Jacobian is not finite)"
             ),
             CalibrationError::NoConvergence { iterations, rms } => write!(
                 f,

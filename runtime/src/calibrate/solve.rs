@@ -137,7 +137,9 @@ where
     while iterations < options.max_iterations && !done {
         iterations += 1;
         let scaled = problem.scaled_jacobian(&u);
-        let svd = scaled.g.svd(true, true);
+        let Some(svd) = decompose(scaled.g) else {
+            return Err(CalibrationError::Degenerate { iterations });
+        };
         let (uu, vt) = (svd.u.as_ref().expect("computed"), svd.v_t.as_ref().expect("computed"));
         let s_max = svd.singular_values.max();
         let projected = uu.transpose() * &e;
@@ -163,6 +165,11 @@ where
                     break;
                 }
                 _ if small => break,
+                // No step lowers the cost however short: a minimum, to rounding.
+                _ if lambda > 1e20 => {
+                    small = true;
+                    break;
+                }
                 _ => lambda *= 10.0,
             }
         }
@@ -175,7 +182,9 @@ where
 
     // The statistics at the solution.
     let scaled = problem.scaled_jacobian(&u);
-    let svd = scaled.g.svd(false, true);
+    let Some(svd) = decompose(scaled.g) else {
+        return Err(CalibrationError::Degenerate { iterations });
+    };
     let vt = svd.v_t.as_ref().expect("computed");
     let s_max = svd.singular_values.max();
     let rank = svd.singular_values.iter().filter(|&&s| s > RANK_TOLERANCE * s_max).count();
@@ -209,6 +218,17 @@ where
         unidentifiable,
         iterations,
     })
+}
+
+/// The SVD of the scaled residual Jacobian, or `None` when it holds a non-finite entry (a
+/// sample at a singular pose of the current geometry) or the iteration does not converge (which
+/// an unchecked SVD would never report).
+fn decompose(g: DMatrix<f64>) -> Option<nalgebra::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>> {
+    if g.iter().all(|v| v.is_finite()) {
+        g.try_svd(true, true, f64::EPSILON, 100_000)
+    } else {
+        None
+    }
 }
 
 /// `v` as a unit vector with its components named, small ones left out.
