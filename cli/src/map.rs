@@ -215,6 +215,22 @@ where
     R: ParallelRobot<N, M>,
     Const<M>: TaskDim,
 {
+    evaluate_with(robot, x, &robot.jacobian(x), &robot.moment_arms(x), layers)
+}
+
+/// [`evaluate`] with `J` and the moment arms at `x` already computed (a row of the grid at a
+/// time, on the widest SIMD lanes the CPU has: `kinegen::batch`).
+pub(super) fn evaluate_with<R, const N: usize, const M: usize>(
+    robot: &R,
+    x: &SVector<f64, M>,
+    j: &SMatrix<f64, N, M>,
+    arms: &SVector<f64, N>,
+    layers: &Layers<M>,
+) -> Point
+where
+    R: ParallelRobot<N, M>,
+    Const<M>: TaskDim,
+{
     let (directions, unit) = (&layers.directions, layers.unit);
     // The checked call classifies the pose (reach, singular chain, rank of Jᵀ) once.
     match distribute(robot, x, &directions[0], Method::MinMax) {
@@ -224,23 +240,22 @@ where
         }
         Err(_) => return Point::Singular,
     }
-    let j: SMatrix<f64, N, M> = robot.jacobian(x);
     let scaled =
         SMatrix::<f64, N, M>::from_fn(|r, c| if c < 2 { j[(r, c)] } else { j[(r, c)] / unit });
     // Const-generic SVD needs dimension bounds the caller cannot name; a dynamic copy is cheap.
     let sv = DMatrix::from_column_slice(N, M, scaled.as_slice()).singular_values();
     let cond = sv.max() / sv.min();
-    let min_arm = robot.moment_arms(x).abs().min();
-    let worst = directions.iter().map(|f| max_abs(&min_max(&j, f))).fold(0.0, f64::max);
-    let rho = inradius(&j, layers.tau_max);
+    let min_arm = arms.abs().min();
+    let worst = directions.iter().map(|f| max_abs(&min_max(j, f))).fold(0.0, f64::max);
+    let rho = inradius(j, layers.tau_max);
     let worst_exact = layers.force * layers.tau_max / rho;
     let tau_max = SVector::<f64, N>::repeat(layers.tau_max);
-    let rated = layers.load.map(|w| rated_min_max(&j, &w, &tau_max).utilisation);
+    let rated = layers.load.map(|w| rated_min_max(j, &w, &tau_max).utilisation);
     let preload = match (layers.load, layers.preload) {
-        (Some(w), Some((p, pattern))) => Some(match internal_force_signs(&j) {
+        (Some(w), Some((p, pattern))) => Some(match internal_force_signs(j) {
             None => PreloadCell::NoPattern,
             Some(signs) => {
-                match preloaded(&j, &w, &ratings::limits(layers.tau_max, signs[pattern], p)) {
+                match preloaded(j, &w, &ratings::limits(layers.tau_max, signs[pattern], p)) {
                     Ok(r) => PreloadCell::Feasible(r.utilisation),
                     Err(DistributionError::Infeasible { cause, .. }) => {
                         PreloadCell::Infeasible(cause)

@@ -7,12 +7,13 @@ use std::time::{Duration, Instant};
 
 use anyhow::{bail, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use kinegen::batch::Batch;
 use kinegen::distribution::TaskDim;
-use kinegen::nalgebra::{Const, Vector2};
+use kinegen::nalgebra::{Const, SMatrix, SVector, Vector2};
 use kinegen::ParallelRobot;
 use rayon::prelude::*;
 
-use super::{disks, evaluate, pose, Layers, Point};
+use super::{disks, evaluate_with, pose, Layers, Point};
 
 /// The evaluated grid: `points[iy * nx + ix]` at the cell centre `(x(ix), y(iy))`.
 pub struct Grid {
@@ -118,8 +119,19 @@ where
     let rows: Vec<Vec<Point>> = (0..ny)
         .into_par_iter()
         .map(|iy| {
+            // J and the moment arms of the whole row on SIMD lanes, the rest per point.
+            let poses: Vec<SVector<f64, M>> =
+                (0..nx).map(|ix| pose(grid.centre(ix, iy), gamma)).collect();
+            let mut j = vec![SMatrix::<f64, N, M>::zeros(); nx];
+            let mut arms = vec![SVector::<f64, N>::zeros(); nx];
+            let batch = Batch::new();
+            // The only error is a length mismatch, which these slices cannot have.
+            let filled = batch
+                .jacobians(robot, &poses, &mut j)
+                .and(batch.moment_arms(robot, &poses, &mut arms));
+            filled.expect("one output per pose");
             let row = (0..nx)
-                .map(|ix| evaluate(robot, &pose(grid.centre(ix, iy), gamma), layers))
+                .map(|ix| evaluate_with(robot, &poses[ix], &j[ix], &arms[ix], layers))
                 .collect();
             bar.inc(1);
             if on_terminal
