@@ -129,28 +129,49 @@ fn reported_covariance_matches_the_scatter() {
     let trials: usize =
         std::env::var("KINEGEN_TRIALS").ok().and_then(|v| v.parse().ok()).unwrap_or(200);
     let (mut within, mut total, mut square) = (0usize, 0usize, 0.0);
+    // Trials whose every unknown is within 3σ: for 15 independent normals 0.9973¹⁵ ≈ 96 %, and
+    // with σ estimated from the 75 residual degrees of freedom (t tails) about 94.6 %, so this
+    // reading is reported, not asserted. Trials whose error lies inside the 3σ-equivalent
+    // ellipsoid of the covariance, `errᵀ C⁻¹ err ≤ χ²₁₅(0.9973) ≈ 34.8` (Wilson–Hilferty), are
+    // asserted instead.
+    let mut whole_trials = 0usize;
+    let mut inside = 0usize;
     for _ in 0..trials {
         let (built, offsets) = perturbed(&nominal(), &mut rng, 1.0, 0.5);
         let samples = measure(&built, &offsets, &point_poses(&mut rng, 30), 1e-4, &mut rng);
         let mut model = nominal();
         let c = fit(&mut model, &samples, &Options::default()).expect("fit");
         let sd = c.standard_deviations().expect("full rank");
+        let cov = c.covariance.clone().expect("full rank");
+        let mut err = kinegen::nalgebra::DVector::zeros(c.unknowns.len());
+        let mut all = true;
         for (k, u) in c.unknowns.iter().enumerate() {
-            let err = match *u {
+            let e = match *u {
                 Unknown::Parameter { index, .. } => {
                     model.parameters()[index] - built.parameters()[index]
                 }
                 Unknown::Offset(i) => c.offsets[i] - offsets[i],
             };
-            let z = err / sd[k];
+            err[k] = e;
+            let z = e / sd[k];
             within += usize::from(z.abs() <= 3.0);
+            all &= z.abs() <= 3.0;
             square += z * z;
             total += 1;
         }
+        whole_trials += usize::from(all);
+        let d2 = (err.transpose() * cov.cholesky().expect("positive definite").solve(&err))[0];
+        inside += usize::from(d2 <= 34.8);
     }
     let fraction = within as f64 / total as f64;
     let mean_square = square / total as f64;
-    println!("within 3σ: {fraction:.4}, mean z²: {mean_square:.3}");
+    let trial_fraction = whole_trials as f64 / trials as f64;
+    let ellipsoid = inside as f64 / trials as f64;
+    println!(
+        "within 3σ: {fraction:.4} of values, every unknown in {trial_fraction:.3} of trials; \
+         inside the 3σ ellipsoid in {ellipsoid:.3} of trials; mean z²: {mean_square:.3}"
+    );
+    assert!(ellipsoid >= 0.95, "only {ellipsoid} of trials inside the 3σ ellipsoid");
     assert!(fraction >= 0.95, "only {fraction} within 3σ");
     assert!((0.85..1.15).contains(&mean_square), "mean z² = {mean_square}");
 }
