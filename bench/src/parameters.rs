@@ -49,66 +49,55 @@ pub const R0: Arm = Arm {
 /// The central-difference step (mm).
 const STEP: f64 = 1e-4;
 
+/// R0 with parameter `j` moved by `+STEP` and by `−STEP`.
+fn perturbed(j: usize) -> (Arm, Arm) {
+    let (mut plus, mut minus) = (R0, R0);
+    let mut q = R0.parameters();
+    q[j] += STEP;
+    plus.set_parameters(&q);
+    q[j] -= 2.0 * STEP;
+    minus.set_parameters(&q);
+    (plus, minus)
+}
+
 /// `∂θ/∂p` by central differences of the generated `θ`.
 fn dtheta_cd(x: &kinegen::nalgebra::Vector2<f64>) -> SMatrix<f64, 3, 12> {
-    let p = R0.parameters();
     let mut d = SMatrix::<f64, 3, 12>::zeros();
     for j in 0..12 {
-        let (mut plus, mut minus) = (R0, R0);
-        let mut q = p;
-        q[j] += STEP;
-        plus.set_parameters(&q);
-        q[j] -= 2.0 * STEP;
-        minus.set_parameters(&q);
-        let col = (plus.inverse_kinematics(x) - minus.inverse_kinematics(x)) / (2.0 * STEP);
-        d.set_column(j, &col);
+        let (plus, minus) = perturbed(j);
+        d.set_column(
+            j,
+            &((plus.inverse_kinematics(x) - minus.inverse_kinematics(x)) / (2.0 * STEP)),
+        );
     }
     d
 }
 
 /// `∂J/∂p` by central differences of the generated `J`.
 fn djac_cd(x: &kinegen::nalgebra::Vector2<f64>) -> [SMatrix<f64, 3, 2>; 12] {
-    let p = R0.parameters();
     core::array::from_fn(|j| {
-        let (mut plus, mut minus) = (R0, R0);
-        let mut q = p;
-        q[j] += STEP;
-        plus.set_parameters(&q);
-        q[j] -= 2.0 * STEP;
-        minus.set_parameters(&q);
+        let (plus, minus) = perturbed(j);
         (plus.jacobian(x) - minus.jacobian(x)) / (2.0 * STEP)
     })
 }
 
-#[inline(never)]
-fn dtheta_generated(inp: &Inputs) {
-    let r = black_box(R0);
-    for x in &inp.poses {
-        black_box(r.ik_parameter_jacobian(black_box(x)));
-    }
+/// Sweeps the circle poses calling `$call(x)` with input and output behind `black_box`.
+macro_rules! sweep {
+    ($name:ident, |$x:ident| $call:expr) => {
+        #[inline(never)]
+        fn $name(inp: &Inputs) {
+            for $x in &inp.poses {
+                let $x = black_box($x);
+                black_box($call);
+            }
+        }
+    };
 }
 
-#[inline(never)]
-fn dtheta_differences(inp: &Inputs) {
-    for x in &inp.poses {
-        black_box(dtheta_cd(black_box(x)));
-    }
-}
-
-#[inline(never)]
-fn djac_generated(inp: &Inputs) {
-    let r = black_box(R0);
-    for x in &inp.poses {
-        black_box(r.jacobian_parameter_derivative(black_box(x)));
-    }
-}
-
-#[inline(never)]
-fn djac_differences(inp: &Inputs) {
-    for x in &inp.poses {
-        black_box(djac_cd(black_box(x)));
-    }
-}
+sweep!(dtheta_generated, |x| black_box(R0).ik_parameter_jacobian(x));
+sweep!(dtheta_differences, |x| dtheta_cd(x));
+sweep!(djac_generated, |x| black_box(R0).jacobian_parameter_derivative(x));
+sweep!(djac_differences, |x| djac_cd(x));
 
 /// One generated function's row.
 #[derive(Clone, Debug, PartialEq, Serialize)]

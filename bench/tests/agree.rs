@@ -1,13 +1,15 @@
 //! Every alternative computes what the generated code computes, so the timing comparison is like
 //! for like: at a few circle poses and a few off the circle, to tolerances set by each method's
 //! error (rounding for closed forms and AD, truncation and cancellation for differences).
+//! wrenfold's generated `J`, `J+H` and `K` are checked against kinegen and against num-dual over
+//! the hand-written trig inverse kinematics (an oracle independent of both generators).
 
 use kinegen::distribution::min_max;
 use kinegen::nalgebra::{Matrix3, Matrix3x2, SMatrix, Vector2, Vector3};
 use kinegen::{Elbow, ParallelRobot};
 use kinegen_bench::cases::{self, lane, Inputs};
 use kinegen_bench::robot::{circle_poses, r1_poses, stiffnesses, torques, Reference, R1};
-use kinegen_bench::{diff, dual, hand, Function, Method};
+use kinegen_bench::{diff, dual, hand, wrenfold, Function, Method};
 
 /// Every 45th circle pose plus a few elsewhere in the workspace.
 fn poses() -> Vec<Vector2<f64>> {
@@ -329,5 +331,38 @@ fn dynamics_alternatives_agree() {
         close(&lane(&wide, k % 4), &gen, 1e-12, "R1 lane W_dyn");
         let mass = LoadedR1.mass_matrix(&m.0);
         assert!(mass.symmetric_eigenvalues().min() > 0.0);
+    }
+}
+
+#[test]
+fn wrenfold_jacobian_matches() {
+    for x in poses() {
+        let w = wrenfold::jacobian(&x);
+        close(&w, &Reference.jacobian(&x), 1e-12, &format!("J vs kinegen at {x:?}"));
+        close(&w, &dual::jacobian(&x), 1e-12, &format!("J vs num-dual at {x:?}"));
+    }
+}
+
+#[test]
+fn wrenfold_jacobian_and_hessian_match() {
+    for x in poses() {
+        let (jw, hw) = wrenfold::jacobian_and_hessian(&x);
+        let (j, h) = Reference.jacobian_and_hessian(&x);
+        let (_, hd) = dual::jacobian_and_hessian(&x);
+        close(&jw, &j, 1e-12, &format!("J vs kinegen at {x:?}"));
+        for k in 0..2 {
+            close(&hw[k], &h[k], 1e-10, &format!("H_{k} vs kinegen at {x:?}"));
+            close(&hw[k], &hd[k], 1e-10, &format!("H_{k} vs num-dual at {x:?}"));
+        }
+    }
+}
+
+#[test]
+fn wrenfold_stiffness_matches() {
+    let (tau, k) = (torques(), stiffnesses());
+    for x in poses() {
+        let w = wrenfold::stiffness(&x, &tau, &k);
+        close(&w, &Reference.stiffness(&x, &tau, &k), 1e-10, &format!("K vs kinegen at {x:?}"));
+        close(&w, &dual::stiffness(&x, &tau, &k), 1e-10, &format!("K vs num-dual at {x:?}"));
     }
 }

@@ -243,12 +243,13 @@ fn pose_robots_match_central_differences() {
     println!("worst error / tolerance: {worst:.3e}");
 }
 
+/// A literal robot implements `Parameterized` with `P = 0`: a compile-time check (the types
+/// below only exist if the impl does); there is nothing to compare at run time.
 #[test]
-fn literal_robots_have_empty_derivatives() {
+fn literal_robots_implement_it_with_no_parameters() {
     let x = Vector2::new(200.0, 115.0);
-    let d: SMatrix<f64, 3, 0> = Literal::default().ik_parameter_jacobian(&x);
-    assert_eq!(d.ncols(), 0);
-    assert_eq!(Literal::default().jacobian_parameter_derivative(&x).len(), 0);
+    let _: SMatrix<f64, 3, 0> = Literal::default().ik_parameter_jacobian(&x);
+    let _: [SMatrix<f64, 3, 2>; 0] = Literal::default().jacobian_parameter_derivative(&x);
 }
 
 /// `WideF64x4` lanes run the same IEEE operations as `f64` (see `lanes.rs`), so every lane equals

@@ -50,6 +50,21 @@ fn lowered(k: &mut Kinematics, outputs: &[crate::expr::ExprId]) -> Program {
     lower(&k.pool, &outputs)
 }
 
+/// The operation counts of a body, as the last line of its doc comment.
+fn ops_doc(program: &Program) -> String {
+    let c = program.counts();
+    format!(
+        " Operations: {} add, {} mul, {} div, {} neg, {} sqrt, {} trans ({} in all).",
+        c.add,
+        c.mul,
+        c.div,
+        c.neg,
+        c.sqrt,
+        c.transcendental,
+        c.total()
+    )
+}
+
 /// `let` bindings of the symbols `program` reads, from `sources` (so no local is unused).
 fn bindings(
     k: &Kinematics,
@@ -212,18 +227,8 @@ pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
         let program = program(&mut k, method);
         let body = emit_program(&k.pool, &program);
         let bindings = bindings(&k, &program, &sources);
-        let c = program.counts();
         let doc = format!(" {}", method.doc);
-        let ops = format!(
-            " Operations: {} add, {} mul, {} div, {} neg, {} sqrt, {} trans ({} in all).",
-            c.add,
-            c.mul,
-            c.div,
-            c.neg,
-            c.sqrt,
-            c.transcendental,
-            c.total()
-        );
+        let ops = ops_doc(&program);
         let signature = ctx.signature(method, true);
         let statements = body.statements;
         let value = ctx.value(method, &body.outputs);

@@ -4,7 +4,7 @@
 use proc_macro2::{Literal, TokenStream};
 use quote::quote;
 
-use super::{bindings, lowered, Context};
+use super::{bindings, lowered, ops_doc, Context};
 use crate::emit::emit_program;
 use crate::kinematics::Kinematics;
 use crate::model::{Parameterized, ValidRobot};
@@ -61,16 +61,12 @@ pub(super) fn parameterized_impl(
         }
     } else {
         // ∂θ/∂p, N×P row-major.
-        let dtheta: Vec<_> = k.ik_parameter_jacobian.iter().flatten().copied().collect();
-        let program = lowered(k, &dtheta);
+        let [program, program2] = programs(k);
         let body = emit_program(&k.pool, &program);
         let (bind, statements) = (bindings(k, &program, sources), body.statements);
         let value = ctx.matrix_of(&body.outputs, n, p);
         let ops = ops_doc(&program);
         // ∂J/∂p_j, P slices of N×M.
-        let djac: Vec<_> =
-            k.jacobian_parameter_derivative.iter().flatten().flatten().copied().collect();
-        let program2 = lowered(k, &djac);
         let body2 = emit_program(&k.pool, &program2);
         let (bind2, statements2) = (bindings(k, &program2, sources), body2.statements);
         let slices = body2.outputs.chunks(n * m).map(|s| ctx.matrix_of(s, n, m));
@@ -123,21 +119,6 @@ pub(super) fn parameterized_impl(
     })
 }
 
-/// The operation counts of a body as the last line of its doc comment.
-fn ops_doc(program: &crate::lower::Program) -> String {
-    let c = program.counts();
-    format!(
-        " Operations: {} add, {} mul, {} div, {} neg, {} sqrt, {} trans ({} in all).",
-        c.add,
-        c.mul,
-        c.div,
-        c.neg,
-        c.sqrt,
-        c.transcendental,
-        c.total()
-    )
-}
-
 /// The lowered programs of `robot`'s `ik_parameter_jacobian` and
 /// `jacobian_parameter_derivative` (for operation counts), or `None` when it has no
 /// `Parameterized` impl.
@@ -146,13 +127,18 @@ pub fn parameter_programs(robot: &ValidRobot) -> Option<[crate::lower::Program; 
     if !wanted(robot, &k) {
         return None;
     }
-    let dtheta: Vec<_> = k.ik_parameter_jacobian.iter().flatten().copied().collect();
-    let djac: Vec<_> = k.jacobian_parameter_derivative.iter().flatten().flatten().copied().collect();
-    Some([lowered(&mut k, &dtheta), lowered(&mut k, &djac)])
+    Some(programs(&mut k))
 }
 
 /// Whether `robot` gets the impl: not refused, and every geometric runtime value assignable.
 fn wanted(robot: &ValidRobot, k: &Kinematics) -> bool {
     robot.parameterized != Parameterized::No
         && k.params[..k.geometry_params].iter().all(|(_, e)| e.is_place())
+}
+
+/// The programs of `∂θ/∂p` (N×P row-major) and `∂J/∂p` (P slices of N×M).
+fn programs(k: &mut Kinematics) -> [crate::lower::Program; 2] {
+    let dtheta: Vec<_> = k.ik_parameter_jacobian.iter().flatten().copied().collect();
+    let djac: Vec<_> = k.jacobian_parameter_derivative.iter().flatten().flatten().copied().collect();
+    [lowered(k, &dtheta), lowered(k, &djac)]
 }

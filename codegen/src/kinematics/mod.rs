@@ -125,30 +125,21 @@ impl Kinematics {
                 Some((pool.cos(gamma), pool.sin(gamma)))
             }
         };
-        let mut params: Vec<(ExprId, RuntimeExpr)> = Vec::new();
-        let mut by_source: HashMap<String, ExprId> = HashMap::new();
-        let mut value = |pool: &mut ExprPool, v: &Value| match v {
-            Value::Literal(c) => pool.constant(*c),
-            Value::Runtime(e) => *by_source.entry(e.text().to_string()).or_insert_with(|| {
-                let s = pool.symbol(format!("__p{}", params.len()));
-                params.push((s, e.clone()));
-                s
-            }),
-        };
+        let mut params = Params::default();
         let n = robot.chains.len();
         let torques: Vec<ExprId> = (0..n).map(|i| pool.symbol(format!("__tau{i}"))).collect();
         let stiffnesses: Vec<ExprId> = (0..n).map(|i| pool.symbol(format!("__k{i}"))).collect();
         let mut chains = Vec::with_capacity(n);
         for (i, chain) in robot.chains.iter().enumerate() {
-            let ax = value(&mut pool, &chain.base[0]);
-            let ay = value(&mut pool, &chain.base[1]);
-            let a = value(&mut pool, &chain.proximal);
-            let b = value(&mut pool, &chain.distal);
+            let ax = params.value(&mut pool, &chain.base[0]);
+            let ay = params.value(&mut pool, &chain.base[1]);
+            let a = params.value(&mut pool, &chain.proximal);
+            let b = params.value(&mut pool, &chain.distal);
             // q_i = R(γ) c_i, P_i = C + q_i.
             let q = match (rotation, &chain.platform) {
                 (Some((cg, sg)), Some([cx, cy])) => {
-                    let cx = value(&mut pool, cx);
-                    let cy = value(&mut pool, cy);
+                    let cx = params.value(&mut pool, cx);
+                    let cy = params.value(&mut pool, cy);
                     Some([lin_sub(&mut pool, cg, cx, sg, cy), lin(&mut pool, sg, cx, cg, cy)])
                 }
                 _ => None,
@@ -173,20 +164,8 @@ impl Kinematics {
             c.lengths = [a, b];
             chains.push(c);
         }
-        // Only the chain geometry has been read so far, so the first parameters, as many as it
-        // has distinct runtime values, are the geometric ones.
-        let mut geometric: Vec<&str> = Vec::new();
-        for chain in &robot.chains {
-            let platform = chain.platform.iter().flatten();
-            for v in chain.base.iter().chain([&chain.proximal, &chain.distal]).chain(platform) {
-                if let Value::Runtime(e) = v {
-                    if !geometric.contains(&e.text()) {
-                        geometric.push(e.text());
-                    }
-                }
-            }
-        }
-        let geometry_params = geometric.len();
+        // Only the chain geometry has been read so far: these are the geometric parameters.
+        let geometry_params = params.list.len();
         let (stiffness, screw_stiffness) =
             build_stiffness(&mut pool, &chains, &torques, &stiffnesses);
         // Built last, so the ids (and the canonical operand order) of everything above do not
@@ -199,19 +178,19 @@ impl Kinematics {
             let b = &chain.bodies;
             // In key order, so runtime parameters are numbered as declared. A centre of mass
             // not given sits at the middle of its link.
-            let proximal_mass = value(&mut pool, &b.proximal_mass);
+            let proximal_mass = params.value(&mut pool, &b.proximal_mass);
             let proximal_com = match &b.proximal_com {
-                Some(v) => value(&mut pool, v),
+                Some(v) => params.value(&mut pool, v),
                 None => pool.mul(half, c.lengths[0]),
             };
-            let proximal_inertia = value(&mut pool, &b.proximal_inertia);
-            let rotor_inertia = value(&mut pool, &b.rotor_inertia);
-            let distal_mass = value(&mut pool, &b.distal_mass);
+            let proximal_inertia = params.value(&mut pool, &b.proximal_inertia);
+            let rotor_inertia = params.value(&mut pool, &b.rotor_inertia);
+            let distal_mass = params.value(&mut pool, &b.distal_mass);
             let distal_com = match &b.distal_com {
-                Some(v) => value(&mut pool, v),
+                Some(v) => params.value(&mut pool, v),
                 None => pool.mul(half, c.lengths[1]),
             };
-            let distal_inertia = value(&mut pool, &b.distal_inertia);
+            let distal_inertia = params.value(&mut pool, &b.distal_inertia);
             bodies.push(dynamics::ChainBodyExprs {
                 proximal_mass,
                 proximal_com,
@@ -224,17 +203,17 @@ impl Kinematics {
         }
         let rb = &robot.bodies;
         let robot_bodies = dynamics::RobotBodyExprs {
-            payload_mass: value(&mut pool, &rb.payload_mass),
-            platform_mass: value(&mut pool, &rb.platform_mass),
-            platform_com: [value(&mut pool, &rb.platform_com[0]), value(&mut pool, &rb.platform_com[1])],
-            platform_inertia: value(&mut pool, &rb.platform_inertia),
-            gravity: [value(&mut pool, &rb.gravity[0]), value(&mut pool, &rb.gravity[1])],
+            payload_mass: params.value(&mut pool, &rb.payload_mass),
+            platform_mass: params.value(&mut pool, &rb.platform_mass),
+            platform_com: [params.value(&mut pool, &rb.platform_com[0]), params.value(&mut pool, &rb.platform_com[1])],
+            platform_inertia: params.value(&mut pool, &rb.platform_inertia),
+            gravity: [params.value(&mut pool, &rb.gravity[0]), params.value(&mut pool, &rb.gravity[1])],
         };
         let dynamics =
             dynamics::build(&mut pool, &input, rotation, &chains, &bodies, &robot_bodies);
         // Last of all, so no other quantity's node ids depend on them. `X` is held fixed: the
         // derivatives are partial in the symbols of the parameters.
-        let geometry: Vec<ExprId> = params[..geometry_params].iter().map(|(s, _)| *s).collect();
+        let geometry: Vec<ExprId> = params.list[..geometry_params].iter().map(|(s, _)| *s).collect();
         let ik_parameter_jacobian = chains
             .iter()
             .map(|c| geometry.iter().map(|&p| pool.diff(c.theta, p)).collect())
@@ -251,7 +230,7 @@ impl Kinematics {
         Kinematics {
             pool,
             input,
-            params,
+            params: params.list,
             chains,
             torques,
             stiffnesses,
@@ -268,6 +247,27 @@ impl Kinematics {
             geometry_params,
             ik_parameter_jacobian,
             jacobian_parameter_derivative,
+        }
+    }
+}
+
+/// The runtime values read so far: one symbol per distinct expression, in first-use order.
+#[derive(Default)]
+struct Params {
+    list: Vec<(ExprId, RuntimeExpr)>,
+    by_source: HashMap<String, ExprId>,
+}
+
+impl Params {
+    /// A literal as a constant; a runtime value as its parameter's symbol (made on first use).
+    fn value(&mut self, pool: &mut ExprPool, v: &Value) -> ExprId {
+        match v {
+            Value::Literal(c) => pool.constant(*c),
+            Value::Runtime(e) => *self.by_source.entry(e.text().to_string()).or_insert_with(|| {
+                let s = pool.symbol(format!("__p{}", self.list.len()));
+                self.list.push((s, e.clone()));
+                s
+            }),
         }
     }
 }
