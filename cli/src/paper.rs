@@ -381,9 +381,21 @@ fn run_r0(args: &Args) -> Result<()> {
     }
     let computed = start.elapsed();
 
+    report_and_write(&table, &args.out, &files, start, computed)
+}
+
+/// Prints the table, writes the files into `out` and says what was written and how long the
+/// computing (`computed`) and the whole run (since `start`) took.
+fn report_and_write(
+    table: &str,
+    out: &std::path::Path,
+    files: &[File],
+    start: std::time::Instant,
+    computed: std::time::Duration,
+) -> Result<()> {
     crate::say!("{table}");
-    let written = output::write_all(&args.out, &files)?;
-    crate::say!("\nwrote {} files to {}:\n", written.len(), args.out.display());
+    let written = output::write_all(out, files)?;
+    crate::say!("\nwrote {} files to {}:\n", written.len(), out.display());
     for p in &written {
         crate::say!("  {}\n", p.display());
     }

@@ -173,18 +173,7 @@ where
     files.insert(0, File::text("paper.csv", csv));
     files.insert(1, File::text("table.txt", table.clone()));
     let computed = start.elapsed();
-    crate::say!("{table}");
-    let written = output::write_all(&args.out, &files)?;
-    crate::say!("\nwrote {} files to {}:\n", written.len(), args.out.display());
-    for p in &written {
-        crate::say!("  {}\n", p.display());
-    }
-    crate::say!(
-        "computed in {:.0} ms, done in {:.0} ms\n",
-        computed.as_secs_f64() * 1e3,
-        start.elapsed().as_secs_f64() * 1e3
-    );
-    Ok(())
+    super::report_and_write(&table, &args.out, &files, start, computed)
 }
 
 /// The torques `[sample][k]` of `methods[k]` along `path` (checked).
