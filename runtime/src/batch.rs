@@ -4,8 +4,10 @@
 //! of the same straight-line body, whose results are gathered lane by lane. The compiler's
 //! superword vectoriser turns the four copies into one body over four-lane registers (one
 //! `vsqrtpd` for a chain's square root at four poses). Compiled for AVX2, which the CPU is asked
-//! for at run time, that is 256-bit code without `RUSTFLAGS`; [`Simd::Portable`] is the same
-//! loop at the build's own target features, and [`Simd::Scalar`] one pose at a time.
+//! for at run time, that is 256-bit code without `RUSTFLAGS`; where the CPU has AVX-512 the
+//! stiffness takes eight poses at once in 512-bit registers ([`Simd::Avx512`]).
+//! [`Simd::Portable`] is the four-pose loop at the build's own target features, and
+//! [`Simd::Scalar`] one pose at a time.
 //!
 //! Every path computes the same IEEE operations in the same order on each pose (vectorising
 //! does not reassociate, and Rust never contracts a multiply and an add into an FMA), and calls
@@ -38,8 +40,11 @@ use nalgebra::{SMatrix, SVector};
 
 use crate::ParallelRobot;
 
-/// How many poses one packed evaluation takes.
-pub const LANES: usize = 4;
+/// How many poses one packed evaluation of the AVX2 and portable paths takes.
+const LANES: usize = 4;
+
+/// How many poses one packed evaluation of the AVX-512 path takes.
+const WIDE_LANES: usize = 8;
 
 /// The most `f64` entries one result may have for the packed paths (results with more, such as
 /// `J+H` of a robot with more than ten chains and a pose task, take the scalar loop).
@@ -57,27 +62,33 @@ pub enum Simd {
     /// Four poses side by side compiled for AVX2 and FMA (x86 and x86-64 with `std`, where the
     /// CPU has both; detected at run time).
     Avx2,
+    /// [`Simd::Avx2`], except that the stiffness takes eight poses side by side compiled for
+    /// AVX-512 (F, VL and DQ; x86 and x86-64 with `std`, where the CPU has them besides AVX2 and
+    /// FMA; detected at run time). The other functions stay on four lanes: their divisions and
+    /// square roots, whose throughput per lane is the same in 256- and 512-bit registers, set
+    /// their speed, and 512-bit code runs at a lower clock on many CPUs.
+    Avx512,
 }
 
 impl Simd {
     /// Every path, narrowest first.
-    pub const ALL: [Simd; 3] = [Simd::Scalar, Simd::Portable, Simd::Avx2];
+    pub const ALL: [Simd; 4] = [Simd::Scalar, Simd::Portable, Simd::Avx2, Simd::Avx512];
 
     /// Whether this CPU and build can run the path.
     pub fn is_available(self) -> bool {
         match self {
             Simd::Scalar | Simd::Portable => true,
             Simd::Avx2 => avx2_detected(),
+            Simd::Avx512 => avx2_detected() && avx512_detected(),
         }
     }
 
     /// The widest available path.
     pub fn detect() -> Simd {
-        if Simd::Avx2.is_available() {
-            Simd::Avx2
-        } else {
-            Simd::Portable
-        }
+        [Simd::Avx512, Simd::Avx2]
+            .into_iter()
+            .find(|s| s.is_available())
+            .unwrap_or(Simd::Portable)
     }
 }
 
@@ -86,8 +97,20 @@ fn avx2_detected() -> bool {
     std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
 }
 
+#[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+fn avx512_detected() -> bool {
+    std::arch::is_x86_feature_detected!("avx512f")
+        && std::arch::is_x86_feature_detected!("avx512vl")
+        && std::arch::is_x86_feature_detected!("avx512dq")
+}
+
 #[cfg(not(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64"))))]
 fn avx2_detected() -> bool {
+    false
+}
+
+#[cfg(not(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64"))))]
+fn avx512_detected() -> bool {
     false
 }
 
@@ -130,6 +153,11 @@ unsafe impl<A: F64s, B: F64s> F64s for (A, B) {}
 trait Kernel<const M: usize, const E: usize> {
     /// The per-pose result.
     type One: F64s;
+    /// Whether [`Simd::Avx512`] evaluates this kernel on eight lanes. Only where it was measured
+    /// to pay: a body whose divisions and square roots dominate gains nothing from wider
+    /// registers (their throughput per lane is the same from 128 to 512 bits on current x86) and
+    /// loses the clock that 512-bit code costs.
+    const WIDE: bool = false;
     /// At the pose `x` with its extra input `e`.
     fn one(&self, x: &SVector<f64, M>, e: &SVector<f64, E>) -> Self::One;
 }
@@ -171,6 +199,7 @@ struct Stiff<'a, R, const N: usize> {
 
 impl<R: ParallelRobot<N, M>, const N: usize, const M: usize> Kernel<M, N> for Stiff<'_, R, N> {
     type One = SMatrix<f64, M, M>;
+    const WIDE: bool = true;
     #[inline(always)]
     fn one(&self, x: &SVector<f64, M>, tau: &SVector<f64, N>) -> Self::One {
         self.robot.stiffness(x, tau, &self.k)
@@ -201,7 +230,7 @@ fn scalar<const M: usize, const E: usize, K: Kernel<M, E>>(
 /// lane-major scratch buffer (entry `e` of the four poses side by side) so that the vectoriser
 /// sees four isomorphic bodies ending in four adjacent stores.
 #[inline(always)]
-fn packed<const M: usize, const E: usize, K: Kernel<M, E>, S: Scatter>(
+fn packed<const L: usize, const M: usize, const E: usize, K: Kernel<M, E>, S: Scatter<L>>(
     poses: &[SVector<f64, M>],
     extra: &[SVector<f64, E>],
     out: &mut [K::One],
@@ -211,19 +240,18 @@ fn packed<const M: usize, const E: usize, K: Kernel<M, E>, S: Scatter>(
     if entries > MAX_ENTRIES {
         return scalar(poses, extra, out, kernel, 0);
     }
-    let mut scratch = [[0.0f64; LANES]; MAX_ENTRIES];
-    let zeros = [SVector::<f64, E>::zeros(); LANES];
-    let chunks = poses.chunks_exact(LANES).zip(out.chunks_exact_mut(LANES));
+    let mut scratch = [[0.0f64; L]; MAX_ENTRIES];
+    let zeros = [SVector::<f64, E>::zeros(); L];
+    let chunks = poses.chunks_exact(L).zip(out.chunks_exact_mut(L));
     for (c, (x, o)) in chunks.enumerate() {
         // Every check before the four bodies, so that they are one basic block (the vectoriser
         // works within one).
-        let p = c * LANES;
-        let e = if E == 0 { Some(&zeros[..]) } else { extra.get(p..p + LANES) };
-        let (Ok(x), Some(Ok(e))) = (<&[_; LANES]>::try_from(x), e.map(<&[_; LANES]>::try_from))
-        else {
+        let p = c * L;
+        let e = if E == 0 { Some(&zeros[..]) } else { extra.get(p..p + L) };
+        let (Ok(x), Some(Ok(e))) = (<&[_; L]>::try_from(x), e.map(<&[_; L]>::try_from)) else {
             continue;
         };
-        for l in 0..LANES {
+        for l in 0..L {
             let v = kernel.one(&x[l], &e[l]);
             let v = (&v as *const K::One).cast::<f64>();
             for (e, s) in scratch[..entries].iter_mut().enumerate() {
@@ -233,22 +261,22 @@ fn packed<const M: usize, const E: usize, K: Kernel<M, E>, S: Scatter>(
         }
         S::scatter(&scratch, entries, o);
     }
-    let done = poses.len() / LANES * LANES;
+    let done = poses.len() / L * L;
     scalar(&poses[done..], extra, &mut out[done..], kernel, done);
 }
 
 /// How the packed loop moves four results from the lane-major scratch into the output.
-trait Scatter {
+trait Scatter<const L: usize> {
     /// Writes entry `e` of pose `l`, `scratch[e][l]`, into `out[l]`, for `e < entries`.
-    fn scatter<O: F64s>(scratch: &[[f64; LANES]; MAX_ENTRIES], entries: usize, out: &mut [O]);
+    fn scatter<O: F64s>(scratch: &[[f64; L]; MAX_ENTRIES], entries: usize, out: &mut [O]);
 }
 
 /// One `f64` at a time.
 struct Plain;
 
-impl Scatter for Plain {
+impl<const L: usize> Scatter<L> for Plain {
     #[inline(always)]
-    fn scatter<O: F64s>(scratch: &[[f64; LANES]; MAX_ENTRIES], entries: usize, out: &mut [O]) {
+    fn scatter<O: F64s>(scratch: &[[f64; L]; MAX_ENTRIES], entries: usize, out: &mut [O]) {
         for (l, slot) in out.iter_mut().enumerate() {
             let w = (slot as *mut O).cast::<f64>();
             for (e, s) in scratch[..entries].iter().enumerate() {
@@ -264,11 +292,15 @@ impl Scatter for Plain {
 struct Transpose;
 
 #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
-impl Scatter for Transpose {
+impl<const L: usize> Scatter<L> for Transpose {
     #[inline(always)]
-    fn scatter<O: F64s>(scratch: &[[f64; LANES]; MAX_ENTRIES], entries: usize, out: &mut [O]) {
-        // SAFETY: only reached from `packed_avx2`, which runs where AVX2 is available.
-        unsafe { transpose_avx2(scratch, entries, out) }
+    fn scatter<O: F64s>(scratch: &[[f64; L]; MAX_ENTRIES], entries: usize, out: &mut [O]) {
+        // Four poses at a time: the lanes `q..q + 4` of every entry are a scratch of their own.
+        for (q, out) in out.chunks_exact_mut(LANES).enumerate() {
+            // SAFETY: only reached from `packed_avx2` and `packed_avx512`, which run where AVX2
+            // is available.
+            unsafe { transpose_avx2(scratch, q * LANES, entries, out) }
+        }
     }
 }
 
@@ -279,8 +311,9 @@ impl Scatter for Transpose {
 #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
 #[target_feature(enable = "avx2")]
 #[inline]
-unsafe fn transpose_avx2<O: F64s>(
-    scratch: &[[f64; LANES]; MAX_ENTRIES],
+unsafe fn transpose_avx2<const L: usize, O: F64s>(
+    scratch: &[[f64; L]; MAX_ENTRIES],
+    lane: usize,
     entries: usize,
     out: &mut [O],
 ) {
@@ -292,10 +325,11 @@ unsafe fn transpose_avx2<O: F64s>(
     let w = out.each_mut().map(|o| (o as *mut O).cast::<f64>());
     let mut e = 0;
     while e + 4 <= entries {
-        // SAFETY: rows `e..e + 4` of the scratch exist (`entries ≤ MAX_ENTRIES`), and words
+        // SAFETY: rows `e..e + 4` of the scratch exist (`entries ≤ MAX_ENTRIES`) and have lanes
+        // `lane..lane + 4` (the caller's `out` has four poses, so `lane + 4 ≤ L`), and words
         // `e..e + 4` of every `O` are `f64`s (`O: F64s`, `e + 4 ≤ entries`).
         unsafe {
-            let r = [0, 1, 2, 3].map(|k| _mm256_loadu_pd(scratch[e + k].as_ptr()));
+            let r = [0, 1, 2, 3].map(|k| _mm256_loadu_pd(scratch[e + k][lane..lane + 4].as_ptr()));
             let (t0, t1) = (_mm256_unpacklo_pd(r[0], r[1]), _mm256_unpackhi_pd(r[0], r[1]));
             let (t2, t3) = (_mm256_unpacklo_pd(r[2], r[3]), _mm256_unpackhi_pd(r[2], r[3]));
             _mm256_storeu_pd(w[0].add(e), _mm256_permute2f128_pd(t0, t2, 0x20));
@@ -308,7 +342,7 @@ unsafe fn transpose_avx2<O: F64s>(
     for (e, s) in scratch[..entries].iter().enumerate().skip(e) {
         for (l, w) in w.iter().enumerate() {
             // SAFETY: as above, `e < entries`.
-            unsafe { w.add(e).write(s[l]) };
+            unsafe { w.add(e).write(s[lane + l]) };
         }
     }
 }
@@ -328,10 +362,25 @@ unsafe fn packed_avx2<const M: usize, const E: usize, K: Kernel<M, E>>(
     // The transposes pay off for the larger results (`J+H`); on small ones (`J`, `θ`) they
     // cost the vectoriser the four-pose packing of the bodies themselves, as measured.
     if core::mem::size_of::<K::One>() / 8 >= 12 {
-        packed::<M, E, K, Transpose>(poses, extra, out, kernel)
+        packed::<LANES, M, E, K, Transpose>(poses, extra, out, kernel)
     } else {
-        packed::<M, E, K, Plain>(poses, extra, out, kernel)
+        packed::<LANES, M, E, K, Plain>(poses, extra, out, kernel)
     }
+}
+
+/// [`packed`] on eight lanes compiled for AVX-512 besides AVX2 and FMA.
+///
+/// # Safety
+/// The CPU must have AVX-512 F, VL and DQ, AVX2 and FMA ([`Simd::Avx512`]`.is_available()`).
+#[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+#[target_feature(enable = "avx512f,avx512vl,avx512dq,avx2,fma")]
+unsafe fn packed_avx512<const M: usize, const E: usize, K: Kernel<M, E>>(
+    poses: &[SVector<f64, M>],
+    extra: &[SVector<f64, E>],
+    out: &mut [K::One],
+    kernel: &K,
+) {
+    packed::<WIDE_LANES, M, E, K, Plain>(poses, extra, out, kernel)
 }
 
 /// Evaluates generated functions over slices of poses in one [`Simd`] path.
@@ -381,13 +430,19 @@ impl Batch {
         }
         match self.simd {
             Simd::Scalar => scalar(poses, extra, out, kernel, 0),
-            Simd::Portable => packed::<M, E, K, Plain>(poses, extra, out, kernel),
+            Simd::Portable => packed::<LANES, M, E, K, Plain>(poses, extra, out, kernel),
             #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
             // SAFETY: a `Batch` holds `Simd::Avx2` only where `is_available` said the CPU has
             // AVX2 and FMA (`new` and `forced` are its only constructors).
             Simd::Avx2 => unsafe { packed_avx2(poses, extra, out, kernel) },
+            #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+            // SAFETY: as for `Avx2`, with AVX-512 F, VL and DQ as well.
+            Simd::Avx512 if K::WIDE => unsafe { packed_avx512(poses, extra, out, kernel) },
+            #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+            // SAFETY: a CPU with AVX-512 has AVX2 and FMA too (`is_available` checks them all).
+            Simd::Avx512 => unsafe { packed_avx2(poses, extra, out, kernel) },
             #[cfg(not(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64"))))]
-            Simd::Avx2 => packed::<M, E, K, Plain>(poses, extra, out, kernel),
+            Simd::Avx2 | Simd::Avx512 => packed::<LANES, M, E, K, Plain>(poses, extra, out, kernel),
         }
         Ok(())
     }

@@ -1,7 +1,7 @@
 //! `kinegen::batch` against the scalar generated functions, on every dispatch path this machine
 //! can run (`Batch::forced`): bit for bit (the same IEEE operations in the same order, no
 //! contraction, the same libm calls), for the point robot R0 and the pose robot R1.
-//! Lengths that are not a multiple of four exercise the padded tail; poses outside the
+//! Lengths that are not a multiple of four or eight exercise the tails; poses outside the
 //! workspace must come out non-finite exactly where the scalar ones do.
 
 use kinegen::batch::{Batch, LengthMismatch, Simd};
@@ -41,7 +41,7 @@ fn same<const R: usize, const C: usize>(a: &SMatrix<f64, R, C>, b: &SMatrix<f64,
 #[test]
 fn r0_batch_is_bit_for_bit_the_scalar_code_on_every_path() {
     let (tau, k) = (Vector3::new(120.0, -80.0, 40.0), Vector3::new(1.0e4, 1.2e4, 0.8e4));
-    for n in [0, 1, 3, 4, 7, 64, 101] {
+    for n in [0, 1, 3, 4, 7, 8, 15, 64, 101] {
         let poses = r0_poses(n);
         let taus: Vec<_> = (0..n).map(|p| tau * (1.0 + p as f64 / 8.0)).collect();
         for batch in paths() {
