@@ -1,13 +1,22 @@
-//! Reciprocal sharing, a whole-program rewrite run before lowering: where a program needs both
-//! `1/(x·y)` and `1/x`, the second becomes `y · 1/(x·y)`, a product instead of a division.
+//! Whole-program rewrites run before lowering, each exact in real arithmetic.
 //!
-//! Divisions (and square roots) set the cost of kinematics code; the multiplies hide behind
-//! them. The rule is exact in real arithmetic and adds one rounding. It is applied only when `y`
-//! was built before `1/x` (so `y` cannot depend on `1/x` and the rewrite cannot loop).
+//! - Reciprocal sharing: where a program needs both `1/(x·y)` and `1/x`, the second becomes
+//!   `y · 1/(x·y)`, a product instead of a division. Divisions (and square roots) set the cost of
+//!   kinematics code; the multiplies hide behind them. The rule adds one rounding. It is applied
+//!   only when `y` was built before `1/x` (so `y` cannot depend on `1/x` and the rewrite cannot
+//!   loop).
+//! - Sign sinking: a negation `−(s·r)` becomes `(−s)·r` with the sign taken by a constant inside
+//!   `s` (`−(x·(½D²) + y·h) = x·(−½D²) − y·h`), where that costs no operation in the whole
+//!   program. Exact in floating point too (negation and a constant's sign are exact), so the
+//!   values are bit for bit the same. What it buys is shape: the entries of `J` all become
+//!   products `p·(1/w)` with no negation after them, four of one kind side by side, which the
+//!   compiler's vectoriser packs into one register without shuffles (measured: without it
+//!   `-C target-cpu=native` made `J` slower than the default build).
 
 use std::collections::HashMap;
 
 use crate::expr::{ExprId, ExprPool, Node};
+use crate::lower::lower;
 
 /// Rewrites the sub-DAG under `outputs` and returns the new output ids (same order). Nodes are
 /// only added to the pool, so other ids stay valid.
@@ -49,10 +58,102 @@ pub fn share_reciprocals(pool: &mut ExprPool, outputs: &[ExprId]) -> Vec<ExprId>
     outputs.iter().map(|o| new[o.index()]).collect()
 }
 
+/// The outputs of the sub-DAG under `outputs` with each node `k` of `replace` read as
+/// `replace[k]` (nodes above are rebuilt on the new children; ids below stay valid).
+fn substitute(
+    pool: &mut ExprPool,
+    outputs: &[ExprId],
+    replace: &HashMap<ExprId, ExprId>,
+) -> Vec<ExprId> {
+    let reached = pool.use_counts(outputs, |_| true);
+    let mut new: Vec<ExprId> = (0..reached.len() as u32).map(ExprId).collect();
+    for (i, &uses) in reached.iter().enumerate() {
+        if uses == 0 {
+            continue;
+        }
+        let id = ExprId(i as u32);
+        let node = pool.node(id);
+        new[i] = match replace.get(&id) {
+            // Built on nodes below the replaced one, which no replacement changes.
+            Some(&r) => r,
+            None if node.children().all(|c| new[c.index()] == c) => id,
+            None => pool.make(node.map_children(|c| new[c.index()])),
+        };
+    }
+    outputs.iter().map(|o| new[o.index()]).collect()
+}
+
+/// Sign sinking (see the module doc): each negation of a product under `outputs`, in id order,
+/// is replaced by the product with the sign moved inside one factor, if the lowered program then
+/// has no more operations than before.
+pub fn sink_signs(pool: &mut ExprPool, outputs: &[ExprId]) -> Vec<ExprId> {
+    let mut outputs = outputs.to_vec();
+    let mut cost = lower(pool, &outputs).counts().total();
+    let reached = pool.use_counts(&outputs, |_| true);
+    let negations: Vec<(ExprId, ExprId)> = (0..reached.len())
+        .filter(|&i| reached[i] > 0)
+        .filter_map(|i| match pool.node(ExprId(i as u32)) {
+            Node::Neg(m) if matches!(pool.node(m), Node::Mul(..)) => Some((ExprId(i as u32), m)),
+            _ => None,
+        })
+        .collect();
+    for (neg, product) in negations {
+        let Some(sunk) = negated(pool, product, 3) else { continue };
+        if matches!(pool.node(sunk), Node::Neg(_)) {
+            continue;
+        }
+        let candidate = substitute(pool, &outputs, &HashMap::from([(neg, sunk)]));
+        let candidate_cost = lower(pool, &candidate).counts().total();
+        if candidate_cost <= cost {
+            (outputs, cost) = (candidate, candidate_cost);
+        }
+    }
+    outputs
+}
+
+/// `−e` with the sign taken inside `e` (a constant, a negation, a scaled term, a factor of a
+/// product, the first term of a sum), looking at most `depth` levels down; `None` where only a
+/// negation of `e` itself would do.
+fn negated(pool: &mut ExprPool, e: ExprId, depth: u32) -> Option<ExprId> {
+    match pool.node(e) {
+        Node::Const(c) => Some(pool.constant(-c.get())),
+        Node::Neg(f) => Some(f),
+        Node::Mul(a, b) => {
+            if let (c, Some(t)) = pool.split_coefficient(e) {
+                if c != 1.0 {
+                    let k = pool.constant(-c);
+                    return Some(pool.mul(k, t));
+                }
+            }
+            let depth = depth.checked_sub(1)?;
+            if let Some(na) = negated(pool, a, depth) {
+                return Some(pool.mul(na, b));
+            }
+            negated(pool, b, depth).map(|nb| pool.mul(a, nb))
+        }
+        Node::Add(a, b) => {
+            // −(a + b) = (−a) − b, the subtraction being `(−a) + (−b)` with `−b` fused.
+            let depth = depth.checked_sub(1)?;
+            if let Some(na) = negated(pool, a, depth) {
+                let nb = pool.neg(b);
+                return Some(pool.add(na, nb));
+            }
+            negated(pool, b, depth).map(|nb| {
+                let na = pool.neg(a);
+                pool.add(na, nb)
+            })
+        }
+        Node::Powi(a, n) if n % 2 != 0 => {
+            let na = negated(pool, a, depth.checked_sub(1)?)?;
+            Some(pool.powi(na, n))
+        }
+        _ => None,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lower::lower;
 
     #[test]
     fn one_division_serves_both_reciprocals() {
@@ -69,5 +170,64 @@ mod tests {
         assert_eq!((before, after.counts().div), (2, 1));
         let v = [1.7, -0.3];
         assert!((p.eval(s, &v) - after.run(&v)[0]).abs() < 1e-12);
+    }
+
+    /// `J`'s shape: `−((x·(½d) + y·h)·w)` and `(x·h − y·(½d))·w` for symbols `x, y, d, h, w`.
+    fn jacobian_like(p: &mut ExprPool) -> Vec<ExprId> {
+        let [x, y, d, h, w] = ["x", "y", "d", "h", "w"].map(|s| p.symbol(s));
+        let half = p.constant(0.5);
+        let hd = p.mul(half, d);
+        let (xhd, yh) = (p.mul(x, hd), p.mul(y, h));
+        let sum = p.add(xhd, yh);
+        let first = p.mul(sum, w);
+        let first = p.neg(first);
+        let (xh, yhd) = (p.mul(x, h), p.mul(y, hd));
+        let diff = p.sub(xh, yhd);
+        let second = p.mul(diff, w);
+        vec![first, second]
+    }
+
+    /// Pseudo-random values in (−2, 2), away from zero's sign questions.
+    fn samples(n: usize, symbols: usize) -> Vec<Vec<f64>> {
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        (0..n)
+            .map(|_| {
+                (0..symbols)
+                    .map(|_| {
+                        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                        4.0 * ((state >> 11) as f64 / (1u64 << 53) as f64) - 2.0
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn signs_sink_into_a_constant_bit_for_bit_and_at_no_cost() {
+        let mut p = ExprPool::new();
+        let outputs = jacobian_like(&mut p);
+        let before = lower(&p, &outputs);
+        let sunk = sink_signs(&mut p, &outputs);
+        let after = lower(&p, &sunk);
+        assert_eq!(before.counts().neg, 1);
+        assert_eq!(after.counts().neg, 0, "{after:?}");
+        assert!(after.counts().total() <= before.counts().total());
+        for v in samples(200, 5) {
+            let (b, a) = (before.run(&v), after.run(&v));
+            assert!(b.iter().zip(&a).all(|(b, a)| b.to_bits() == a.to_bits()), "{v:?}: {b:?} {a:?}");
+        }
+    }
+
+    #[test]
+    fn a_sign_that_would_cost_an_operation_stays() {
+        // −(x·y) has no constant to take the sign: (−x)·y would need a negation of its own.
+        let mut p = ExprPool::new();
+        let [x, y, z] = ["x", "y", "z"].map(|s| p.symbol(s));
+        let xy = p.mul(x, y);
+        let n = p.neg(xy);
+        let out = p.add(n, z);
+        let out2 = p.mul(n, z);
+        let sunk = sink_signs(&mut p, &[out2, out]);
+        assert_eq!(sunk, vec![out2, out]);
     }
 }

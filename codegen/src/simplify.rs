@@ -145,7 +145,7 @@ impl ExprPool {
 
     /// Splits `a` into `(coefficient, term)` with `a = coefficient · term`; the term is `None`
     /// for a constant.
-    fn split_coefficient(&self, a: ExprId) -> (f64, Option<ExprId>) {
+    pub(crate) fn split_coefficient(&self, a: ExprId) -> (f64, Option<ExprId>) {
         match self.node(a) {
             Node::Const(c) => (c.get(), None),
             Node::Neg(t) => {

@@ -85,10 +85,7 @@ impl Simd {
 
     /// The widest available path.
     pub fn detect() -> Simd {
-        [Simd::Avx512, Simd::Avx2]
-            .into_iter()
-            .find(|s| s.is_available())
-            .unwrap_or(Simd::Portable)
+        [Simd::Avx512, Simd::Avx2].into_iter().find(|s| s.is_available()).unwrap_or(Simd::Portable)
     }
 }
 

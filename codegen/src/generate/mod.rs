@@ -16,7 +16,7 @@ use crate::emit::{emit_program, float_literal};
 use crate::kinematics::Kinematics;
 use crate::lower::{lower, OpCounts, Program};
 use crate::model::{Elbow, ValidRobot, Value};
-use crate::share::share_reciprocals;
+use crate::share::{share_reciprocals, sink_signs};
 
 /// One generated method: its table entry and its program (for operation counts and tests).
 pub struct GeneratedFunction {
@@ -47,6 +47,7 @@ pub(crate) fn program(k: &mut Kinematics, method: &Method) -> Program {
 /// The straight-line program computing `outputs`.
 fn lowered(k: &mut Kinematics, outputs: &[crate::expr::ExprId]) -> Program {
     let outputs = share_reciprocals(&mut k.pool, outputs);
+    let outputs = sink_signs(&mut k.pool, &outputs);
     lower(&k.pool, &outputs)
 }
 
