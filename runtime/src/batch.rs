@@ -66,7 +66,9 @@ pub enum Simd {
     /// AVX-512 (F, VL and DQ; x86 and x86-64 with `std`, where the CPU has them besides AVX2 and
     /// FMA; detected at run time). The other functions stay on four lanes: their divisions and
     /// square roots, whose throughput per lane is the same in 256- and 512-bit registers, set
-    /// their speed, and 512-bit code runs at a lower clock on many CPUs.
+    /// their speed, and 512-bit code runs at a lower clock on many CPUs. A build that itself
+    /// targets AVX-512 (`-C target-cpu=native` on such a CPU) keeps every function on four
+    /// lanes, where its tuning measured faster.
     Avx512,
 }
 
@@ -144,6 +146,12 @@ unsafe impl<A: F64s, const K: usize> F64s for [A; K] {}
 // SAFETY: two fields of alignment 8 and sizes multiple of 8 leave no padding, whatever their
 // order; the order does not matter (the scratch round trip reads and writes the same offsets).
 unsafe impl<A: F64s, B: F64s> F64s for (A, B) {}
+
+/// Whether the build itself targets AVX-512 (as `-C target-cpu=native` does on such a CPU). Such
+/// a build is also tuned for that CPU, which prefers 256-bit vectors: the eight-lane loop then
+/// measured slower than the four-lane one, so [`Simd::Avx512`] runs the four-lane loop for every
+/// kernel.
+const TUNED_FOR_AVX512: bool = cfg!(target_feature = "avx512f");
 
 /// One generated function as the packed loop calls it. `#[inline(always)]` (and the generated
 /// methods' own `#[inline(always)]`) puts the body inside [`packed_avx2`], compiled for AVX2.
@@ -434,7 +442,9 @@ impl Batch {
             Simd::Avx2 => unsafe { packed_avx2(poses, extra, out, kernel) },
             #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
             // SAFETY: as for `Avx2`, with AVX-512 F, VL and DQ as well.
-            Simd::Avx512 if K::WIDE => unsafe { packed_avx512(poses, extra, out, kernel) },
+            Simd::Avx512 if K::WIDE && !TUNED_FOR_AVX512 => unsafe {
+                packed_avx512(poses, extra, out, kernel)
+            },
             #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
             // SAFETY: a CPU with AVX-512 has AVX2 and FMA too (`is_available` checks them all).
             Simd::Avx512 => unsafe { packed_avx2(poses, extra, out, kernel) },
