@@ -43,6 +43,7 @@ pub mod cli;
 pub mod counts;
 pub mod diff;
 pub mod dual;
+pub mod floor;
 pub mod hand;
 pub mod limits;
 pub mod parameters;
@@ -83,6 +84,8 @@ pub fn run(options: &Options) -> Report {
     let (m1, rest) = rest.split_at(r1.len());
     let (ml, ms) = rest.split_at(lim.len());
     let rows = table(&Function::ALL, &r0, m0);
+    let op_counts = op_counts();
+    let floor = floor_section(&rows, &op_counts, options);
     Report {
         robot: "R0".to_string(),
         poses: inputs.evaluations(),
@@ -90,7 +93,8 @@ pub fn run(options: &Options) -> Report {
         sample_ms: options.sample_time.as_secs_f64() * 1e3,
         build: Build::current(),
         rows,
-        op_counts: op_counts(),
+        op_counts,
+        floor,
         r1: Section {
             robot: "R1".to_string(),
             task: "pose".to_string(),
@@ -212,4 +216,40 @@ fn table(functions: &[Function], cases: &[cases::Case], measured: &[Measurement]
             Row { function, cells }
         })
         .collect()
+}
+
+/// The divider floor of `J`, `J+H` and `K` ([`floor`]) beside their generated and batch times.
+fn floor_section(rows: &[Row], counts: &[OpCount], options: &Options) -> floor::FloorSection {
+    // About 2 ms per width at the default sample time, as long as one timing sample.
+    let iterations = (options.sample_time.as_secs_f64() * 1e9 / 16.0).max(1000.0) as u64;
+    let divider = floor::measure(iterations, options.samples.min(7));
+    let functions = [
+        (Function::J, "jacobian"),
+        (Function::Jh, "jacobian_and_hessian"),
+        (Function::K, "stiffness"),
+    ];
+    let rows = functions
+        .into_iter()
+        .filter_map(|(function, method)| {
+            let count = counts.iter().find(|c| c.function == method)?;
+            let row = rows.iter().find(|r| r.function == function)?;
+            let ns =
+                |m: Method| row.cells.iter().find(|c| c.method == m).map_or(f64::NAN, |c| c.ns);
+            let (one_lane_ns, widest_ns) = divider.as_ref().map_or((f64::NAN, f64::NAN), |d| {
+                let ((s1, d1), (sw, dw)) = (d.scalar(), d.widest_per_lane());
+                let (s, v) = (count.sqrt as f64, count.div as f64);
+                (s * s1 + v * d1, s * sw + v * dw)
+            });
+            Some(floor::FloorRow {
+                function: function.label().to_string(),
+                sqrt: count.sqrt,
+                div: count.div,
+                one_lane_ns,
+                widest_ns,
+                scalar_ns: ns(Method::Generated),
+                batch_ns: ns(Method::Batch),
+            })
+        })
+        .collect();
+    floor::FloorSection { divider, rows }
 }

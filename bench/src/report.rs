@@ -9,6 +9,7 @@ use serde::Serialize;
 
 use crate::cases::{Function, Method};
 use crate::counts::OpCount;
+use crate::floor::FloorSection;
 use crate::limits::{Accuracy, Bench, LimitsFunction, Solver};
 use crate::parameters::ParameterSection;
 
@@ -118,6 +119,8 @@ pub struct Report {
     pub rows: Vec<Row>,
     /// The generator's operation counts per generated method.
     pub op_counts: Vec<OpCount>,
+    /// The floor square roots and divisions put under `J`, `J+H` and `K`, beside their times.
+    pub floor: FloorSection,
     /// R1's (task "pose") table and operation counts.
     pub r1: Section,
     /// The actuator-ratings table and the preload solver comparison.
@@ -430,11 +433,41 @@ impl fmt::Display for Report {
         writeln!(f, "build: {}, target features: {}", self.build.profile, features)?;
         write_table(f, &self.rows, &[])?;
         write_counts(f, &self.robot, &self.op_counts)?;
+        write!(f, "{}", self.floor)?;
         writeln!(f)?;
         write!(f, "{}", self.r1)?;
         writeln!(f)?;
         write!(f, "{}", self.limits)?;
         writeln!(f)?;
         write!(f, "{}", self.parameters)
+    }
+}
+
+impl fmt::Display for FloorSection {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let Some(d) = &self.divider else { return Ok(()) };
+        let widths = |v: &[(usize, f64)]| {
+            v.iter().map(|(l, ns)| format!("{ns:.2} ({l})")).collect::<Vec<_>>().join(", ")
+        };
+        writeln!(f, "\nsquare roots and divisions on this CPU, ns per instruction (lanes):")?;
+        writeln!(f, "  sqrt {}; div {}", widths(&d.sqrt), widths(&d.div))?;
+        writeln!(
+            f,
+            "  the floor they alone set per pose, one lane per instruction and every lane of the \
+             widest, against the measured times (ns)"
+        )?;
+        writeln!(
+            f,
+            "  {:<10}{:>6}{:>6}{:>10}{:>10}{:>14}{:>15}",
+            "function", "sqrt", "div", "1 lane", "widest", "kinegen f64", "kinegen batch"
+        )?;
+        for r in &self.rows {
+            writeln!(
+                f,
+                "  {:<10}{:>6}{:>6}{:>10.1}{:>10.1}{:>14.1}{:>15.1}",
+                r.function, r.sqrt, r.div, r.one_lane_ns, r.widest_ns, r.scalar_ns, r.batch_ns
+            )?;
+        }
+        Ok(())
     }
 }

@@ -45,7 +45,35 @@ fn quick_report_has_every_row_and_cell() {
     for needle in ["targets", "MISSED", "issue", "SPEC", "§", "transc"] {
         assert!(!text.contains(needle), "table has {needle}:\n{text}");
     }
+    // The divider floor: the generator's counts, the table's times, this CPU's instruction times.
+    let floor = &report.floor;
+    let functions = [
+        (Function::J, "jacobian"),
+        (Function::Jh, "jacobian_and_hessian"),
+        (Function::K, "stiffness"),
+    ];
+    assert_eq!(floor.rows.len(), functions.len());
+    for (r, (function, method)) in floor.rows.iter().zip(functions) {
+        assert_eq!(r.function, function.label());
+        let c = report.op_counts.iter().find(|c| c.function == method).expect(method);
+        assert_eq!((r.sqrt, r.div), (c.sqrt, c.div));
+        let row = report.row(function).expect("row");
+        assert_eq!(r.scalar_ns, row.cell(Method::Generated).expect("generated").ns);
+        assert_eq!(r.batch_ns, row.cell(Method::Batch).expect("batch").ns);
+        if cfg!(target_arch = "x86_64") {
+            for ns in [r.one_lane_ns, r.widest_ns] {
+                assert!(ns > 0.0 && ns.is_finite(), "{r:?}");
+            }
+        }
+    }
+    if cfg!(target_arch = "x86_64") {
+        let d = floor.divider.as_ref().expect("measured on x86-64");
+        assert_eq!(d.sqrt.iter().map(|w| w.0).take(2).collect::<Vec<_>>(), [1, 2]);
+        assert_eq!(d.div.len(), d.sqrt.len());
+        assert!(text.contains("square roots and divisions on this CPU"), "{text}");
+    }
     let json: serde_json::Value = serde_json::from_str(&report.to_json()).expect("valid JSON");
+    assert!(json["floor"]["rows"].as_array().is_some_and(|a| a.len() == 3));
     assert_eq!(json["rows"][2]["function"], "jh");
     assert_eq!(json["rows"][2]["cells"][1]["method"], "generated-x4");
     assert!(json.get("targets").is_none());
