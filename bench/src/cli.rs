@@ -1,6 +1,7 @@
 //! The `kinegen-bench` command line: its arguments ([`Args`]) and its one entry point
 //! ([`main`]), which the `kinegen-bench` binary calls.
 
+use std::path::PathBuf;
 use std::time::Duration;
 
 use clap::Parser;
@@ -34,6 +35,20 @@ pub struct Args {
     /// Print R1's generated code instead of timing anything.
     #[arg(long, conflicts_with_all = ["json", "quick", "samples", "sample_ms"])]
     pub source_r1: bool,
+    /// Instead of timing anything, compare the kinegen cells of these JSON reports (`--json`
+    /// output of one build) with those of the reports given to `--against` (another build):
+    /// each cell the fastest of its reports' medians. `bench/native.sh` runs it.
+    #[arg(
+        long,
+        num_args = 1..,
+        value_name = "REPORT",
+        requires = "against",
+        conflicts_with_all = ["json", "quick", "samples", "sample_ms", "source", "source_r1"]
+    )]
+    pub compare: Vec<PathBuf>,
+    /// The second build's JSON reports for `--compare`.
+    #[arg(long, num_args = 1.., value_name = "REPORT", requires = "compare")]
+    pub against: Vec<PathBuf>,
 }
 
 impl Args {
@@ -52,16 +67,34 @@ impl Args {
 }
 
 /// Runs `kinegen-bench` with `args`: prints the report (a table, or JSON with `--json`), or with
-/// `--source` (`--source-r1`) R0's (R1's) generated code. A debug build warns on stderr that its
-/// numbers mean little.
-pub fn main(args: &Args) {
+/// `--source` (`--source-r1`) R0's (R1's) generated code, or with `--compare` two builds' cells.
+/// A debug build warns on stderr that its numbers mean little.
+///
+/// # Errors
+/// A `--compare` or `--against` file that cannot be read or is not JSON.
+pub fn main(args: &Args) -> Result<(), String> {
+    if !args.compare.is_empty() {
+        let read = |paths: &[PathBuf]| -> Result<Vec<serde_json::Value>, String> {
+            paths
+                .iter()
+                .map(|p| {
+                    let text = std::fs::read_to_string(p)
+                        .map_err(|e| format!("cannot read {}: {e}", p.display()))?;
+                    serde_json::from_str(&text)
+                        .map_err(|e| format!("{} is not a JSON report: {e}", p.display()))
+                })
+                .collect()
+        };
+        print!("{}", crate::compare::compare(&read(&args.compare)?, &read(&args.against)?));
+        return Ok(());
+    }
     if args.source {
         print!("{}", counts::generated_source());
-        return;
+        return Ok(());
     }
     if args.source_r1 {
         print!("{}", counts::r1_generated_source());
-        return;
+        return Ok(());
     }
     if Build::current().profile == "debug" {
         eprintln!("warning: a debug build; run with `--release` for meaningful numbers");
@@ -72,4 +105,5 @@ pub fn main(args: &Args) {
     } else {
         print!("{report}");
     }
+    Ok(())
 }

@@ -40,6 +40,7 @@
 mod batch_cases;
 pub mod cases;
 pub mod cli;
+pub mod compare;
 pub mod counts;
 pub mod diff;
 pub mod dual;

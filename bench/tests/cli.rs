@@ -32,6 +32,9 @@ fn bad_arguments_are_rejected() {
         &["--sample-ms", "-1"],
         &["--source", "--json"],
         &["--source", "--source-r1"],
+        &["--compare", "a.json"],
+        &["--against", "b.json"],
+        &["--compare", "a.json", "--against", "b.json", "--json"],
         &["--frobnicate"],
     ] {
         assert!(parse(args).is_err(), "{args:?}");
@@ -57,4 +60,29 @@ fn source_prints_the_generated_code_and_a_bad_argument_fails() {
     let out = kinegen_bench().arg("--frobnicate").output().expect("runs");
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("--frobnicate"));
+}
+
+#[test]
+fn compare_reads_two_builds_reports_and_names_a_bad_file() {
+    let dir = std::env::temp_dir().join(format!("kinegen-bench-compare-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let out = kinegen_bench().args(["--quick", "--json"]).output().expect("runs");
+    assert!(out.status.success());
+    let report = dir.join("a.json");
+    std::fs::write(&report, &out.stdout).expect("written");
+    let out = kinegen_bench().arg("--compare").arg(&report).arg("--against").arg(&report).output();
+    let out = out.expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    // The same report on both sides: every ratio is exactly 1.
+    let rows: Vec<&str> = text.lines().skip(2).collect();
+    assert!(rows.len() > 20 && rows.iter().all(|r| r.ends_with(" 1.00")), "{text}");
+    assert!(text.contains("R1     jh            generated"), "{text}");
+    let missing = dir.join("missing.json");
+    let mut compare = kinegen_bench();
+    let out = compare.arg("--compare").arg(&report).arg("--against").arg(&missing).output();
+    let out = out.expect("runs");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("missing.json"));
+    std::fs::remove_dir_all(&dir).ok();
 }
