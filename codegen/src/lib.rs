@@ -68,5 +68,5 @@ pub mod internals {
     pub use crate::kinematics;
     pub use crate::lower;
     pub use crate::model;
-    pub use crate::share::share_reciprocals;
+    pub use crate::share::{share_reciprocals, sink_signs};
 }

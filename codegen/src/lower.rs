@@ -159,14 +159,34 @@ enum Fusion {
     Sub { kept: ExprId, sub: ExprId },
 }
 
-/// Lowers the outputs of `pool` (in order) to a [`Program`].
-pub fn lower(pool: &ExprPool, outputs: &[ExprId]) -> Program {
+/// The number of instructions [`lower`] emits for `outputs` (`Program::counts().total()`),
+/// without building them: for passes that weigh many candidate programs.
+pub fn op_count(pool: &ExprPool, outputs: &[ExprId]) -> usize {
     let uses = pool.use_counts(outputs, |_| true);
-    // Pick the fusions up front: in `a * (1/b)` and `a + (-b)` the inner node is folded into its
-    // only user. When both operands qualify, only the second is fused.
+    let (skipped, _) = fusions(pool, &uses);
+    (0..uses.len())
+        .filter(|&i| uses[i] > 0 && !skipped[i])
+        .map(|i| match pool.node(ExprId(i as u32)) {
+            Node::Const(_) | Node::Sym(_) => 0,
+            // `Lowering::power`: a squaring per bit below the top one, a product per set bit
+            // after the first.
+            Node::Powi(_, n) => {
+                let n = n.unsigned_abs();
+                ((u32::BITS - n.leading_zeros()) + n.count_ones()).saturating_sub(2) as usize
+            }
+            _ => 1,
+        })
+        .sum()
+}
+
+/// The fusions of a program with these use counts, indexed by node: which nodes are folded into
+/// their only user (`skipped`) and how each such user is lowered instead.
+fn fusions(pool: &ExprPool, uses: &[usize]) -> (Vec<bool>, Vec<Option<Fusion>>) {
+    // In `a * (1/b)` and `a + (-b)` the inner node is folded into its only user. When both
+    // operands qualify, only the second is fused.
     let single = |id: ExprId| uses[id.index()] == 1;
     let mut skipped = vec![false; uses.len()];
-    let mut fusions: HashMap<ExprId, Fusion> = HashMap::new();
+    let mut fusions: Vec<Option<Fusion>> = vec![None; uses.len()];
     for (i, &n) in uses.iter().enumerate() {
         let id = ExprId(i as u32);
         let fusion = match pool.node(id) {
@@ -187,10 +207,16 @@ pub fn lower(pool: &ExprPool, outputs: &[ExprId]) -> Program {
         };
         if let Some((inner, fusion)) = fusion {
             skipped[inner.index()] = true;
-            fusions.insert(id, fusion);
+            fusions[i] = Some(fusion);
         }
     }
+    (skipped, fusions)
+}
 
+/// Lowers the outputs of `pool` (in order) to a [`Program`].
+pub fn lower(pool: &ExprPool, outputs: &[ExprId]) -> Program {
+    let uses = pool.use_counts(outputs, |_| true);
+    let (skipped, fusions) = fusions(pool, &uses);
     let mut lowering = Lowering { pool, map: HashMap::new(), instrs: Vec::new() };
     let mut symbols = Vec::new();
     for (i, &n) in uses.iter().enumerate() {
@@ -198,7 +224,7 @@ pub fn lower(pool: &ExprPool, outputs: &[ExprId]) -> Program {
             continue;
         }
         let id = ExprId(i as u32);
-        let operand = match (pool.node(id), fusions.get(&id)) {
+        let operand = match (pool.node(id), fusions[i].as_ref()) {
             (_, Some(&Fusion::Div { kept, den })) => lowering.binary(Instr::Div, kept, den),
             (_, Some(&Fusion::Sub { kept, sub })) => lowering.binary(Instr::Sub, kept, sub),
             (Node::Const(c), _) => Operand::Const(c.get()),

@@ -8,7 +8,7 @@
 //! - Sign sinking: a negation `−(s·r)` becomes `(−s)·r` with the sign taken by a constant inside
 //!   `s` (`−(x·(½D²) + y·h) = x·(−½D²) − y·h`), where that costs no operation in the whole
 //!   program. Exact in floating point too (negation and a constant's sign are exact), so the
-//!   values are bit for bit the same. What it buys is shape: the entries of `J` all become
+//!   values are the same bit for bit, up to the sign of a zero. What it buys is shape: the entries of `J` all become
 //!   products `p·(1/w)` with no negation after them, four of one kind side by side, which the
 //!   compiler's vectoriser packs into one register without shuffles (measured: without it
 //!   `-C target-cpu=native` made `J` slower than the default build).
@@ -16,7 +16,7 @@
 use std::collections::HashMap;
 
 use crate::expr::{ExprId, ExprPool, Node};
-use crate::lower::lower;
+use crate::lower::op_count;
 
 /// Rewrites the sub-DAG under `outputs` and returns the new output ids (same order). Nodes are
 /// only added to the pool, so other ids stay valid.
@@ -67,7 +67,9 @@ fn substitute(
 ) -> Vec<ExprId> {
     let reached = pool.use_counts(outputs, |_| true);
     let mut new: Vec<ExprId> = (0..reached.len() as u32).map(ExprId).collect();
-    for (i, &uses) in reached.iter().enumerate() {
+    // Nodes below the first replaced one are unchanged (children have smaller ids).
+    let first = replace.keys().map(|k| k.index()).min().unwrap_or(reached.len());
+    for (i, &uses) in reached.iter().enumerate().skip(first) {
         if uses == 0 {
             continue;
         }
@@ -88,7 +90,7 @@ fn substitute(
 /// has no more operations than before.
 pub fn sink_signs(pool: &mut ExprPool, outputs: &[ExprId]) -> Vec<ExprId> {
     let mut outputs = outputs.to_vec();
-    let mut cost = lower(pool, &outputs).counts().total();
+    let mut cost = op_count(pool, &outputs);
     let reached = pool.use_counts(&outputs, |_| true);
     let negations: Vec<(ExprId, ExprId)> = (0..reached.len())
         .filter(|&i| reached[i] > 0)
@@ -103,7 +105,7 @@ pub fn sink_signs(pool: &mut ExprPool, outputs: &[ExprId]) -> Vec<ExprId> {
             continue;
         }
         let candidate = substitute(pool, &outputs, &HashMap::from([(neg, sunk)]));
-        let candidate_cost = lower(pool, &candidate).counts().total();
+        let candidate_cost = op_count(pool, &candidate);
         if candidate_cost <= cost {
             (outputs, cost) = (candidate, candidate_cost);
         }
@@ -154,6 +156,7 @@ fn negated(pool: &mut ExprPool, e: ExprId, depth: u32) -> Option<ExprId> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lower::lower;
 
     #[test]
     fn one_division_serves_both_reciprocals() {

@@ -32,7 +32,8 @@
 use std::collections::HashMap;
 
 use kinegen_codegen::internals::expr::{ExprId, ExprPool, Node};
-use kinegen_codegen::internals::lower::{lower, Instr, Operand, Program};
+use kinegen_codegen::internals::lower::{lower, op_count, Instr, Operand, Program};
+use kinegen_codegen::internals::sink_signs;
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
 use proptest::test_runner::FileFailurePersistence;
@@ -786,6 +787,27 @@ proptest! {
 
     /// Lowering keeps values: `Program::run` of `f` and its partial derivatives against
     /// `ExprPool::eval` of the same nodes.
+    #[test]
+    fn op_count_is_what_lowering_emits((t, x) in case()) {
+        let (mut p, syms) = pool(x.len());
+        let id = t.build(&mut p, &syms);
+        prop_assert_eq!(op_count(&p, &[id]), lower(&p, &[id]).counts().total());
+    }
+
+    #[test]
+    fn sinking_signs_keeps_values_and_adds_no_operation((t, x) in case()) {
+        let (mut p, syms) = pool(x.len());
+        let id = t.build(&mut p, &syms);
+        let before = lower(&p, &[id]);
+        let sunk = sink_signs(&mut p, &[id]);
+        let after = lower(&p, &sunk);
+        prop_assert!(after.counts().total() <= before.counts().total());
+        let (b, a) = (before.run(&x)[0], after.run(&x)[0]);
+        // Negation and a constant's sign are exact: equal values (`==` leaves the sign of a zero
+        // out, which the rewrite may change), not merely close ones.
+        prop_assert!(a == b || (a.is_nan() && b.is_nan()), "{} against {}", a, b);
+    }
+
     #[test]
     fn lowering_preserves_values((t, x) in case()) {
         let (mut p, syms) = pool(x.len());
