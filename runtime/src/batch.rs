@@ -44,6 +44,7 @@ use crate::ParallelRobot;
 const LANES: usize = 4;
 
 /// How many poses one packed evaluation of the AVX-512 path takes.
+#[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
 const WIDE_LANES: usize = 8;
 
 /// The most `f64` entries one result may have for the packed paths (results with more, such as
@@ -151,6 +152,7 @@ unsafe impl<A: F64s, B: F64s> F64s for (A, B) {}
 /// a build is also tuned for that CPU, which prefers 256-bit vectors: the eight-lane loop then
 /// measured slower than the four-lane one, so [`Simd::Avx512`] runs the four-lane loop for every
 /// kernel.
+#[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
 const TUNED_FOR_AVX512: bool = cfg!(target_feature = "avx512f");
 
 /// One generated function as the packed loop calls it. `#[inline(always)]` (and the generated
@@ -162,6 +164,10 @@ trait Kernel<const M: usize, const E: usize> {
     /// to pay: a body whose divisions and square roots dominate gains nothing from wider
     /// registers (their throughput per lane is the same from 128 to 512 bits on current x86) and
     /// loses the clock that 512-bit code costs.
+    #[cfg_attr(
+        not(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64"))),
+        allow(dead_code)
+    )]
     const WIDE: bool = false;
     /// At the pose `x` with its extra input `e`.
     fn one(&self, x: &SVector<f64, M>, e: &SVector<f64, E>) -> Self::One;
