@@ -87,41 +87,32 @@ mod imp {
             .fold(f64::INFINITY, f64::min)
     }
 
-    /// `$n` times the instructions `$ins`, eight independent ones reading `xmm1` (2.0 in each
-    /// lane: a value that takes no fast path) and each writing its own register, so that none
-    /// waits for another.
+    /// `$n` times the instructions `$ins`, eight independent ones reading `$input` (2.0 in each
+    /// lane: a value that takes no fast path) and each writing its own register of `$out`, so
+    /// that none waits for another.
     macro_rules! block {
-        ($n:expr, $($ins:literal),+) => {
+        ($n:expr, $input:tt = $value:expr, [$($out:tt),+], $($ins:literal),+) => {
             for _ in 0..$n {
-                // SAFETY: arithmetic on registers the block declares as clobbered.
-                unsafe {
-                    asm!(
-                        $($ins,)+
-                        in("xmm1") f64x2_two(),
-                        out("xmm2") _, out("xmm3") _, out("xmm4") _, out("xmm5") _,
-                        out("xmm6") _, out("xmm7") _, out("xmm8") _, out("xmm9") _,
-                        options(nomem, nostack),
-                    )
-                }
+                // SAFETY: arithmetic on registers the block declares as clobbered (the callers of
+                // the 256-bit blocks have AVX).
+                unsafe { asm!($($ins,)+ in($input) $value, $(out($out) _,)+ options(nomem, nostack)) }
             }
         };
     }
 
-    /// [`block`] on 256-bit registers (`ymm1` holds 2.0 in each of its four lanes).
-    macro_rules! block_ymm {
+    /// [`block`] on `xmm1`..`xmm9`.
+    macro_rules! xmm_block {
         ($n:expr, $($ins:literal),+) => {
-            for _ in 0..$n {
-                // SAFETY: as for `block`; the caller has AVX.
-                unsafe {
-                    asm!(
-                        $($ins,)+
-                        in("ymm1") std::arch::x86_64::_mm256_set1_pd(2.0),
-                        out("ymm2") _, out("ymm3") _, out("ymm4") _, out("ymm5") _,
-                        out("ymm6") _, out("ymm7") _, out("ymm8") _, out("ymm9") _,
-                        options(nomem, nostack),
-                    )
-                }
-            }
+            block!($n, "xmm1" = f64x2_two(),
+                ["xmm2", "xmm3", "xmm4", "xmm5", "xmm6", "xmm7", "xmm8", "xmm9"], $($ins),+)
+        };
+    }
+
+    /// [`block`] on `ymm1`..`ymm9`.
+    macro_rules! ymm_block {
+        ($n:expr, $($ins:literal),+) => {
+            block!($n, "ymm1" = std::arch::x86_64::_mm256_set1_pd(2.0),
+                ["ymm2", "ymm3", "ymm4", "ymm5", "ymm6", "ymm7", "ymm8", "ymm9"], $($ins),+)
         };
     }
 
@@ -132,7 +123,7 @@ mod imp {
     }
 
     fn sqrt_sd(n: u64) {
-        block!(
+        xmm_block!(
             n,
             "sqrtsd xmm2, xmm1",
             "sqrtsd xmm3, xmm1",
@@ -146,7 +137,7 @@ mod imp {
     }
 
     fn sqrt_pd(n: u64) {
-        block!(
+        xmm_block!(
             n,
             "sqrtpd xmm2, xmm1",
             "sqrtpd xmm3, xmm1",
@@ -160,7 +151,7 @@ mod imp {
     }
 
     fn div_sd(n: u64) {
-        block!(
+        xmm_block!(
             n,
             "movapd xmm2, xmm1",
             "divsd xmm2, xmm1",
@@ -182,7 +173,7 @@ mod imp {
     }
 
     fn div_pd(n: u64) {
-        block!(
+        xmm_block!(
             n,
             "movapd xmm2, xmm1",
             "divpd xmm2, xmm1",
@@ -207,7 +198,7 @@ mod imp {
     /// The CPU must have AVX.
     #[target_feature(enable = "avx")]
     unsafe fn sqrt_ymm(n: u64) {
-        block_ymm!(
+        ymm_block!(
             n,
             "vsqrtpd ymm2, ymm1",
             "vsqrtpd ymm3, ymm1",
@@ -224,7 +215,7 @@ mod imp {
     /// The CPU must have AVX.
     #[target_feature(enable = "avx")]
     unsafe fn div_ymm(n: u64) {
-        block_ymm!(
+        ymm_block!(
             n,
             "vdivpd ymm2, ymm1, ymm1",
             "vdivpd ymm3, ymm1, ymm1",
