@@ -3,7 +3,8 @@
 //! outputs is one instruction.
 //!
 //! Two fusions keep the program readable and cheap: a reciprocal used once, by a product, becomes a
-//! division `a / b`; a negation used once, by a sum, becomes a subtraction `a - b`. Integer powers
+//! division `a / b`; a negation used once, by a sum, becomes a subtraction `a - b`, and so does a
+//! term `(−c)·t` used once by a sum where the program computes `c·t` anyway. Integer powers
 //! become products by repeated squaring, so no `powi` call reaches the generated code.
 //!
 //! Constants sit where a reader expects them: a coefficient before what it scales (`0.5 * t`), a
@@ -155,7 +156,7 @@ impl Program {
 enum Fusion {
     /// `kept * recip(den)` becomes `kept / den`.
     Div { kept: ExprId, den: ExprId },
-    /// `kept + neg(sub)` becomes `kept - sub`.
+    /// `kept + neg(sub)`, or `kept + (−c)·t` with `sub = c·t`, becomes `kept - sub`.
     Sub { kept: ExprId, sub: ExprId },
 }
 
@@ -200,6 +201,14 @@ fn fusions(pool: &ExprPool, uses: &[usize]) -> (Vec<bool>, Vec<Option<Fusion>>) 
             Node::Add(a, b) => [(a, b), (b, a)].into_iter().find_map(|(kept, inner)| {
                 match pool.node(inner) {
                     Node::Neg(sub) if single(inner) => Some((inner, Fusion::Sub { kept, sub })),
+                    // `kept + (−c)·t` is `kept − c·t` where the program computes `c·t` anyway
+                    // (before this sum): one product fewer, and the same value, since
+                    // `(−c)·t = −(c·t)` exactly.
+                    Node::Mul(..) if single(inner) => {
+                        let sub = positive_scaled(pool, inner)?;
+                        (sub < id && uses.get(sub.index()).is_some_and(|&u| u > 0))
+                            .then_some((inner, Fusion::Sub { kept, sub }))
+                    }
                     _ => None,
                 }
             }),
@@ -211,6 +220,21 @@ fn fusions(pool: &ExprPool, uses: &[usize]) -> (Vec<bool>, Vec<Option<Fusion>>) 
         }
     }
     (skipped, fusions)
+}
+
+/// For `(−c)·t` with a constant `c > 0`, the node `c·t` if the pool holds it.
+fn positive_scaled(pool: &ExprPool, scaled: ExprId) -> Option<ExprId> {
+    let Node::Mul(a, b) = pool.node(scaled) else { return None };
+    let (c, t) = match (pool.as_const(a), pool.as_const(b)) {
+        (Some(c), None) => (c, b),
+        (None, Some(c)) => (c, a),
+        _ => return None,
+    };
+    if c >= 0.0 {
+        return None;
+    }
+    let k = pool.lookup(Node::Const(crate::expr::Const::new(-c)))?;
+    pool.lookup(Node::Mul(k, t)).or_else(|| pool.lookup(Node::Mul(t, k)))
 }
 
 /// Lowers the outputs of `pool` (in order) to a [`Program`].
@@ -321,5 +345,31 @@ impl Lowering<'_> {
             square = self.push(Instr::Mul(square, square));
         }
         result.expect("n ≥ 1")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_negatively_scaled_term_subtracts_the_product_already_computed() {
+        // a·(c·t) and b + (−c)·t: the second reuses c·t as b − c·t.
+        let mut p = ExprPool::new();
+        let [a, b, t] = ["a", "b", "t"].map(|s| p.symbol(s));
+        let (c, minus_c) = (p.constant(2.5), p.constant(-2.5));
+        let ct = p.mul(c, t);
+        let first = p.mul(a, ct);
+        let nct = p.mul(minus_c, t);
+        let second = p.add(b, nct);
+        let program = lower(&p, &[first, second]);
+        assert_eq!((program.counts().mul, program.counts().add), (2, 1), "{program:?}");
+        assert!(matches!(program.instrs.last(), Some(Instr::Sub(..))), "{program:?}");
+        assert_eq!(op_count(&p, &[first, second]), program.counts().total());
+        let v = [0.7, -1.3, 0.45];
+        assert_eq!(program.run(&v), [p.eval(first, &v), p.eval(second, &v)]);
+        // Without c·t in the program, (−c)·t stays a product.
+        let alone = lower(&p, &[second]);
+        assert_eq!((alone.counts().mul, alone.counts().add), (1, 1), "{alone:?}");
     }
 }

@@ -199,6 +199,11 @@ impl ExprPool {
         id
     }
 
+    /// The id of `node` if the pool holds it (nothing is added).
+    pub fn lookup(&self, node: Node) -> Option<ExprId> {
+        self.interner.get(&node).copied()
+    }
+
     /// How often each node up to the largest root is used by the sub-DAG under `roots` (a root
     /// counts once per appearance); 0 means unreached. `descend(id)` decides whether the walk
     /// goes below a reached node. The one traversal of the engine: differentiation, reciprocal
