@@ -308,8 +308,7 @@ impl<const L: usize> Scatter<L> for Transpose {
     fn scatter<O: F64s>(scratch: &[[f64; L]; MAX_ENTRIES], entries: usize, out: &mut [O]) {
         // Four poses at a time: the lanes `q..q + 4` of every entry are a scratch of their own.
         for (q, out) in out.chunks_exact_mut(LANES).enumerate() {
-            // SAFETY: only reached from `packed_avx2` and `packed_avx512`, which run where AVX2
-            // is available.
+            // SAFETY: only reached from `packed_avx2`, which runs where AVX2 is available.
             unsafe { transpose_avx2(scratch, q * LANES, entries, out) }
         }
     }
