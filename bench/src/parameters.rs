@@ -142,26 +142,20 @@ pub fn measure(inputs: &Inputs, options: &Options) -> ParameterSection {
             a_jac = a_jac.max((g - d).amax() / scale);
         }
     }
+    // Function `k`'s sweeps are `m[2k]` (generated) and `m[2k + 1]` (differences).
+    let row = |function, k: usize, agreement| ParameterRow {
+        function,
+        generated_ns: m[2 * k].median_ns,
+        differences_ns: m[2 * k + 1].median_ns,
+        ops: counts[k].total(),
+        div: counts[k].div,
+        sqrt: counts[k].sqrt,
+        agreement,
+    };
     ParameterSection {
         rows: vec![
-            ParameterRow {
-                function: "ik_parameter_jacobian",
-                generated_ns: m[0].median_ns,
-                differences_ns: m[1].median_ns,
-                ops: counts[0].total(),
-                div: counts[0].div,
-                sqrt: counts[0].sqrt,
-                agreement: a_theta,
-            },
-            ParameterRow {
-                function: "jacobian_parameter_derivative",
-                generated_ns: m[2].median_ns,
-                differences_ns: m[3].median_ns,
-                ops: counts[1].total(),
-                div: counts[1].div,
-                sqrt: counts[1].sqrt,
-                agreement: a_jac,
-            },
+            row("ik_parameter_jacobian", 0, a_theta),
+            row("jacobian_parameter_derivative", 1, a_jac),
         ],
     }
 }

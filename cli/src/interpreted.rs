@@ -33,21 +33,6 @@ impl<T: Real> Arithmetic for RealOps<T> {
     fn constant(c: f64) -> T {
         convert(c)
     }
-    fn add(a: T, b: T) -> T {
-        a + b
-    }
-    fn sub(a: T, b: T) -> T {
-        a - b
-    }
-    fn mul(a: T, b: T) -> T {
-        a * b
-    }
-    fn div(a: T, b: T) -> T {
-        a / b
-    }
-    fn neg(a: T) -> T {
-        -a
-    }
     fn sqrt(a: T) -> T {
         a.simd_sqrt()
     }

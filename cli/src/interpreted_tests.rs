@@ -11,6 +11,7 @@ use kinegen::reference::{LoadedR0, R0, R1, R2};
 use kinegen::ParallelRobot;
 
 use super::{load, RuntimeRobot, MAX_SLOTS};
+use crate::paper::search::SplitMix;
 
 /// The same geometry as `examples/robots/four_chain.toml`, compiled by the derive.
 #[derive(kinegen::Robot)]
@@ -136,21 +137,9 @@ fn runtime<const N: usize, const M: usize>(path: &Path) -> RuntimeRobot<N, M> {
     RuntimeRobot::new(&robot).expect("sizes")
 }
 
-/// SplitMix64 in `[0, 1)`.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn vector<const K: usize>(&mut self, lo: f64, hi: f64) -> SVector<f64, K> {
-        SVector::from_fn(|_, _| lo + (hi - lo) * self.next())
-    }
+/// A vector of uniform entries in `[lo, hi)`.
+fn vector<const K: usize>(rng: &mut SplitMix, lo: f64, hi: f64) -> SVector<f64, K> {
+    SVector::from_fn(|_, _| rng.uniform(lo, hi))
 }
 
 /// `a` and `b` agree to 1e-12 relative to `1 + |b|`, or are both non-finite.
@@ -182,18 +171,18 @@ where
 {
     assert_eq!(a.chains(), b.chains(), "chains");
     assert_eq!(a.ratings(), b.ratings(), "ratings");
-    let mut rng = Rng(seed);
+    let mut rng = SplitMix(seed);
     let mut finite = 0;
     for _ in 0..200 {
-        let mut x: SVector<f64, M> = rng.vector(-spread, spread);
+        let mut x: SVector<f64, M> = vector(&mut rng, -spread, spread);
         x[0] += centre[0];
         x[1] += centre[1];
         if M == 3 {
-            x[2] = rng.next() - 0.5;
+            x[2] = rng.uniform(-0.5, 0.5);
         }
-        let (tau, k) = (rng.vector::<N>(-300.0, 300.0), rng.vector::<N>(1e3, 1e5));
-        let (xd, xdd) = (rng.vector::<M>(-50.0, 50.0), rng.vector::<M>(-500.0, 500.0));
-        let theta = rng.vector::<N>(-3.0, 3.0);
+        let (tau, k) = (vector::<N>(&mut rng, -300.0, 300.0), vector::<N>(&mut rng, 1e3, 1e5));
+        let (xd, xdd) = (vector::<M>(&mut rng, -50.0, 50.0), vector::<M>(&mut rng, -500.0, 500.0));
+        let theta = vector::<N>(&mut rng, -3.0, 3.0);
         let (ai, bi) = (a.inverse_kinematics(&x), b.inverse_kinematics(&x));
         close("inverse_kinematics", ai.as_slice(), bi.as_slice());
         finite += usize::from(bi.iter().all(|v| v.is_finite()));
@@ -299,10 +288,10 @@ fn the_largest_tapes_fit_the_stack_buffers() {
         tape.eval::<F64>(inputs, &mut scratch, &mut out);
         out
     };
-    let mut rng = Rng(11);
+    let mut rng = SplitMix(11);
     for _ in 0..50 {
-        let x = SVector::<f64, 3>::new(rng.next() * 40.0 - 20.0, rng.next() * 40.0 - 20.0, 0.1);
-        let (xd, xdd) = (rng.vector::<3>(-50.0, 50.0), rng.vector::<3>(-500.0, 500.0));
+        let x = SVector::<f64, 3>::new(rng.uniform(-20.0, 20.0), rng.uniform(-20.0, 20.0), 0.1);
+        let (xd, xdd) = (vector::<3>(&mut rng, -50.0, 50.0), vector::<3>(&mut rng, -500.0, 500.0));
         let all = [x.as_slice(), xd.as_slice(), xdd.as_slice()].concat();
         close(
             "inverse_dynamics",

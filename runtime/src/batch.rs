@@ -303,14 +303,11 @@ impl<const L: usize> Scatter<L> for Plain {
 struct Transpose;
 
 #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
-impl<const L: usize> Scatter<L> for Transpose {
+impl Scatter<LANES> for Transpose {
     #[inline(always)]
-    fn scatter<O: F64s>(scratch: &[[f64; L]; MAX_ENTRIES], entries: usize, out: &mut [O]) {
-        // Four poses at a time: the lanes `q..q + 4` of every entry are a scratch of their own.
-        for (q, out) in out.chunks_exact_mut(LANES).enumerate() {
-            // SAFETY: only reached from `packed_avx2`, which runs where AVX2 is available.
-            unsafe { transpose_avx2(scratch, q * LANES, entries, out) }
-        }
+    fn scatter<O: F64s>(scratch: &[[f64; LANES]; MAX_ENTRIES], entries: usize, out: &mut [O]) {
+        // SAFETY: only reached from `packed_avx2`, which runs where AVX2 is available.
+        unsafe { transpose_avx2(scratch, entries, out) }
     }
 }
 
@@ -321,9 +318,8 @@ impl<const L: usize> Scatter<L> for Transpose {
 #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
 #[target_feature(enable = "avx2")]
 #[inline]
-unsafe fn transpose_avx2<const L: usize, O: F64s>(
-    scratch: &[[f64; L]; MAX_ENTRIES],
-    lane: usize,
+unsafe fn transpose_avx2<O: F64s>(
+    scratch: &[[f64; LANES]; MAX_ENTRIES],
     entries: usize,
     out: &mut [O],
 ) {
@@ -335,11 +331,10 @@ unsafe fn transpose_avx2<const L: usize, O: F64s>(
     let w = out.each_mut().map(|o| (o as *mut O).cast::<f64>());
     let mut e = 0;
     while e + 4 <= entries {
-        // SAFETY: rows `e..e + 4` of the scratch exist (`entries ≤ MAX_ENTRIES`) and have lanes
-        // `lane..lane + 4` (the caller's `out` has four poses, so `lane + 4 ≤ L`), and words
+        // SAFETY: rows `e..e + 4` of the scratch exist (`entries ≤ MAX_ENTRIES`), and words
         // `e..e + 4` of every `O` are `f64`s (`O: F64s`, `e + 4 ≤ entries`).
         unsafe {
-            let r = [0, 1, 2, 3].map(|k| _mm256_loadu_pd(scratch[e + k][lane..lane + 4].as_ptr()));
+            let r = [0, 1, 2, 3].map(|k| _mm256_loadu_pd(scratch[e + k].as_ptr()));
             let (t0, t1) = (_mm256_unpacklo_pd(r[0], r[1]), _mm256_unpackhi_pd(r[0], r[1]));
             let (t2, t3) = (_mm256_unpacklo_pd(r[2], r[3]), _mm256_unpackhi_pd(r[2], r[3]));
             _mm256_storeu_pd(w[0].add(e), _mm256_permute2f128_pd(t0, t2, 0x20));
@@ -352,7 +347,7 @@ unsafe fn transpose_avx2<const L: usize, O: F64s>(
     for (e, s) in scratch[..entries].iter().enumerate().skip(e) {
         for (l, w) in w.iter().enumerate() {
             // SAFETY: as above, `e < entries`.
-            unsafe { w.add(e).write(s[lane + l]) };
+            unsafe { w.add(e).write(s[l]) };
         }
     }
 }

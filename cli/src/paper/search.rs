@@ -98,8 +98,9 @@ impl Draw {
     }
 }
 
-/// SplitMix64: a small, fast, well-mixed generator; enough for drawing geometry.
-struct SplitMix(u64);
+/// SplitMix64: a small, fast, well-mixed generator; enough for drawing geometry (and the
+/// run-time robot's test poses).
+pub(crate) struct SplitMix(pub(crate) u64);
 
 impl SplitMix {
     fn next(&mut self) -> u64 {
@@ -110,7 +111,7 @@ impl SplitMix {
         z ^ (z >> 31)
     }
     /// Uniform in `[lo, hi)`.
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+    pub(crate) fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
         lo + (hi - lo) * (self.next() >> 11) as f64 / (1u64 << 53) as f64
     }
 }

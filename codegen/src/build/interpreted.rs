@@ -18,6 +18,7 @@
 //! and the caller wraps the tapes in its own type implementing the trait.
 
 use std::collections::HashMap;
+use std::ops::{Add, Div, Mul, Neg, Sub};
 use std::path::Path;
 
 use crate::error::Error;
@@ -30,20 +31,15 @@ use crate::model::{Elbow, Value};
 /// The scalar operations a [`Tape`] needs, for a scalar type [`Arithmetic::Value`]. Implemented
 /// by [`F64`] for `f64`; implement it on a marker type of your own for another scalar.
 pub trait Arithmetic {
-    /// The scalar.
-    type Value: Copy;
+    /// The scalar; `+`, `-`, `*`, `/` and unary `-` are its own (IEEE for `f64`).
+    type Value: Copy
+        + Add<Output = Self::Value>
+        + Sub<Output = Self::Value>
+        + Mul<Output = Self::Value>
+        + Div<Output = Self::Value>
+        + Neg<Output = Self::Value>;
     /// A literal of the program.
     fn constant(c: f64) -> Self::Value;
-    /// `a + b`.
-    fn add(a: Self::Value, b: Self::Value) -> Self::Value;
-    /// `a - b`.
-    fn sub(a: Self::Value, b: Self::Value) -> Self::Value;
-    /// `a * b`.
-    fn mul(a: Self::Value, b: Self::Value) -> Self::Value;
-    /// `a / b`.
-    fn div(a: Self::Value, b: Self::Value) -> Self::Value;
-    /// `-a`.
-    fn neg(a: Self::Value) -> Self::Value;
     /// `sqrt(a)`.
     fn sqrt(a: Self::Value) -> Self::Value;
     /// `atan2(y, x)` (rad).
@@ -62,21 +58,6 @@ impl Arithmetic for F64 {
     type Value = f64;
     fn constant(c: f64) -> f64 {
         c
-    }
-    fn add(a: f64, b: f64) -> f64 {
-        a + b
-    }
-    fn sub(a: f64, b: f64) -> f64 {
-        a - b
-    }
-    fn mul(a: f64, b: f64) -> f64 {
-        a * b
-    }
-    fn div(a: f64, b: f64) -> f64 {
-        a / b
-    }
-    fn neg(a: f64) -> f64 {
-        -a
     }
     fn sqrt(a: f64) -> f64 {
         a.sqrt()
@@ -178,12 +159,12 @@ impl Tape {
         };
         for &(op, dst) in &self.ops {
             let v = match op {
-                Op::Add(a, b) => A::add(get(a, scratch), get(b, scratch)),
-                Op::Sub(a, b) => A::sub(get(a, scratch), get(b, scratch)),
-                Op::Mul(a, b) => A::mul(get(a, scratch), get(b, scratch)),
-                Op::Div(a, b) => A::div(get(a, scratch), get(b, scratch)),
-                Op::Neg(a) => A::neg(get(a, scratch)),
-                Op::Recip(a) => A::div(A::constant(1.0), get(a, scratch)),
+                Op::Add(a, b) => get(a, scratch) + get(b, scratch),
+                Op::Sub(a, b) => get(a, scratch) - get(b, scratch),
+                Op::Mul(a, b) => get(a, scratch) * get(b, scratch),
+                Op::Div(a, b) => get(a, scratch) / get(b, scratch),
+                Op::Neg(a) => -get(a, scratch),
+                Op::Recip(a) => A::constant(1.0) / get(a, scratch),
                 Op::Sqrt(a) => A::sqrt(get(a, scratch)),
                 Op::Atan2(y, x) => A::atan2(get(y, scratch), get(x, scratch)),
                 Op::Sin(a) => A::sin(get(a, scratch)),
