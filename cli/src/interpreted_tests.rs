@@ -1,5 +1,5 @@
 //! The run-time robot against the generated code of the same robot: every method, at random
-//! poses, for the reference robots (from the tests' TOML fixtures, or written out for R2) and the
+//! poses, for the reference robots (from the tests' TOML fixtures) and the
 //! hand-written four-chain example. The generated code is the oracle: the tapes come from the same
 //! lowered programs, so any difference beyond rounding is a bug of the tape or of the wrapper's
 //! argument and output layout.
@@ -96,35 +96,6 @@ distal_mass = 0.1
 proximal_inertia = 100.0
 distal_inertia = 100.0
 rotor_inertia = 10.0
-"#;
-
-const R2_TOML: &str = r#"
-name = "R2"
-task = "pose"
-[[chain]]
-base = [-300, -300]
-proximal = 205
-distal = 205
-elbow = "left"
-platform = [-50, -50]
-[[chain]]
-base = [300, -300]
-proximal = 205
-distal = 205
-elbow = "right"
-platform = [50, -50]
-[[chain]]
-base = [300, 300]
-proximal = 205
-distal = 205
-elbow = "left"
-platform = [50, 50]
-[[chain]]
-base = [-300, 300]
-proximal = 205
-distal = 205
-elbow = "right"
-platform = [-50, 50]
 "#;
 
 fn repo(path: &str) -> PathBuf {
@@ -245,10 +216,7 @@ fn interpreted_matches_generated_code() {
     let r0: RuntimeRobot<3, 2> = runtime(&fixtures.join("reference.toml"));
     let loaded: RuntimeRobot<3, 2> = runtime(&fixtures.join("loaded_r0.toml"));
     let r1: RuntimeRobot<3, 3> = runtime(&fixtures.join("r1.toml"));
-    let dir = tempfile::tempdir().expect("temp dir");
-    let r2_path = dir.path().join("r2.toml");
-    std::fs::write(&r2_path, R2_TOML).expect("write r2.toml");
-    let r2: RuntimeRobot<4, 3> = runtime(&r2_path);
+    let r2: RuntimeRobot<4, 3> = runtime(&fixtures.join("r2.toml"));
     let four: RuntimeRobot<4, 2> = runtime(&repo("examples/robots/four_chain.toml"));
     // Most random poses must be reachable, or the comparison would be of NaNs.
     let c0 = R0::CENTROID;
