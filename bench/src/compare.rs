@@ -37,55 +37,60 @@ pub struct Comparison {
     pub cells: Vec<ComparedCell>,
 }
 
-/// The cells of one report: `(robot, function, method, ns)`.
-fn cells(report: &Value) -> Vec<(String, String, String, f64)> {
-    let robot = report["robot"].as_str().unwrap_or("R0").to_string();
-    let r1 = report["r1"]["robot"].as_str().unwrap_or("R1").to_string();
-    [(robot, &report["rows"]), (r1, &report["r1"]["rows"])]
-        .into_iter()
-        .flat_map(|(robot, rows)| {
-            let rows = rows.as_array().cloned().unwrap_or_default();
-            rows.into_iter().flat_map(move |row| {
-                let function = row["function"].as_str().unwrap_or("?").to_string();
-                let robot = robot.clone();
-                row["cells"].as_array().cloned().unwrap_or_default().into_iter().filter_map(
-                    move |c| {
-                        let method = c["method"].as_str()?;
-                        METHODS.contains(&method).then(|| {
-                            let ns = c["ns"].as_f64().unwrap_or(f64::NAN);
-                            (robot.clone(), function.clone(), method.to_string(), ns)
-                        })
-                    },
-                )
-            })
+/// One kinegen cell of a report: `(robot, function, method, ns)`.
+type Cell = (String, String, String, f64);
+
+/// The kinegen cells of one report, R0's table then R1's.
+fn cells(report: &Value) -> Vec<Cell> {
+    let robot = report["robot"].as_str().unwrap_or("R0");
+    let r1 = report["r1"]["robot"].as_str().unwrap_or("R1");
+    let mut out = Vec::new();
+    for (robot, rows) in [(robot, &report["rows"]), (r1, &report["r1"]["rows"])] {
+        for row in rows.as_array().into_iter().flatten() {
+            let function = row["function"].as_str().unwrap_or("?");
+            for c in row["cells"].as_array().into_iter().flatten() {
+                let Some(method) = c["method"].as_str().filter(|m| METHODS.contains(m)) else {
+                    continue;
+                };
+                let ns = c["ns"].as_f64().unwrap_or(f64::NAN);
+                out.push((robot.to_string(), function.to_string(), method.to_string(), ns));
+            }
+        }
+    }
+    out
+}
+
+/// The fastest finite `ns` of each cell over `reports`, in the first report's order.
+fn fastest(reports: &[Value]) -> Vec<Cell> {
+    let all: Vec<Vec<Cell>> = reports.iter().map(cells).collect();
+    let Some(first) = all.first() else { return Vec::new() };
+    first
+        .iter()
+        .map(|(r, f, m, _)| {
+            let ns = all
+                .iter()
+                .flatten()
+                .filter(|c| (&c.0, &c.1, &c.2) == (r, f, m) && c.3.is_finite())
+                .map(|c| c.3)
+                .fold(f64::NAN, f64::min);
+            (r.clone(), f.clone(), m.clone(), ns)
         })
         .collect()
 }
 
-/// The fastest `ns` of `(robot, function, method)` over `reports`.
-fn fastest(reports: &[Value], key: (&str, &str, &str)) -> Option<f64> {
-    reports
-        .iter()
-        .flat_map(cells)
-        .filter(|(r, f, m, _)| (r.as_str(), f.as_str(), m.as_str()) == key)
-        .map(|c| c.3)
-        .filter(|ns| ns.is_finite())
-        .reduce(f64::min)
-}
-
 /// Compares the reports of two builds (`first` and `second`, parsed JSON of `kinegen-bench
-/// --json`).
+/// --json`): the cells of the first build's first report that both builds measured.
 pub fn compare(first: &[Value], second: &[Value]) -> Comparison {
-    let keys = first.first().map(cells).unwrap_or_default();
-    let cells = keys
-        .iter()
-        .filter_map(|(robot, function, method, _)| {
-            let key = (robot.as_str(), function.as_str(), method.as_str());
-            let (a, b) = (fastest(first, key)?, fastest(second, key)?);
-            Some(ComparedCell {
-                robot: robot.clone(),
-                function: function.clone(),
-                method: method.clone(),
+    let second_ns = fastest(second);
+    let cells = fastest(first)
+        .into_iter()
+        .filter_map(|(robot, function, method, a)| {
+            let b =
+                second_ns.iter().find(|c| (&c.0, &c.1, &c.2) == (&robot, &function, &method))?.3;
+            (a.is_finite() && b.is_finite()).then(|| ComparedCell {
+                robot,
+                function,
+                method,
                 first_ns: a,
                 second_ns: b,
                 ratio: b / a,
