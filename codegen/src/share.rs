@@ -223,14 +223,18 @@ mod tests {
 
     #[test]
     fn a_sign_that_would_cost_an_operation_stays() {
-        // −(x·y) has no constant to take the sign: (−x)·y would need a negation of its own.
+        // −(x·(½t)) beside x·(½t) itself: the sunk form x·(−½t) would need two products of its
+        // own to save one negation.
         let mut p = ExprPool::new();
-        let [x, y, z] = ["x", "y", "z"].map(|s| p.symbol(s));
-        let xy = p.mul(x, y);
-        let n = p.neg(xy);
-        let out = p.add(n, z);
-        let out2 = p.mul(n, z);
-        let sunk = sink_signs(&mut p, &[out2, out]);
-        assert_eq!(sunk, vec![out2, out]);
+        let [x, t] = ["x", "t"].map(|s| p.symbol(s));
+        let half = p.constant(0.5);
+        let ht = p.mul(half, t);
+        let xht = p.mul(x, ht);
+        let negated = p.neg(xht);
+        let outputs = [negated, xht];
+        assert_eq!(sink_signs(&mut p, &outputs), outputs);
+        // Alone, it sinks: x·(−½t) is as many operations as −(x·(½t)).
+        let alone = sink_signs(&mut p, &[negated]);
+        assert_eq!(lower(&p, &alone).counts().neg, 0);
     }
 }
