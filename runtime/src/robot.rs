@@ -2,6 +2,7 @@
 
 use nalgebra::{SMatrix, SVector};
 
+use crate::__private::{lane_of, lanes_of, Lanes, MAX_LANES};
 use crate::checked::{self, KinematicsError};
 use crate::Real;
 
@@ -189,6 +190,61 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
     /// `1e-3 · V = −1e-3 Σ m g·centre`: the potential energy (N·mm) of every weight, measured
     /// from the origin, so `ẋᵀ W_dyn = d(T + V)/dt`.
     fn potential_energy<T: Real>(&self, x: &SVector<T, M>) -> T;
+
+    /// [`inverse_kinematics`](Self::inverse_kinematics) on the batch's SIMD lanes
+    /// ([`crate::batch`]). Generated code gives it the same body; this default evaluates lane by
+    /// lane, for implementations written by hand.
+    #[doc(hidden)]
+    #[inline(always)]
+    fn __inverse_kinematics_lanes<T: Lanes>(&self, x: &SVector<T, M>) -> SVector<T, N> {
+        lanes_of(&core::array::from_fn(|l| self.inverse_kinematics(&lane_of(x, l))))
+    }
+
+    /// [`moment_arms`](Self::moment_arms) on SIMD lanes; see
+    /// [`__inverse_kinematics_lanes`](Self::__inverse_kinematics_lanes).
+    #[doc(hidden)]
+    #[inline(always)]
+    fn __moment_arms_lanes<T: Lanes>(&self, x: &SVector<T, M>) -> SVector<T, N> {
+        lanes_of(&core::array::from_fn(|l| self.moment_arms(&lane_of(x, l))))
+    }
+
+    /// [`jacobian`](Self::jacobian) on SIMD lanes; see
+    /// [`__inverse_kinematics_lanes`](Self::__inverse_kinematics_lanes).
+    #[doc(hidden)]
+    #[inline(always)]
+    fn __jacobian_lanes<T: Lanes>(&self, x: &SVector<T, M>) -> SMatrix<T, N, M> {
+        lanes_of(&core::array::from_fn(|l| self.jacobian(&lane_of(x, l))))
+    }
+
+    /// [`jacobian_and_hessian`](Self::jacobian_and_hessian) on SIMD lanes; see
+    /// [`__inverse_kinematics_lanes`](Self::__inverse_kinematics_lanes).
+    #[doc(hidden)]
+    #[inline(always)]
+    #[allow(clippy::type_complexity)]
+    fn __jacobian_and_hessian_lanes<T: Lanes>(
+        &self,
+        x: &SVector<T, M>,
+    ) -> (SMatrix<T, N, M>, [SMatrix<T, N, M>; M]) {
+        let each: [_; MAX_LANES] =
+            core::array::from_fn(|l| self.jacobian_and_hessian(&lane_of(x, l)));
+        let j = lanes_of(&each.map(|(j, _)| j));
+        (j, core::array::from_fn(|k| lanes_of(&each.map(|(_, h)| h[k]))))
+    }
+
+    /// [`stiffness`](Self::stiffness) on SIMD lanes; see
+    /// [`__inverse_kinematics_lanes`](Self::__inverse_kinematics_lanes).
+    #[doc(hidden)]
+    #[inline(always)]
+    fn __stiffness_lanes<T: Lanes>(
+        &self,
+        x: &SVector<T, M>,
+        tau: &SVector<T, N>,
+        k: &SVector<T, N>,
+    ) -> SMatrix<T, M, M> {
+        lanes_of(&core::array::from_fn(|l| {
+            self.stiffness(&lane_of(x, l), &lane_of(tau, l), &lane_of(k, l))
+        }))
+    }
 
     /// Checks that every chain can reach `x` and none is singular there.
     ///

@@ -95,11 +95,17 @@ fn pose_robot_batches_are_bit_for_bit_the_scalar_code() {
         let mut j = vec![Matrix3::zeros(); poses.len()];
         let mut jh = vec![(Matrix3::zeros(), [Matrix3::zeros(); 3]); poses.len()];
         let mut ks = vec![Matrix3::zeros(); poses.len()];
+        let mut theta = vec![Vector3::zeros(); poses.len()];
+        let mut r = vec![Vector3::zeros(); poses.len()];
+        batch.inverse_kinematics(&R1, &poses, &mut theta).unwrap();
+        batch.moment_arms(&R1, &poses, &mut r).unwrap();
         batch.jacobians(&R1, &poses, &mut j).unwrap();
         batch.jacobians_and_hessians(&R1, &poses, &mut jh).unwrap();
         batch.stiffnesses(&R1, &poses, &taus, &k, &mut ks).unwrap();
         for (p, x) in poses.iter().enumerate() {
             let what = format!("at {x:?} ({:?})", batch.simd());
+            assert!(same(&theta[p], &R1.inverse_kinematics(x)), "θ {what}");
+            assert!(same(&r[p], &R1.moment_arms(x)), "r {what}");
             assert!(same(&j[p], &R1.jacobian(x)), "J {what}");
             let (sj, sh) = R1.jacobian_and_hessian(x);
             assert!(same(&jh[p].0, &sj), "J of J+H {what}");
@@ -129,4 +135,132 @@ fn detection_picks_an_available_path() {
     let simd = Simd::detect();
     assert!(simd.is_available() && simd != Simd::Scalar);
     assert_eq!(Batch::new().simd(), simd);
+}
+
+/// A robot whose `ParallelRobot` implementation is written by hand: it forwards every method
+/// to the generated one, and negates the moment arms so that a batch taking the generated body
+/// instead of this implementation's methods would show.
+#[derive(Copy, Clone)]
+struct ByHand<R>(R);
+
+mod by_hand {
+    use kinegen::nalgebra::{SMatrix, SVector};
+    use kinegen::{ChainGeometry, ParallelRobot, Real};
+
+    use super::ByHand;
+
+    impl<R: ParallelRobot<N, M>, const N: usize, const M: usize> ParallelRobot<N, M> for ByHand<R> {
+        fn chains(&self) -> [ChainGeometry; N] {
+            self.0.chains()
+        }
+        fn inverse_kinematics<T: Real>(&self, x: &SVector<T, M>) -> SVector<T, N> {
+            self.0.inverse_kinematics(x)
+        }
+        fn attachment_points<T: Real>(&self, x: &SVector<T, M>) -> [SVector<T, 2>; N] {
+            self.0.attachment_points(x)
+        }
+        fn passive_joints<T: Real>(&self, x: &SVector<T, M>) -> [SVector<T, 2>; N] {
+            self.0.passive_joints(x)
+        }
+        fn distal_directions<T: Real>(&self, x: &SVector<T, M>) -> [SVector<T, 2>; N] {
+            self.0.distal_directions(x)
+        }
+        fn moment_arms<T: Real>(&self, x: &SVector<T, M>) -> SVector<T, N> {
+            -self.0.moment_arms(x)
+        }
+        fn deviation_angles<T: Real>(&self, x: &SVector<T, M>) -> SVector<T, N> {
+            self.0.deviation_angles(x)
+        }
+        fn link_angles<T: Real>(&self, x: &SVector<T, M>) -> SVector<T, N> {
+            self.0.link_angles(x)
+        }
+        fn jacobian<T: Real>(&self, x: &SVector<T, M>) -> SMatrix<T, N, M> {
+            self.0.jacobian(x)
+        }
+        fn hessian<T: Real>(&self, x: &SVector<T, M>) -> [SMatrix<T, N, M>; M] {
+            self.0.hessian(x)
+        }
+        fn jacobian_and_hessian<T: Real>(
+            &self,
+            x: &SVector<T, M>,
+        ) -> (SMatrix<T, N, M>, [SMatrix<T, N, M>; M]) {
+            self.0.jacobian_and_hessian(x)
+        }
+        fn distal_lines<T: Real>(&self, x: &SVector<T, M>) -> [SVector<T, 3>; N] {
+            self.0.distal_lines(x)
+        }
+        fn line_forces<T: Real>(&self, x: &SVector<T, M>, tau: &SVector<T, N>) -> SVector<T, N> {
+            self.0.line_forces(x, tau)
+        }
+        fn stiffness<T: Real>(
+            &self,
+            x: &SVector<T, M>,
+            tau: &SVector<T, N>,
+            k: &SVector<T, N>,
+        ) -> SMatrix<T, M, M> {
+            self.0.stiffness(x, tau, k)
+        }
+        fn screw_stiffness<T: Real>(
+            &self,
+            x: &SVector<T, M>,
+            tau: &SVector<T, N>,
+            k: &SVector<T, N>,
+        ) -> SMatrix<T, M, M> {
+            self.0.screw_stiffness(x, tau, k)
+        }
+        fn forward_step<T: Real>(&self, theta: &SVector<T, N>, x: &SVector<T, M>) -> SVector<T, M> {
+            self.0.forward_step(theta, x)
+        }
+        fn mass_matrix<T: Real>(&self, x: &SVector<T, M>) -> SMatrix<T, M, M> {
+            self.0.mass_matrix(x)
+        }
+        fn inverse_dynamics<T: Real>(
+            &self,
+            x: &SVector<T, M>,
+            xd: &SVector<T, M>,
+            xdd: &SVector<T, M>,
+        ) -> SVector<T, M> {
+            self.0.inverse_dynamics(x, xd, xdd)
+        }
+        fn kinetic_energy<T: Real>(&self, x: &SVector<T, M>, xd: &SVector<T, M>) -> T {
+            self.0.kinetic_energy(x, xd)
+        }
+        fn potential_energy<T: Real>(&self, x: &SVector<T, M>) -> T {
+            self.0.potential_energy(x)
+        }
+    }
+}
+
+/// A hand-written implementation runs on every path through its own scalar methods, one lane at
+/// a time, bit for bit (its negated moment arms included).
+#[test]
+fn a_hand_written_robot_batches_through_its_own_methods() {
+    let robot = ByHand(R1);
+    let (tau, k) = (Vector3::new(50.0, 60.0, -70.0), Vector3::new(1.0e4, 1.0e4, 1.0e4));
+    let poses = r1_poses(19);
+    let taus = vec![tau; poses.len()];
+    for batch in paths() {
+        let mut theta = vec![Vector3::zeros(); poses.len()];
+        let mut r = vec![Vector3::zeros(); poses.len()];
+        let mut j = vec![Matrix3::zeros(); poses.len()];
+        let mut jh = vec![(Matrix3::zeros(), [Matrix3::zeros(); 3]); poses.len()];
+        let mut ks = vec![Matrix3::zeros(); poses.len()];
+        batch.inverse_kinematics(&robot, &poses, &mut theta).unwrap();
+        batch.moment_arms(&robot, &poses, &mut r).unwrap();
+        batch.jacobians(&robot, &poses, &mut j).unwrap();
+        batch.jacobians_and_hessians(&robot, &poses, &mut jh).unwrap();
+        batch.stiffnesses(&robot, &poses, &taus, &k, &mut ks).unwrap();
+        for (p, x) in poses.iter().enumerate() {
+            let what = format!("at {x:?} ({:?})", batch.simd());
+            assert!(same(&theta[p], &robot.inverse_kinematics(x)), "θ {what}");
+            assert!(same(&r[p], &robot.moment_arms(x)), "r {what}");
+            assert!(same(&j[p], &robot.jacobian(x)), "J {what}");
+            let (sj, sh) = robot.jacobian_and_hessian(x);
+            assert!(same(&jh[p].0, &sj), "J of J+H {what}");
+            for (d, (b, s)) in jh[p].1.iter().zip(&sh).enumerate() {
+                assert!(same(b, s), "H_{d} {what}");
+            }
+            assert!(same(&ks[p], &robot.stiffness(x, &tau, &k)), "K {what}");
+        }
+    }
 }

@@ -56,8 +56,9 @@ fn substitute(tokens: TokenStream, n: usize, m: usize) -> TokenStream {
         .collect()
 }
 
-/// The methods the trait requires (those without a default body), for `N = n`, `M = m`.
-fn trait_methods(n: usize, m: usize) -> BTreeMap<String, String> {
+/// The methods the trait requires (those without a default body), and its hidden `__*_lanes`
+/// twins (with a default body, which the generated impl replaces), for `N = n`, `M = m`.
+fn trait_methods(n: usize, m: usize) -> (BTreeMap<String, String>, BTreeMap<String, String>) {
     let file = syn::parse_file(include_str!("../../runtime/src/robot.rs")).expect("robot.rs");
     let trait_ = file
         .items
@@ -71,7 +72,11 @@ fn trait_methods(n: usize, m: usize) -> BTreeMap<String, String> {
         syn::TraitItem::Fn(f) if f.default.is_none() => Some(&f.sig),
         _ => None,
     });
-    signatures(required, n, m)
+    let lanes = trait_.items.iter().filter_map(|i| match i {
+        syn::TraitItem::Fn(f) if f.sig.ident.to_string().ends_with("_lanes") => Some(&f.sig),
+        _ => None,
+    });
+    (signatures(required, n, m), signatures(lanes, n, m))
 }
 
 /// The methods of the `ParallelRobot` impl in a derive's output (beside it may stand the
@@ -95,11 +100,18 @@ fn impl_methods(src: &str, n: usize, m: usize) -> BTreeMap<String, String> {
 }
 
 fn check(n: usize, m: usize, good: &str, bad: &str) {
-    let want = trait_methods(n, m);
+    let (want, lanes) = trait_methods(n, m);
     let emitted = impl_methods(good, n, m);
     let stub = impl_methods(bad, n, m);
-    assert_eq!(emitted, want, "the emitted impl differs from the trait");
+    let mut with_lanes = want.clone();
+    with_lanes.extend(lanes.clone());
+    assert_eq!(emitted, with_lanes, "the emitted impl differs from the trait");
     assert_eq!(stub, want, "the error stub differs from the trait");
+    // Every method the table batches has its twin in the trait, and no other.
+    let mut batched: Vec<String> =
+        METHODS.iter().filter(|m| m.batch).map(|m| format!("__{}_lanes", m.name)).collect();
+    batched.sort();
+    assert_eq!(batched, lanes.keys().cloned().collect::<Vec<_>>());
     // The table is the trait's list, less `chains` (not a generated program), in its order.
     let table: Vec<&str> = METHODS.iter().map(|m| m.name).collect();
     let mut in_trait: Vec<&str> = want.keys().map(String::as_str).collect();

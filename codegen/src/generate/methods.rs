@@ -57,6 +57,10 @@ pub struct Method {
     pub shape: Shape,
     /// The expressions it returns, in the order of [`Shape`].
     pub outputs: fn(&Kinematics) -> Vec<ExprId>,
+    /// Whether `kinegen::batch` evaluates it on SIMD lanes: the body is then emitted once,
+    /// generic over the runtime's `Arith`, and both the method and its `__{name}_lanes` twin of
+    /// the trait call it.
+    pub batch: bool,
 }
 
 fn per_chain(k: &Kinematics, f: impl Fn(&ChainExprs) -> Vec<ExprId>) -> Vec<ExprId> {
@@ -79,6 +83,7 @@ pub const METHODS: &[Method] = &[
         args: Args::Pose,
         shape: Shape::Vector,
         outputs: |k| per_chain(k, |c| vec![c.theta]),
+        batch: true,
     },
     Method {
         name: "attachment_points",
@@ -86,6 +91,7 @@ pub const METHODS: &[Method] = &[
         args: Args::Pose,
         shape: Shape::Points,
         outputs: |k| per_chain(k, |c| c.attachment.to_vec()),
+        batch: false,
     },
     Method {
         name: "passive_joints",
@@ -93,6 +99,7 @@ pub const METHODS: &[Method] = &[
         args: Args::Pose,
         shape: Shape::Points,
         outputs: |k| per_chain(k, |c| c.passive.to_vec()),
+        batch: false,
     },
     Method {
         name: "distal_directions",
@@ -100,6 +107,7 @@ pub const METHODS: &[Method] = &[
         args: Args::Pose,
         shape: Shape::Points,
         outputs: |k| per_chain(k, |c| c.distal_direction.to_vec()),
+        batch: false,
     },
     Method {
         name: "moment_arms",
@@ -107,6 +115,7 @@ pub const METHODS: &[Method] = &[
         args: Args::Pose,
         shape: Shape::Vector,
         outputs: |k| per_chain(k, |c| vec![c.moment_arm]),
+        batch: true,
     },
     Method {
         name: "deviation_angles",
@@ -114,6 +123,7 @@ pub const METHODS: &[Method] = &[
         args: Args::Pose,
         shape: Shape::Vector,
         outputs: |k| per_chain(k, |c| vec![c.deviation]),
+        batch: false,
     },
     Method {
         name: "link_angles",
@@ -121,6 +131,7 @@ pub const METHODS: &[Method] = &[
         args: Args::Pose,
         shape: Shape::Vector,
         outputs: |k| per_chain(k, |c| vec![c.link_angle]),
+        batch: false,
     },
     Method {
         name: "jacobian",
@@ -128,6 +139,7 @@ pub const METHODS: &[Method] = &[
         args: Args::Pose,
         shape: Shape::Matrix,
         outputs: jacobian,
+        batch: true,
     },
     Method {
         name: "hessian",
@@ -135,6 +147,7 @@ pub const METHODS: &[Method] = &[
         args: Args::Pose,
         shape: Shape::Slices,
         outputs: hessian,
+        batch: false,
     },
     Method {
         name: "jacobian_and_hessian",
@@ -142,6 +155,7 @@ pub const METHODS: &[Method] = &[
         args: Args::Pose,
         shape: Shape::MatrixAndSlices,
         outputs: |k| [jacobian(k), hessian(k)].concat(),
+        batch: true,
     },
     Method {
         name: "distal_lines",
@@ -150,6 +164,7 @@ pub const METHODS: &[Method] = &[
         args: Args::Pose,
         shape: Shape::Lines,
         outputs: |k| per_chain(k, |c| c.line.to_vec()),
+        batch: false,
     },
     Method {
         name: "line_forces",
@@ -157,6 +172,7 @@ pub const METHODS: &[Method] = &[
         args: Args::Torques,
         shape: Shape::Vector,
         outputs: |k| per_chain(k, |c| vec![c.line_force]),
+        batch: false,
     },
     Method {
         name: "stiffness",
@@ -165,6 +181,7 @@ pub const METHODS: &[Method] = &[
         args: Args::TorquesAndStiffnesses,
         shape: Shape::Square,
         outputs: |k| k.stiffness.concat(),
+        batch: true,
     },
     Method {
         name: "screw_stiffness",
@@ -173,6 +190,7 @@ pub const METHODS: &[Method] = &[
         args: Args::TorquesAndStiffnesses,
         shape: Shape::Square,
         outputs: |k| k.screw_stiffness.concat(),
+        batch: false,
     },
     Method {
         name: "forward_step",
@@ -181,6 +199,7 @@ pub const METHODS: &[Method] = &[
         args: Args::AnglesThenPose,
         shape: Shape::Pose,
         outputs: |k| k.forward_step.clone(),
+        batch: false,
     },
     Method {
         name: "mass_matrix",
@@ -188,6 +207,7 @@ pub const METHODS: &[Method] = &[
         args: Args::Pose,
         shape: Shape::Square,
         outputs: |k| k.mass_matrix.concat(),
+        batch: false,
     },
     Method {
         name: "inverse_dynamics",
@@ -196,6 +216,7 @@ pub const METHODS: &[Method] = &[
         args: Args::PoseVelocityAcceleration,
         shape: Shape::Pose,
         outputs: |k| k.inverse_dynamics.clone(),
+        batch: false,
     },
     Method {
         name: "kinetic_energy",
@@ -203,6 +224,7 @@ pub const METHODS: &[Method] = &[
         args: Args::PoseVelocity,
         shape: Shape::Scalar,
         outputs: |k| vec![k.kinetic_energy],
+        batch: false,
     },
     Method {
         name: "potential_energy",
@@ -210,5 +232,6 @@ pub const METHODS: &[Method] = &[
         args: Args::Pose,
         shape: Shape::Scalar,
         outputs: |k| vec![k.potential_energy],
+        batch: false,
     },
 ];

@@ -117,7 +117,20 @@ impl Context {
     /// `fn name<T: Real>(&self, x: .., ..) -> ..`; with `used == false` the arguments are
     /// named `_x`, `_tau`, `_k` (a stub body reads none of them).
     fn signature(&self, method: &Method, used: bool) -> TokenStream {
-        let (rt, n, m) = (&self.rt, &self.n, &self.m);
+        let rt = &self.rt;
+        let name = Ident::new(method.name, Span::call_site());
+        self.signature_as(method, used, &name, &quote!(#rt::Real))
+    }
+
+    /// [`Context::signature`] under another name, with the scalar bound `T: #bound`.
+    fn signature_as(
+        &self,
+        method: &Method,
+        used: bool,
+        name: &Ident,
+        bound: &TokenStream,
+    ) -> TokenStream {
+        let (n, m) = (&self.n, &self.m);
         let (vector, matrix) = (self.vector(), self.matrix());
         let arg = |name: &str| if used { format_ident!("{name}") } else { format_ident!("_{name}") };
         let (x, tau, k, theta) = (arg("x"), arg("tau"), arg("k"), arg("theta"));
@@ -146,8 +159,19 @@ impl Context {
             Shape::Pose => quote!(#vector<T, #m>),
             Shape::Scalar => quote!(T),
         };
-        let name = Ident::new(method.name, Span::call_site());
-        quote!(fn #name<T: #rt::Real>(&self, #args) -> #ret)
+        quote!(fn #name<T: #bound>(&self, #args) -> #ret)
+    }
+
+    /// The argument names of `method`, for a call that forwards them.
+    fn forwarded(method: &Method) -> TokenStream {
+        match method.args {
+            Args::Pose => quote!(x),
+            Args::Torques => quote!(x, tau),
+            Args::TorquesAndStiffnesses => quote!(x, tau, k),
+            Args::AnglesThenPose => quote!(theta, x),
+            Args::PoseVelocity => quote!(x, xd),
+            Args::PoseVelocityAcceleration => quote!(x, xd, xdd),
+        }
     }
 
     /// A `rows×cols` matrix from row-major `vals`, built with `From` by its full path.
@@ -224,6 +248,7 @@ pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
     }
 
     let mut fns = TokenStream::new();
+    let mut bodies = TokenStream::new();
     for method in METHODS {
         let program = program(&mut k, method);
         let body = emit_program(&k.pool, &program);
@@ -236,17 +261,52 @@ pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
         // `inline(always)`: a body inlined into its caller's loop is compiled with the caller's
         // target features, which is how `kinegen::batch` runs it on AVX2 lanes without
         // `RUSTFLAGS` (the inliner declines the larger bodies otherwise).
+        let body = quote! {
+            #[allow(unused_imports)]
+            use #rt::__private as __rt;
+            #bindings
+            #statements
+            #value
+        };
+        if !method.batch {
+            fns.extend(quote! {
+                #[doc = #doc]
+                #[doc = ""]
+                #[doc = #ops]
+                #[inline(always)]
+                #signature {
+                    #body
+                }
+            });
+            continue;
+        }
+        // One body for the scalar method and for the batch's SIMD lanes: an inherent method
+        // generic over `Arith`, which both trait methods call.
+        let shared = format_ident!("__kinegen_{}", method.name);
+        let lanes = format_ident!("__{}_lanes", method.name);
+        let shared_signature = ctx.signature_as(method, true, &shared, &quote!(#rt::__private::Arith));
+        let lanes_signature = ctx.signature_as(method, true, &lanes, &quote!(#rt::__private::Lanes));
+        let args = Context::forwarded(method);
+        bodies.extend(quote! {
+            #[doc = #doc]
+            #[doc = ""]
+            #[doc = #ops]
+            #[inline(always)]
+            #shared_signature {
+                #body
+            }
+        });
         fns.extend(quote! {
             #[doc = #doc]
             #[doc = ""]
             #[doc = #ops]
             #[inline(always)]
             #signature {
-                #[allow(unused_imports)]
-                use #rt::__private as __rt;
-                #bindings
-                #statements
-                #value
+                self.#shared(#args)
+            }
+            #[inline(always)]
+            #lanes_signature {
+                self.#shared(#args)
             }
         });
     }
@@ -306,6 +366,10 @@ pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
     within_runtime(
         &robot.runtime_path,
         quote! {
+            #[allow(clippy::all, clippy::pedantic, clippy::nursery)]
+            impl #name {
+                #bodies
+            }
             #[automatically_derived]
             #[allow(clippy::all, clippy::pedantic, clippy::nursery)]
             impl #rt::ParallelRobot<#nl, #ml> for #name {

@@ -1,23 +1,26 @@
 //! Slices of poses at once, on the widest SIMD lanes the CPU offers, chosen at run time.
 //!
-//! A [`Batch`] evaluates a generated function at four poses side by side: four inlined copies
-//! of the same straight-line body, whose results are gathered lane by lane. The compiler's
-//! superword vectoriser turns the four copies into one body over four-lane registers (one
-//! `vsqrtpd` for a chain's square root at four poses). Compiled for AVX2, which the CPU is asked
-//! for at run time, that is 256-bit code without `RUSTFLAGS`; where the CPU has AVX-512 the
-//! stiffness takes eight poses at once in 512-bit registers ([`Simd::Avx512`]).
-//! [`Simd::Portable`] is the four-pose loop at the build's own target features, and
-//! [`Simd::Scalar`] one pose at a time.
+//! A [`Batch`] evaluates a generated function at several poses side by side. On x86 with AVX2
+//! (detected at run time, so without `RUSTFLAGS`) the generated body runs on four-lane values,
+//! each operation one 256-bit instruction for four poses (one `vsqrtpd` for a chain's square
+//! root at four poses); where the CPU has AVX-512, the stiffness takes eight poses at once in
+//! 512-bit registers ([`Simd::Avx512`]). The derive emits each batched function's body once,
+//! generic over its number type, so the scalar method and the lanes run the same text. The
+//! instructions are written out rather than left to the compiler's vectoriser, which makes the
+//! code the same in every build: `-C target-cpu=native` changes the scheduling, not the shape.
+//! [`Simd::Portable`] is a four-pose loop over the scalar body that the vectoriser may pack
+//! with the build's own target features, and [`Simd::Scalar`] one pose at a time.
 //!
-//! Every path computes the same IEEE operations in the same order on each pose (vectorising
-//! does not reassociate, and Rust never contracts a multiply and an add into an FMA), and calls
-//! the same libm for `atan2`, `sin` and `cos`, so every path gives the scalar results bit for
-//! bit.
+//! Every path computes the same IEEE operations in the same order on each pose (a lane
+//! operation is the scalar operation on each lane, nothing is reassociated, and Rust never
+//! contracts a multiply and an add into an FMA), and calls the same libm for `atan2`, `sin` and
+//! `cos`, lane by lane, so every path gives the scalar results bit for bit.
 //!
 //! Results go into caller-provided slices: the loops do not allocate. A pose that is unreachable
 //! or singular gives non-finite entries in its own output only, as for the scalar functions.
 //! Run-time detection needs the `std` feature; without it [`Simd::Avx2`] is not available and
-//! [`Batch::new`] takes the portable path.
+//! [`Batch::new`] takes the portable path. A robot whose `ParallelRobot` implementation is
+//! written by hand runs on the lanes too, one lane at a time through its scalar methods.
 //!
 //! ```
 //! use kinegen::batch::{Batch, Simd};
@@ -40,14 +43,16 @@ use nalgebra::{SMatrix, SVector};
 
 use crate::ParallelRobot;
 
-/// How many poses one packed evaluation of the AVX2 and portable paths takes.
+#[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+mod simd;
+
+#[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+use crate::__private::Lanes;
+
+/// How many poses one step of the portable loop takes.
 const LANES: usize = 4;
 
-/// How many poses one packed evaluation of the AVX-512 path takes.
-#[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
-const WIDE_LANES: usize = 8;
-
-/// The most `f64` entries one result may have for the packed paths (results with more, such as
+/// The most `f64` entries one result may have for the portable loop (results with more, such as
 /// `J+H` of a robot with more than ten chains and a pose task, take the scalar loop).
 const MAX_ENTRIES: usize = 128;
 
@@ -60,16 +65,15 @@ pub enum Simd {
     /// Four poses side by side, compiled for the build's target features (SSE2, two lanes, on a
     /// default x86-64 build).
     Portable,
-    /// Four poses side by side compiled for AVX2 and FMA (x86 and x86-64 with `std`, where the
-    /// CPU has both; detected at run time).
+    /// Four poses side by side on 256-bit lanes, compiled for AVX2 and FMA (x86 and x86-64 with
+    /// `std`, where the CPU has both; detected at run time). FMA is enabled for the compiler's
+    /// choice of other instructions; no multiply and add is fused.
     Avx2,
     /// [`Simd::Avx2`], except that the stiffness takes eight poses side by side compiled for
     /// AVX-512 (F, VL and DQ; x86 and x86-64 with `std`, where the CPU has them besides AVX2 and
     /// FMA; detected at run time). The other functions stay on four lanes: their divisions and
     /// square roots, whose throughput per lane is the same in 256- and 512-bit registers, set
-    /// their speed, and 512-bit code runs at a lower clock on many CPUs. A build that itself
-    /// targets AVX-512 (`-C target-cpu=native` on such a CPU) keeps every function on four
-    /// lanes, where its tuning measured faster.
+    /// their speed, and 512-bit code runs at a lower clock on many CPUs.
     Avx512,
 }
 
@@ -148,18 +152,19 @@ unsafe impl<A: F64s, const K: usize> F64s for [A; K] {}
 // order; the order does not matter (the scratch round trip reads and writes the same offsets).
 unsafe impl<A: F64s, B: F64s> F64s for (A, B) {}
 
-/// Whether the build itself targets AVX-512 (as `-C target-cpu=native` does on such a CPU). Such
-/// a build is also tuned for that CPU, which prefers 256-bit vectors: the eight-lane loop then
-/// measured slower than the four-lane one, so [`Simd::Avx512`] runs the four-lane loop for every
-/// kernel.
-#[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
-const TUNED_FOR_AVX512: bool = cfg!(target_feature = "avx512f");
-
-/// One generated function as the packed loop calls it. `#[inline(always)]` (and the generated
-/// methods' own `#[inline(always)]`) puts the body inside [`packed_avx2`], compiled for AVX2.
+/// One generated function as the loops call it: on one pose (the scalar and portable loops) and
+/// on the lanes of several (the AVX2 and AVX-512 loops). `#[inline(always)]` (and the generated
+/// methods' own) puts the body inside the loop, compiled for the loop's target features.
 trait Kernel<const M: usize, const E: usize> {
     /// The per-pose result.
+    #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+    type One: F64s + simd::Segments<f64>;
+    /// The per-pose result.
+    #[cfg(not(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64"))))]
     type One: F64s;
+    /// The result over lanes: [`Kernel::One`] with `V` in place of `f64`.
+    #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+    type Many<V: Lanes>: simd::Segments<V>;
     /// Whether [`Simd::Avx512`] evaluates this kernel on eight lanes. Only where it was measured
     /// to pay: a body whose divisions and square roots dominate gains nothing from wider
     /// registers (their throughput per lane is the same from 128 to 512 bits on current x86) and
@@ -171,11 +176,14 @@ trait Kernel<const M: usize, const E: usize> {
     const WIDE: bool = false;
     /// At the pose `x` with its extra input `e`.
     fn one(&self, x: &SVector<f64, M>, e: &SVector<f64, E>) -> Self::One;
+    /// At the poses of the lanes of `x`, with their extra inputs `e`.
+    #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+    fn lanes<V: Lanes>(&self, x: &SVector<V, M>, e: &SVector<V, E>) -> Self::Many<V>;
 }
 
 /// A [`Kernel`] per generated function with the pose as its only input.
 macro_rules! kernels {
-    ($($(#[$doc:meta])* $kernel:ident: $method:ident -> $One:ty;)*) => {$(
+    ($($(#[$doc:meta])* $kernel:ident: $method:ident, $lanes:ident -> $One:ty, $Many:ty;)*) => {$(
         $(#[$doc])*
         struct $kernel<'a, R, const N: usize>(&'a R);
 
@@ -183,9 +191,16 @@ macro_rules! kernels {
             for $kernel<'_, R, N>
         {
             type One = $One;
+            #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+            type Many<V: Lanes> = $Many;
             #[inline(always)]
             fn one(&self, x: &SVector<f64, M>, _: &SVector<f64, 0>) -> $One {
                 self.0.$method(x)
+            }
+            #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+            #[inline(always)]
+            fn lanes<V: Lanes>(&self, x: &SVector<V, M>, _: &SVector<V, 0>) -> $Many {
+                self.0.$lanes(x)
             }
         }
     )*};
@@ -193,13 +208,14 @@ macro_rules! kernels {
 
 kernels! {
     /// `θ`.
-    Ik: inverse_kinematics -> SVector<f64, N>;
+    Ik: inverse_kinematics, __inverse_kinematics_lanes -> SVector<f64, N>, SVector<V, N>;
     /// `r`.
-    Arms: moment_arms -> SVector<f64, N>;
+    Arms: moment_arms, __moment_arms_lanes -> SVector<f64, N>, SVector<V, N>;
     /// `J`.
-    Jac: jacobian -> SMatrix<f64, N, M>;
+    Jac: jacobian, __jacobian_lanes -> SMatrix<f64, N, M>, SMatrix<V, N, M>;
     /// `J` and `H`.
-    JacHess: jacobian_and_hessian -> (SMatrix<f64, N, M>, [SMatrix<f64, N, M>; M]);
+    JacHess: jacobian_and_hessian, __jacobian_and_hessian_lanes
+        -> (SMatrix<f64, N, M>, [SMatrix<f64, N, M>; M]), (SMatrix<V, N, M>, [SMatrix<V, N, M>; M]);
 }
 
 /// `K` with per-pose torques (the extra input) and fixed actuator stiffnesses.
@@ -210,10 +226,17 @@ struct Stiff<'a, R, const N: usize> {
 
 impl<R: ParallelRobot<N, M>, const N: usize, const M: usize> Kernel<M, N> for Stiff<'_, R, N> {
     type One = SMatrix<f64, M, M>;
+    #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+    type Many<V: Lanes> = SMatrix<V, M, M>;
     const WIDE: bool = true;
     #[inline(always)]
     fn one(&self, x: &SVector<f64, M>, tau: &SVector<f64, N>) -> Self::One {
         self.robot.stiffness(x, tau, &self.k)
+    }
+    #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+    #[inline(always)]
+    fn lanes<V: Lanes>(&self, x: &SVector<V, M>, tau: &SVector<V, N>) -> Self::Many<V> {
+        self.robot.__stiffness_lanes(x, tau, &self.k.map(V::constant))
     }
 }
 
@@ -237,16 +260,18 @@ fn scalar<const M: usize, const E: usize, K: Kernel<M, E>>(
     }
 }
 
-/// The packed loop: four inlined evaluations per step, their results moved through a
-/// lane-major scratch buffer (entry `e` of the four poses side by side) so that the vectoriser
-/// sees four isomorphic bodies ending in four adjacent stores.
+/// The portable loop: four inlined evaluations of the scalar body per step, their results moved
+/// through a lane-major scratch buffer (entry `e` of the four poses side by side) so that the
+/// compiler's superword vectoriser sees four isomorphic bodies ending in four adjacent stores
+/// and may pack them into whatever registers the build's target features have.
 #[inline(always)]
-fn packed<const L: usize, const M: usize, const E: usize, K: Kernel<M, E>, S: Scatter<L>>(
+fn packed<const M: usize, const E: usize, K: Kernel<M, E>>(
     poses: &[SVector<f64, M>],
     extra: &[SVector<f64, E>],
     out: &mut [K::One],
     kernel: &K,
 ) {
+    const L: usize = LANES;
     let entries = core::mem::size_of::<K::One>() / 8;
     if entries > MAX_ENTRIES {
         return scalar(poses, extra, out, kernel, 0);
@@ -270,122 +295,16 @@ fn packed<const L: usize, const M: usize, const E: usize, K: Kernel<M, E>, S: Sc
                 s[l] = unsafe { v.add(e).read() };
             }
         }
-        S::scatter(&scratch, entries, o);
-    }
-    let done = poses.len() / L * L;
-    scalar(&poses[done..], extra, &mut out[done..], kernel, done);
-}
-
-/// How the packed loop moves four results from the lane-major scratch into the output.
-trait Scatter<const L: usize> {
-    /// Writes entry `e` of pose `l`, `scratch[e][l]`, into `out[l]`, for `e < entries`.
-    fn scatter<O: F64s>(scratch: &[[f64; L]; MAX_ENTRIES], entries: usize, out: &mut [O]);
-}
-
-/// One `f64` at a time.
-struct Plain;
-
-impl<const L: usize> Scatter<L> for Plain {
-    #[inline(always)]
-    fn scatter<O: F64s>(scratch: &[[f64; L]; MAX_ENTRIES], entries: usize, out: &mut [O]) {
-        for (l, slot) in out.iter_mut().enumerate() {
-            let w = (slot as *mut O).cast::<f64>();
+        for (l, slot) in o.iter_mut().enumerate() {
+            let w = (slot as *mut K::One).cast::<f64>();
             for (e, s) in scratch[..entries].iter().enumerate() {
-                // SAFETY: `O: F64s`, so every word of `*slot` is overwritten with an `f64`.
+                // SAFETY: `K::One: F64s`, so every word of `*slot` is overwritten with an `f64`.
                 unsafe { w.add(e).write(s[l]) };
             }
         }
     }
-}
-
-/// 4×4 transposes in 256-bit registers: one store per four entries of a pose instead of four.
-#[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
-struct Transpose;
-
-#[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
-impl Scatter<LANES> for Transpose {
-    #[inline(always)]
-    fn scatter<O: F64s>(scratch: &[[f64; LANES]; MAX_ENTRIES], entries: usize, out: &mut [O]) {
-        // SAFETY: only reached from `packed_avx2`, which runs where AVX2 is available.
-        unsafe { transpose_avx2(scratch, entries, out) }
-    }
-}
-
-/// [`Transpose`]'s body.
-///
-/// # Safety
-/// The CPU must have AVX2.
-#[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
-#[target_feature(enable = "avx2")]
-#[inline]
-unsafe fn transpose_avx2<O: F64s>(
-    scratch: &[[f64; LANES]; MAX_ENTRIES],
-    entries: usize,
-    out: &mut [O],
-) {
-    #[cfg(target_arch = "x86")]
-    use core::arch::x86::*;
-    #[cfg(target_arch = "x86_64")]
-    use core::arch::x86_64::*;
-    let Ok(out) = <&mut [O; LANES]>::try_from(out) else { return };
-    let w = out.each_mut().map(|o| (o as *mut O).cast::<f64>());
-    let mut e = 0;
-    while e + 4 <= entries {
-        // SAFETY: rows `e..e + 4` of the scratch exist (`entries ≤ MAX_ENTRIES`), and words
-        // `e..e + 4` of every `O` are `f64`s (`O: F64s`, `e + 4 ≤ entries`).
-        unsafe {
-            let r = [0, 1, 2, 3].map(|k| _mm256_loadu_pd(scratch[e + k].as_ptr()));
-            let (t0, t1) = (_mm256_unpacklo_pd(r[0], r[1]), _mm256_unpackhi_pd(r[0], r[1]));
-            let (t2, t3) = (_mm256_unpacklo_pd(r[2], r[3]), _mm256_unpackhi_pd(r[2], r[3]));
-            _mm256_storeu_pd(w[0].add(e), _mm256_permute2f128_pd(t0, t2, 0x20));
-            _mm256_storeu_pd(w[1].add(e), _mm256_permute2f128_pd(t1, t3, 0x20));
-            _mm256_storeu_pd(w[2].add(e), _mm256_permute2f128_pd(t0, t2, 0x31));
-            _mm256_storeu_pd(w[3].add(e), _mm256_permute2f128_pd(t1, t3, 0x31));
-        }
-        e += 4;
-    }
-    for (e, s) in scratch[..entries].iter().enumerate().skip(e) {
-        for (l, w) in w.iter().enumerate() {
-            // SAFETY: as above, `e < entries`.
-            unsafe { w.add(e).write(s[l]) };
-        }
-    }
-}
-
-/// [`packed`] compiled for AVX2 and FMA.
-///
-/// # Safety
-/// The CPU must have AVX2 and FMA ([`Simd::Avx2`]`.is_available()`).
-#[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn packed_avx2<const M: usize, const E: usize, K: Kernel<M, E>>(
-    poses: &[SVector<f64, M>],
-    extra: &[SVector<f64, E>],
-    out: &mut [K::One],
-    kernel: &K,
-) {
-    // The transposes pay off for the larger results (`J+H`); on small ones (`J`, `θ`) they
-    // cost the vectoriser the four-pose packing of the bodies themselves, as measured.
-    if core::mem::size_of::<K::One>() / 8 >= 12 {
-        packed::<LANES, M, E, K, Transpose>(poses, extra, out, kernel)
-    } else {
-        packed::<LANES, M, E, K, Plain>(poses, extra, out, kernel)
-    }
-}
-
-/// [`packed`] on eight lanes compiled for AVX-512 besides AVX2 and FMA.
-///
-/// # Safety
-/// The CPU must have AVX-512 F, VL and DQ, AVX2 and FMA ([`Simd::Avx512`]`.is_available()`).
-#[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
-#[target_feature(enable = "avx512f,avx512vl,avx512dq,avx2,fma")]
-unsafe fn packed_avx512<const M: usize, const E: usize, K: Kernel<M, E>>(
-    poses: &[SVector<f64, M>],
-    extra: &[SVector<f64, E>],
-    out: &mut [K::One],
-    kernel: &K,
-) {
-    packed::<WIDE_LANES, M, E, K, Plain>(poses, extra, out, kernel)
+    let done = poses.len() / L * L;
+    scalar(&poses[done..], extra, &mut out[done..], kernel, done);
 }
 
 /// Evaluates generated functions over slices of poses in one [`Simd`] path.
@@ -435,21 +354,19 @@ impl Batch {
         }
         match self.simd {
             Simd::Scalar => scalar(poses, extra, out, kernel, 0),
-            Simd::Portable => packed::<LANES, M, E, K, Plain>(poses, extra, out, kernel),
+            Simd::Portable => packed(poses, extra, out, kernel),
             #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
             // SAFETY: a `Batch` holds `Simd::Avx2` only where `is_available` said the CPU has
             // AVX2 and FMA (`new` and `forced` are its only constructors).
-            Simd::Avx2 => unsafe { packed_avx2(poses, extra, out, kernel) },
+            Simd::Avx2 => unsafe { simd::lanes_avx2(poses, extra, out, kernel) },
             #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
             // SAFETY: as for `Avx2`, with AVX-512 F, VL and DQ as well.
-            Simd::Avx512 if K::WIDE && !TUNED_FOR_AVX512 => unsafe {
-                packed_avx512(poses, extra, out, kernel)
-            },
+            Simd::Avx512 if K::WIDE => unsafe { simd::lanes_avx512(poses, extra, out, kernel) },
             #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
             // SAFETY: a CPU with AVX-512 has AVX2 and FMA too (`is_available` checks them all).
-            Simd::Avx512 => unsafe { packed_avx2(poses, extra, out, kernel) },
+            Simd::Avx512 => unsafe { simd::lanes_avx2(poses, extra, out, kernel) },
             #[cfg(not(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64"))))]
-            Simd::Avx2 | Simd::Avx512 => packed::<LANES, M, E, K, Plain>(poses, extra, out, kernel),
+            Simd::Avx2 | Simd::Avx512 => packed(poses, extra, out, kernel),
         }
         Ok(())
     }
