@@ -6,7 +6,7 @@ use std::cell::RefCell;
 use std::hint::black_box;
 
 use kinegen::batch::Batch;
-use kinegen::nalgebra::{Matrix2, Matrix3x2};
+use kinegen::nalgebra::{Matrix2, Matrix3x2, Vector3};
 
 use crate::cases::Inputs;
 use crate::robot::Reference;
@@ -19,6 +19,7 @@ thread_local! {
 /// One output slice per batch function.
 #[derive(Default)]
 struct BatchOut {
+    theta: Vec<Vector3<f64>>,
     j: Vec<Matrix3x2<f64>>,
     jh: Vec<(Matrix3x2<f64>, [Matrix3x2<f64>; 2])>,
     k: Vec<Matrix2<f64>>,
@@ -28,10 +29,21 @@ struct BatchOut {
 fn with_batch_out(n: usize, f: impl FnOnce(&mut BatchOut)) {
     BATCH_OUT.with(|b| {
         let mut b = b.borrow_mut();
+        b.theta.resize(n, Vector3::zeros());
         b.j.resize(n, Matrix3x2::zeros());
         b.jh.resize(n, (Matrix3x2::zeros(), [Matrix3x2::zeros(); 2]));
         b.k.resize(n, Matrix2::zeros());
         f(&mut b);
+    });
+}
+
+/// `θ` of every pose by [`Batch::new`].
+#[inline(never)]
+pub fn ik_batch(inp: &Inputs) {
+    with_batch_out(inp.poses.len(), |o| {
+        black_box(Batch::new().inverse_kinematics(&Reference, black_box(&inp.poses), &mut o.theta))
+            .ok();
+        black_box(&o.theta);
     });
 }
 

@@ -20,7 +20,7 @@ use kinegen::simba::simd::{SimdValue, WideF64x4};
 use kinegen::ParallelRobot;
 use serde::Serialize;
 
-use crate::batch_cases::{j_batch, jh_batch, k_batch};
+use crate::batch_cases::{ik_batch, j_batch, jh_batch, k_batch};
 use crate::limits::LimitsInputs;
 use crate::robot::{self, LoadedR0, LoadedR1, Reference, R1};
 use crate::{diff, dual, hand, wrenfold};
@@ -489,6 +489,7 @@ pub fn cases() -> Vec<Case> {
     vec![
         case(F::Ik, M::Generated, ik_generated as fn(&Inputs)),
         case(F::Ik, M::GeneratedX4, ik_x4),
+        case(F::Ik, M::Batch, ik_batch),
         case(F::Ik, M::Hand, ik_hand),
         case(F::J, M::Generated, j_generated),
         case(F::J, M::GeneratedX4, j_x4),

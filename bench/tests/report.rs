@@ -10,7 +10,8 @@ fn quick_report_has_every_row_and_cell() {
     assert_eq!(report.poses, 360);
     assert_eq!(report.rows.len(), Function::ALL.len());
     let cells = |f| report.row(f).expect("row").cells.len();
-    assert_eq!(cells(Function::Ik), 3);
+    // IK: kinegen f64, f64x4 and batch, and the hand-written trig.
+    assert_eq!(cells(Function::Ik), 4);
     // J, J+H, K: kinegen f64, f64x4 and batch, wrenfold, num-dual, central diff (+ two hand Js).
     assert_eq!(cells(Function::J), 8);
     assert_eq!(cells(Function::Jh), 6);
