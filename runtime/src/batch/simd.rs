@@ -417,6 +417,8 @@ unsafe impl<W: Copy, const R: usize, const C: usize, const K: usize> Segments<W>
 // `W` and sizes that are multiples of it, so there is no padding.
 unsafe impl<W: Copy, A: Segments<W>, B: Segments<W>> Segments<W> for (A, B) {
     fn runs() -> [(usize, usize); 2] {
+        // Each field one run: a pair of pairs would need more than two.
+        assert!(A::runs()[1].1 == 0 && B::runs()[1].1 == 0, "a field of a pair is one run");
         let w = core::mem::size_of::<W>();
         let a = (core::mem::offset_of!((A, B), 0) / w, A::runs()[0].1);
         let b = (core::mem::offset_of!((A, B), 1) / w, B::runs()[0].1);
