@@ -268,8 +268,8 @@ pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
             #statements
             #value
         };
-        if !method.batch {
-            fns.extend(quote! {
+        let documented = |signature: &TokenStream, body: &TokenStream| {
+            quote! {
                 #[doc = #doc]
                 #[doc = ""]
                 #[doc = #ops]
@@ -277,7 +277,10 @@ pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
                 #signature {
                     #body
                 }
-            });
+            }
+        };
+        if !method.batch {
+            fns.extend(documented(&signature, &body));
             continue;
         }
         // One body for the scalar method and for the batch's SIMD lanes: an inherent method
@@ -287,26 +290,13 @@ pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
         let shared_signature = ctx.signature_as(method, true, &shared, &quote!(#rt::__private::Arith));
         let lanes_signature = ctx.signature_as(method, true, &lanes, &quote!(#rt::__private::Lanes));
         let args = Context::forwarded(method);
-        bodies.extend(quote! {
-            #[doc = #doc]
-            #[doc = ""]
-            #[doc = #ops]
-            #[inline(always)]
-            #shared_signature {
-                #body
-            }
-        });
+        let call = quote!(self.#shared(#args));
+        bodies.extend(documented(&shared_signature, &body));
+        fns.extend(documented(&signature, &call));
         fns.extend(quote! {
-            #[doc = #doc]
-            #[doc = ""]
-            #[doc = #ops]
-            #[inline(always)]
-            #signature {
-                self.#shared(#args)
-            }
             #[inline(always)]
             #lanes_signature {
-                self.#shared(#args)
+                #call
             }
         });
     }
