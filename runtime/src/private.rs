@@ -90,6 +90,14 @@ pub fn lane_of<V: Lanes, const R: usize, const C: usize>(
     m.map(|v| v.lane(l))
 }
 
+/// `f(l)` for every lane `l` of `T`, in an array of [`MAX_LANES`] whose entries past `T::LANES`
+/// repeat lane 0 (no lane reads them; computing them would double the work on four lanes).
+#[inline(always)]
+pub fn per_lane<T: Lanes, O: Copy>(mut f: impl FnMut(usize) -> O) -> [O; MAX_LANES] {
+    let first = f(0);
+    core::array::from_fn(|l| if l == 0 || l >= T::LANES { first } else { f(l) })
+}
+
 /// The vector or matrix of lanes whose lane `l` is `each[l]` (`each[l]` for `l ≥ V::LANES` is
 /// not read).
 #[inline(always)]

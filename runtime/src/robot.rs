@@ -2,7 +2,7 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::__private::{lane_of, lanes_of, Lanes, MAX_LANES};
+use crate::__private::{lane_of, lanes_of, per_lane, Lanes, MAX_LANES};
 use crate::checked::{self, KinematicsError};
 use crate::Real;
 
@@ -197,7 +197,7 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
     #[doc(hidden)]
     #[inline(always)]
     fn __inverse_kinematics_lanes<T: Lanes>(&self, x: &SVector<T, M>) -> SVector<T, N> {
-        lanes_of(&core::array::from_fn(|l| self.inverse_kinematics(&lane_of(x, l))))
+        lanes_of(&per_lane::<T, _>(|l| self.inverse_kinematics(&lane_of(x, l))))
     }
 
     /// [`moment_arms`](Self::moment_arms) on SIMD lanes; see
@@ -205,7 +205,7 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
     #[doc(hidden)]
     #[inline(always)]
     fn __moment_arms_lanes<T: Lanes>(&self, x: &SVector<T, M>) -> SVector<T, N> {
-        lanes_of(&core::array::from_fn(|l| self.moment_arms(&lane_of(x, l))))
+        lanes_of(&per_lane::<T, _>(|l| self.moment_arms(&lane_of(x, l))))
     }
 
     /// [`jacobian`](Self::jacobian) on SIMD lanes; see
@@ -213,7 +213,7 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
     #[doc(hidden)]
     #[inline(always)]
     fn __jacobian_lanes<T: Lanes>(&self, x: &SVector<T, M>) -> SMatrix<T, N, M> {
-        lanes_of(&core::array::from_fn(|l| self.jacobian(&lane_of(x, l))))
+        lanes_of(&per_lane::<T, _>(|l| self.jacobian(&lane_of(x, l))))
     }
 
     /// [`jacobian_and_hessian`](Self::jacobian_and_hessian) on SIMD lanes; see
@@ -225,8 +225,7 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
         &self,
         x: &SVector<T, M>,
     ) -> (SMatrix<T, N, M>, [SMatrix<T, N, M>; M]) {
-        let each: [_; MAX_LANES] =
-            core::array::from_fn(|l| self.jacobian_and_hessian(&lane_of(x, l)));
+        let each: [_; MAX_LANES] = per_lane::<T, _>(|l| self.jacobian_and_hessian(&lane_of(x, l)));
         let j = lanes_of(&each.map(|(j, _)| j));
         (j, core::array::from_fn(|k| lanes_of(&each.map(|(_, h)| h[k]))))
     }
@@ -241,7 +240,7 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
         tau: &SVector<T, N>,
         k: &SVector<T, N>,
     ) -> SMatrix<T, M, M> {
-        lanes_of(&core::array::from_fn(|l| {
+        lanes_of(&per_lane::<T, _>(|l| {
             self.stiffness(&lane_of(x, l), &lane_of(tau, l), &lane_of(k, l))
         }))
     }

@@ -138,10 +138,9 @@ fn detection_picks_an_available_path() {
 }
 
 /// A robot whose `ParallelRobot` implementation is written by hand: it forwards every method
-/// to the generated one, and negates the moment arms so that a batch taking the generated body
-/// instead of this implementation's methods would show.
-#[derive(Copy, Clone)]
-struct ByHand<R>(R);
+/// to the generated one, negates the moment arms so that a batch taking the generated body
+/// instead of this implementation's methods would show, and counts its `J` evaluations.
+struct ByHand<'a, R>(R, &'a std::cell::Cell<usize>);
 
 mod by_hand {
     use kinegen::nalgebra::{SMatrix, SVector};
@@ -149,7 +148,7 @@ mod by_hand {
 
     use super::ByHand;
 
-    impl<R: ParallelRobot<N, M>, const N: usize, const M: usize> ParallelRobot<N, M> for ByHand<R> {
+    impl<R: ParallelRobot<N, M>, const N: usize, const M: usize> ParallelRobot<N, M> for ByHand<'_, R> {
         fn chains(&self) -> [ChainGeometry; N] {
             self.0.chains()
         }
@@ -175,6 +174,7 @@ mod by_hand {
             self.0.link_angles(x)
         }
         fn jacobian<T: Real>(&self, x: &SVector<T, M>) -> SMatrix<T, N, M> {
+            self.1.set(self.1.get() + 1);
             self.0.jacobian(x)
         }
         fn hessian<T: Real>(&self, x: &SVector<T, M>) -> [SMatrix<T, N, M>; M] {
@@ -232,10 +232,11 @@ mod by_hand {
 }
 
 /// A hand-written implementation runs on every path through its own scalar methods, one lane at
-/// a time, bit for bit (its negated moment arms included).
+/// a time, bit for bit (its negated moment arms included), and once per pose.
 #[test]
 fn a_hand_written_robot_batches_through_its_own_methods() {
-    let robot = ByHand(R1);
+    let calls = std::cell::Cell::new(0);
+    let robot = ByHand(R1, &calls);
     let (tau, k) = (Vector3::new(50.0, 60.0, -70.0), Vector3::new(1.0e4, 1.0e4, 1.0e4));
     let poses = r1_poses(19);
     let taus = vec![tau; poses.len()];
@@ -247,7 +248,9 @@ fn a_hand_written_robot_batches_through_its_own_methods() {
         let mut ks = vec![Matrix3::zeros(); poses.len()];
         batch.inverse_kinematics(&robot, &poses, &mut theta).unwrap();
         batch.moment_arms(&robot, &poses, &mut r).unwrap();
+        calls.set(0);
         batch.jacobians(&robot, &poses, &mut j).unwrap();
+        assert_eq!(calls.get(), poses.len(), "J evaluations ({:?})", batch.simd());
         batch.jacobians_and_hessians(&robot, &poses, &mut jh).unwrap();
         batch.stiffnesses(&robot, &poses, &taus, &k, &mut ks).unwrap();
         for (p, x) in poses.iter().enumerate() {
