@@ -224,12 +224,7 @@ fn fusions(pool: &ExprPool, uses: &[usize]) -> (Vec<bool>, Vec<Option<Fusion>>) 
 
 /// For `(−c)·t` with a constant `c > 0`, the node `c·t` if the pool holds it.
 fn positive_scaled(pool: &ExprPool, scaled: ExprId) -> Option<ExprId> {
-    let Node::Mul(a, b) = pool.node(scaled) else { return None };
-    let (c, t) = match (pool.as_const(a), pool.as_const(b)) {
-        (Some(c), None) => (c, b),
-        (None, Some(c)) => (c, a),
-        _ => return None,
-    };
+    let (c, Some(t)) = pool.split_coefficient(scaled) else { return None };
     if c >= 0.0 {
         return None;
     }
