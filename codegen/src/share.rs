@@ -35,54 +35,52 @@ pub fn share_reciprocals(pool: &mut ExprPool, outputs: &[ExprId]) -> Vec<ExprId>
     if cofactor.is_empty() {
         return outputs.to_vec();
     }
-    // The id each reached node has after the rewrite; nodes below are rebuilt on new children.
+    rebuild(pool, outputs, 0, |pool, id, new| {
+        let Node::Recip(x) = pool.node(id) else { return None };
+        let y = *cofactor.get(&x).filter(|y| **y < id)?;
+        let (x, y) = (new[x.index()], new[y.index()]);
+        let xy = pool.mul(x, y);
+        let r = pool.recip(xy);
+        Some(pool.mul(y, r))
+    })
+}
+
+/// The outputs of the sub-DAG under `outputs` rebuilt bottom-up from node `from` on: a node is
+/// `replace(pool, id, new)` where that gives one (`new[c]` is what each node below already
+/// became), and otherwise itself on its children's new ids. Nodes are only added to the pool,
+/// so other ids stay valid.
+fn rebuild(
+    pool: &mut ExprPool,
+    outputs: &[ExprId],
+    from: usize,
+    mut replace: impl FnMut(&mut ExprPool, ExprId, &[ExprId]) -> Option<ExprId>,
+) -> Vec<ExprId> {
+    let reached = pool.use_counts(outputs, |_| true);
     let mut new: Vec<ExprId> = (0..reached.len() as u32).map(ExprId).collect();
-    for (i, &uses) in reached.iter().enumerate() {
+    for (i, &uses) in reached.iter().enumerate().skip(from) {
         if uses == 0 {
             continue;
         }
         let id = ExprId(i as u32);
-        let node = pool.node(id);
-        new[i] = match node {
-            Node::Recip(x) if cofactor.get(&x).is_some_and(|y| *y < id) => {
-                let y = cofactor[&x];
-                let (x, y) = (new[x.index()], new[y.index()]);
-                let xy = pool.mul(x, y);
-                let r = pool.recip(xy);
-                pool.mul(y, r)
+        new[i] = match replace(pool, id, &new) {
+            Some(r) => r,
+            None => {
+                let node = pool.node(id);
+                if node.children().all(|c| new[c.index()] == c) {
+                    id
+                } else {
+                    pool.make(node.map_children(|c| new[c.index()]))
+                }
             }
-            _ if node.children().all(|c| new[c.index()] == c) => id,
-            _ => pool.make(node.map_children(|c| new[c.index()])),
         };
     }
     outputs.iter().map(|o| new[o.index()]).collect()
 }
 
-/// The outputs of the sub-DAG under `outputs` with each node `k` of `replace` read as
-/// `replace[k]` (nodes above are rebuilt on the new children; ids below stay valid).
-fn substitute(
-    pool: &mut ExprPool,
-    outputs: &[ExprId],
-    replace: &HashMap<ExprId, ExprId>,
-) -> Vec<ExprId> {
-    let reached = pool.use_counts(outputs, |_| true);
-    let mut new: Vec<ExprId> = (0..reached.len() as u32).map(ExprId).collect();
-    // Nodes below the first replaced one are unchanged (children have smaller ids).
-    let first = replace.keys().map(|k| k.index()).min().unwrap_or(reached.len());
-    for (i, &uses) in reached.iter().enumerate().skip(first) {
-        if uses == 0 {
-            continue;
-        }
-        let id = ExprId(i as u32);
-        let node = pool.node(id);
-        new[i] = match replace.get(&id) {
-            // Built on nodes below the replaced one, which no replacement changes.
-            Some(&r) => r,
-            None if node.children().all(|c| new[c.index()] == c) => id,
-            None => pool.make(node.map_children(|c| new[c.index()])),
-        };
-    }
-    outputs.iter().map(|o| new[o.index()]).collect()
+/// The outputs of the sub-DAG under `outputs` with the node `at` read as `by`, which is built on
+/// nodes below `at` (children have smaller ids, so nothing below `at` changes).
+fn substitute(pool: &mut ExprPool, outputs: &[ExprId], at: ExprId, by: ExprId) -> Vec<ExprId> {
+    rebuild(pool, outputs, at.index(), |_, id, _| (id == at).then_some(by))
 }
 
 /// Sign sinking (see the module doc): each negation of a product under `outputs`, in id order,
@@ -104,7 +102,7 @@ pub fn sink_signs(pool: &mut ExprPool, outputs: &[ExprId]) -> Vec<ExprId> {
         if matches!(pool.node(sunk), Node::Neg(_)) {
             continue;
         }
-        let candidate = substitute(pool, &outputs, &HashMap::from([(neg, sunk)]));
+        let candidate = substitute(pool, &outputs, neg, sunk);
         let candidate_cost = op_count(pool, &candidate);
         if candidate_cost <= cost {
             (outputs, cost) = (candidate, candidate_cost);
