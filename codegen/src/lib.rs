@@ -51,6 +51,8 @@ mod diff;
 #[cfg(feature = "build")]
 mod error;
 mod simplify;
+#[cfg(test)]
+mod test_rng;
 
 #[cfg(feature = "build")]
 pub use error::{Diagnostic, Error};

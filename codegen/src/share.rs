@@ -154,6 +154,7 @@ fn negated(pool: &mut ExprPool, e: ExprId, depth: u32) -> Option<ExprId> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_rng::uniform;
     use crate::lower::lower;
 
     #[test]
@@ -190,17 +191,8 @@ mod tests {
 
     /// Pseudo-random values in (−2, 2), away from zero's sign questions.
     fn samples(n: usize, symbols: usize) -> Vec<Vec<f64>> {
-        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-        (0..n)
-            .map(|_| {
-                (0..symbols)
-                    .map(|_| {
-                        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-                        4.0 * ((state >> 11) as f64 / (1u64 << 53) as f64) - 2.0
-                    })
-                    .collect()
-            })
-            .collect()
+        let mut state = 0x5eed;
+        (0..n).map(|_| (0..symbols).map(|_| 4.0 * uniform(&mut state) - 2.0).collect()).collect()
     }
 
     #[test]
