@@ -136,35 +136,65 @@ impl fmt::Display for LengthMismatch {
 #[cfg(feature = "std")]
 impl std::error::Error for LengthMismatch {}
 
-/// A value made of `f64`s only: the packed paths move results through a lane-major scratch
-/// buffer one `f64` at a time.
+/// A result made of values of `W` (`f64`, or one of the batch's lanes) in at most two contiguous
+/// runs: a matrix or an array of matrices is one run, a pair of them two. The lane loops match a
+/// result over lanes with the same result over `f64` run by run, since a pair's fields may lie
+/// in either order.
 ///
 /// # Safety
-/// `size_of::<Self>()` is a multiple of 8, the alignment is 8, and every 8-byte word at an
-/// offset that is a multiple of 8 is an initialised `f64` (no padding, no other fields).
-unsafe trait F64s: Copy {}
+/// Each run `(offset, len)` of [`Segments::runs`] is `len` initialised `W`s starting `offset`
+/// `W`s into the value, the runs do not overlap and cover every byte, and the runs of a result
+/// over lanes and of the same result over `f64` hold the same entries in the same order.
+unsafe trait Segments<W>: Copy {
+    /// `(offset, len)` in `W`s of each run; an unused second run has `len` 0. (The portable
+    /// loop needs only the layout guarantee: its scratch reads and writes the same offsets.)
+    #[cfg_attr(
+        not(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64"))),
+        allow(dead_code)
+    )]
+    fn runs() -> [(usize, usize); 2];
+}
 
-// SAFETY: `SMatrix<f64, R, C>` is `ArrayStorage<f64, R, C>`, a `[[f64; R]; C]` (`repr(C)`).
-unsafe impl<const R: usize, const C: usize> F64s for SMatrix<f64, R, C> {}
-// SAFETY: an array of such values has no padding between or after them.
-unsafe impl<A: F64s, const K: usize> F64s for [A; K] {}
-// SAFETY: two fields of alignment 8 and sizes multiple of 8 leave no padding, whatever their
-// order; the order does not matter (the scratch round trip reads and writes the same offsets).
-unsafe impl<A: F64s, B: F64s> F64s for (A, B) {}
+// SAFETY: `SMatrix<W, R, C>` is `ArrayStorage<W, R, C>`, a `[[W; R]; C]` (`repr(C)`), entry
+// `(r, c)` at `c R + r` whatever `W` is.
+unsafe impl<W: Copy, const R: usize, const C: usize> Segments<W> for SMatrix<W, R, C> {
+    fn runs() -> [(usize, usize); 2] {
+        [(0, R * C), (0, 0)]
+    }
+}
+
+// SAFETY: an array of matrices is their runs back to back, without padding.
+unsafe impl<W: Copy, const R: usize, const C: usize, const K: usize> Segments<W>
+    for [SMatrix<W, R, C>; K]
+{
+    fn runs() -> [(usize, usize); 2] {
+        [(0, R * C * K), (0, 0)]
+    }
+}
+
+// SAFETY: each field is one run (`A` and `B` are matrices or arrays of them) at its own offset,
+// which `offset_of!` gives whatever order the compiler chose; both fields have the alignment of
+// `W` and sizes that are multiples of it, so there is no padding.
+unsafe impl<W: Copy, A: Segments<W>, B: Segments<W>> Segments<W> for (A, B) {
+    fn runs() -> [(usize, usize); 2] {
+        // Each field one run: a pair of pairs would need more than two.
+        assert!(A::runs()[1].1 == 0 && B::runs()[1].1 == 0, "a field of a pair is one run");
+        let w = core::mem::size_of::<W>();
+        let a = (core::mem::offset_of!((A, B), 0) / w, A::runs()[0].1);
+        let b = (core::mem::offset_of!((A, B), 1) / w, B::runs()[0].1);
+        [a, b]
+    }
+}
 
 /// One generated function as the loops call it: on one pose (the scalar and portable loops) and
 /// on the lanes of several (the AVX2 and AVX-512 loops). `#[inline(always)]` (and the generated
 /// methods' own) puts the body inside the loop, compiled for the loop's target features.
 trait Kernel<const M: usize, const E: usize> {
     /// The per-pose result.
-    #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
-    type One: F64s + simd::Segments<f64>;
-    /// The per-pose result.
-    #[cfg(not(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64"))))]
-    type One: F64s;
+    type One: Segments<f64>;
     /// The result over lanes: [`Kernel::One`] with `V` in place of `f64`.
     #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
-    type Many<V: Lanes>: simd::Segments<V>;
+    type Many<V: Lanes>: Segments<V>;
     /// Whether [`Simd::Avx512`] evaluates this kernel on eight lanes. Only where it was measured
     /// to pay: a body whose divisions and square roots dominate gains nothing from wider
     /// registers (their throughput per lane is the same from 128 to 512 bits on current x86) and
@@ -291,14 +321,14 @@ fn packed<const M: usize, const E: usize, K: Kernel<M, E>>(
             let v = kernel.one(&x[l], &e[l]);
             let v = (&v as *const K::One).cast::<f64>();
             for (e, s) in scratch[..entries].iter_mut().enumerate() {
-                // SAFETY: `K::One: F64s`, so its `entries` words are initialised `f64`s.
+                // SAFETY: `K::One: Segments<f64>`, so its `entries` words are initialised `f64`s.
                 s[l] = unsafe { v.add(e).read() };
             }
         }
         for (l, slot) in o.iter_mut().enumerate() {
             let w = (slot as *mut K::One).cast::<f64>();
             for (e, s) in scratch[..entries].iter().enumerate() {
-                // SAFETY: `K::One: F64s`, so every word of `*slot` is overwritten with an `f64`.
+                // SAFETY: `K::One: Segments<f64>`, so every word of `*slot` is an `f64`.
                 unsafe { w.add(e).write(s[l]) };
             }
         }

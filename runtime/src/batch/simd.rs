@@ -19,9 +19,9 @@ use core::arch::x86_64::*;
 use core::fmt;
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::SVector;
 
-use super::{scalar, Kernel};
+use super::{scalar, Kernel, Segments};
 use crate::__private::{Arith, Lanes};
 
 macro_rules! lanes {
@@ -173,7 +173,7 @@ lanes! {
 pub(super) trait Transpose<V> {
     /// # Safety
     /// `rows` points to `len` values; `out` has `LANES` elements, each with `to + len` `f64`
-    /// words (`O: F64s`); the CPU has the type's features.
+    /// words; the CPU has the type's features.
     unsafe fn transpose<O>(rows: *const V, len: usize, out: &mut [O], to: usize);
 
     /// The inputs of `LANES` poses as one input over lanes.
@@ -381,51 +381,6 @@ impl Transpose<F64x8> for Eight {
     }
 }
 
-/// A result made of values of `W` (`f64`, or one of the batch's lanes) in at most two contiguous
-/// runs: a matrix or an array of matrices is one run, a pair of them two. The lane loops match a
-/// result over lanes with the same result over `f64` run by run, since a pair's fields may lie
-/// in either order.
-///
-/// # Safety
-/// Each run `(offset, len)` of [`Segments::runs`] is `len` initialised `W`s starting `offset`
-/// `W`s into the value, the runs do not overlap and cover every byte, and the runs of a result
-/// over lanes and of the same result over `f64` hold the same entries in the same order.
-pub(super) unsafe trait Segments<W>: Copy {
-    /// `(offset, len)` in `W`s of each run; an unused second run has `len` 0.
-    fn runs() -> [(usize, usize); 2];
-}
-
-// SAFETY: `SMatrix<W, R, C>` is `ArrayStorage<W, R, C>`, a `[[W; R]; C]` (`repr(C)`), entry
-// `(r, c)` at `c R + r` whatever `W` is.
-unsafe impl<W: Copy, const R: usize, const C: usize> Segments<W> for SMatrix<W, R, C> {
-    fn runs() -> [(usize, usize); 2] {
-        [(0, R * C), (0, 0)]
-    }
-}
-
-// SAFETY: an array of matrices is their runs back to back, without padding.
-unsafe impl<W: Copy, const R: usize, const C: usize, const K: usize> Segments<W>
-    for [SMatrix<W, R, C>; K]
-{
-    fn runs() -> [(usize, usize); 2] {
-        [(0, R * C * K), (0, 0)]
-    }
-}
-
-// SAFETY: each field is one run (`A` and `B` are matrices or arrays of them) at its own offset,
-// which `offset_of!` gives whatever order the compiler chose; both fields have the alignment of
-// `W` and sizes that are multiples of it, so there is no padding.
-unsafe impl<W: Copy, A: Segments<W>, B: Segments<W>> Segments<W> for (A, B) {
-    fn runs() -> [(usize, usize); 2] {
-        // Each field one run: a pair of pairs would need more than two.
-        assert!(A::runs()[1].1 == 0 && B::runs()[1].1 == 0, "a field of a pair is one run");
-        let w = core::mem::size_of::<W>();
-        let a = (core::mem::offset_of!((A, B), 0) / w, A::runs()[0].1);
-        let b = (core::mem::offset_of!((A, B), 1) / w, B::runs()[0].1);
-        [a, b]
-    }
-}
-
 /// The AVX2 and AVX-512 loops: `V::LANES` poses per step through the kernel's body on lanes, the
 /// results moved into the caller's slice by the [`Transpose`]s.
 ///
@@ -469,7 +424,7 @@ unsafe fn lanes<V: Lanes, const M: usize, const E: usize, K: Kernel<M, E>, S: Tr
 /// [`lanes`] on four lanes compiled for AVX2 and FMA.
 ///
 /// # Safety
-/// The CPU must have AVX2 and FMA ([`Simd::Avx2`]`.is_available()`).
+/// The CPU must have AVX2 and FMA ([`Simd::Avx2`](super::Simd::Avx2)`.is_available()`).
 #[target_feature(enable = "avx2,fma")]
 pub(super) unsafe fn lanes_avx2<const M: usize, const E: usize, K: Kernel<M, E>>(
     poses: &[SVector<f64, M>],
@@ -484,7 +439,7 @@ pub(super) unsafe fn lanes_avx2<const M: usize, const E: usize, K: Kernel<M, E>>
 /// [`lanes`] on eight lanes compiled for AVX-512 besides AVX2 and FMA.
 ///
 /// # Safety
-/// The CPU must have AVX-512 F, VL and DQ, AVX2 and FMA ([`Simd::Avx512`]`.is_available()`).
+/// The CPU must have AVX-512 F, VL and DQ, AVX2 and FMA ([`Simd::Avx512`](super::Simd::Avx512)`.is_available()`).
 #[target_feature(enable = "avx512f,avx512vl,avx512dq,avx2,fma")]
 pub(super) unsafe fn lanes_avx512<const M: usize, const E: usize, K: Kernel<M, E>>(
     poses: &[SVector<f64, M>],
