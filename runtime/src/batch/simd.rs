@@ -421,7 +421,7 @@ unsafe fn lanes<V: Lanes, const M: usize, const E: usize, K: Kernel<M, E>, S: Tr
     scalar(&poses[done..], extra, &mut out[done..], kernel, done);
 }
 
-/// [`lanes`] on four lanes compiled for AVX2 and FMA.
+/// [`lanes()`] on four lanes compiled for AVX2 and FMA.
 ///
 /// # Safety
 /// The CPU must have AVX2 and FMA ([`Simd::Avx2`](super::Simd::Avx2)`.is_available()`).
@@ -436,7 +436,7 @@ pub(super) unsafe fn lanes_avx2<const M: usize, const E: usize, K: Kernel<M, E>>
     unsafe { lanes::<F64x4, M, E, K, Four>(poses, extra, out, kernel) }
 }
 
-/// [`lanes`] on eight lanes compiled for AVX-512 besides AVX2 and FMA.
+/// [`lanes()`] on eight lanes compiled for AVX-512 besides AVX2 and FMA.
 ///
 /// # Safety
 /// The CPU must have AVX-512 F, VL and DQ, AVX2 and FMA ([`Simd::Avx512`](super::Simd::Avx512)`.is_available()`).
