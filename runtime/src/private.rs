@@ -6,8 +6,6 @@
 
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
-use nalgebra::SMatrix;
-
 use crate::Real;
 
 /// The arithmetic a generated body uses: every [`Real`] (through the blanket impl), and the
@@ -74,37 +72,10 @@ pub unsafe trait Lanes: Arith {
     const LANES: usize;
     /// Lane `l` of `f(l)`, for `l < LANES`.
     fn from_fn(f: impl FnMut(usize) -> f64) -> Self;
-    /// Lane `l` (`l < LANES`; any other `l` reads lane `l % LANES`).
+    /// Lane `l < LANES`.
     fn lane(self, l: usize) -> f64;
-}
-
-/// The most lanes a [`Lanes`] type has.
-pub const MAX_LANES: usize = 8;
-
-/// Lane `l` of a vector or matrix of lanes.
-#[inline(always)]
-pub fn lane_of<V: Lanes, const R: usize, const C: usize>(
-    m: &SMatrix<V, R, C>,
-    l: usize,
-) -> SMatrix<f64, R, C> {
-    m.map(|v| v.lane(l))
-}
-
-/// `f(l)` for every lane `l` of `T`, in an array of [`MAX_LANES`] whose entries past `T::LANES`
-/// repeat lane 0 (no lane reads them; computing them would double the work on four lanes).
-#[inline(always)]
-pub fn per_lane<T: Lanes, O: Copy>(mut f: impl FnMut(usize) -> O) -> [O; MAX_LANES] {
-    let first = f(0);
-    core::array::from_fn(|l| if l == 0 || l >= T::LANES { first } else { f(l) })
-}
-
-/// The vector or matrix of lanes whose lane `l` is `each[l]` (`each[l]` for `l ≥ V::LANES` is
-/// not read).
-#[inline(always)]
-pub fn lanes_of<V: Lanes, const R: usize, const C: usize>(
-    each: &[SMatrix<f64, R, C>; MAX_LANES],
-) -> SMatrix<V, R, C> {
-    SMatrix::from_fn(|i, j| V::from_fn(|l| each[l][(i, j)]))
+    /// Sets lane `l < LANES` to `v`.
+    fn set_lane(&mut self, l: usize, v: f64);
 }
 
 /// The constant `v` as a `T` (splat to every lane for SIMD types).

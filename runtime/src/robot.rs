@@ -2,7 +2,7 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::__private::{lane_of, lanes_of, per_lane, Lanes, MAX_LANES};
+use crate::__private::Lanes;
 use crate::checked::{self, KinematicsError};
 use crate::Real;
 
@@ -197,7 +197,11 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
     #[doc(hidden)]
     #[inline(always)]
     fn __inverse_kinematics_lanes<T: Lanes>(&self, x: &SVector<T, M>) -> SVector<T, N> {
-        lanes_of(&per_lane::<T, _>(|l| self.inverse_kinematics(&lane_of(x, l))))
+        let mut out = SVector::from_element(T::constant(0.0));
+        for l in 0..T::LANES {
+            set_lane(&mut out, l, &self.inverse_kinematics(&lane_of(x, l)));
+        }
+        out
     }
 
     /// [`moment_arms`](Self::moment_arms) on SIMD lanes; see
@@ -205,7 +209,11 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
     #[doc(hidden)]
     #[inline(always)]
     fn __moment_arms_lanes<T: Lanes>(&self, x: &SVector<T, M>) -> SVector<T, N> {
-        lanes_of(&per_lane::<T, _>(|l| self.moment_arms(&lane_of(x, l))))
+        let mut out = SVector::from_element(T::constant(0.0));
+        for l in 0..T::LANES {
+            set_lane(&mut out, l, &self.moment_arms(&lane_of(x, l)));
+        }
+        out
     }
 
     /// [`jacobian`](Self::jacobian) on SIMD lanes; see
@@ -213,7 +221,11 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
     #[doc(hidden)]
     #[inline(always)]
     fn __jacobian_lanes<T: Lanes>(&self, x: &SVector<T, M>) -> SMatrix<T, N, M> {
-        lanes_of(&per_lane::<T, _>(|l| self.jacobian(&lane_of(x, l))))
+        let mut out = SMatrix::from_element(T::constant(0.0));
+        for l in 0..T::LANES {
+            set_lane(&mut out, l, &self.jacobian(&lane_of(x, l)));
+        }
+        out
     }
 
     /// [`jacobian_and_hessian`](Self::jacobian_and_hessian) on SIMD lanes; see
@@ -225,9 +237,16 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
         &self,
         x: &SVector<T, M>,
     ) -> (SMatrix<T, N, M>, [SMatrix<T, N, M>; M]) {
-        let each: [_; MAX_LANES] = per_lane::<T, _>(|l| self.jacobian_and_hessian(&lane_of(x, l)));
-        let j = lanes_of(&each.map(|(j, _)| j));
-        (j, core::array::from_fn(|k| lanes_of(&each.map(|(_, h)| h[k]))))
+        let mut j = SMatrix::from_element(T::constant(0.0));
+        let mut h = [j; M];
+        for l in 0..T::LANES {
+            let (jl, hl) = self.jacobian_and_hessian(&lane_of(x, l));
+            set_lane(&mut j, l, &jl);
+            for (h, hl) in h.iter_mut().zip(&hl) {
+                set_lane(h, l, hl);
+            }
+        }
+        (j, h)
     }
 
     /// [`stiffness`](Self::stiffness) on SIMD lanes; see
@@ -240,9 +259,12 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
         tau: &SVector<T, N>,
         k: &SVector<T, N>,
     ) -> SMatrix<T, M, M> {
-        lanes_of(&per_lane::<T, _>(|l| {
-            self.stiffness(&lane_of(x, l), &lane_of(tau, l), &lane_of(k, l))
-        }))
+        let mut out = SMatrix::from_element(T::constant(0.0));
+        for l in 0..T::LANES {
+            let kl = self.stiffness(&lane_of(x, l), &lane_of(tau, l), &lane_of(k, l));
+            set_lane(&mut out, l, &kl);
+        }
+        out
     }
 
     /// Checks that every chain can reach `x` and none is singular there.
@@ -340,5 +362,26 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
             checked::finite(*slice)?;
         }
         Ok(h)
+    }
+}
+
+/// Lane `l` of a vector or matrix of lanes (the trait's lane-by-lane defaults).
+#[inline(always)]
+fn lane_of<T: Lanes, const R: usize, const C: usize>(
+    m: &SMatrix<T, R, C>,
+    l: usize,
+) -> SMatrix<f64, R, C> {
+    m.map(|v| v.lane(l))
+}
+
+/// Writes `v` into lane `l` of `out`.
+#[inline(always)]
+fn set_lane<T: Lanes, const R: usize, const C: usize>(
+    out: &mut SMatrix<T, R, C>,
+    l: usize,
+    v: &SMatrix<f64, R, C>,
+) {
+    for (o, v) in out.iter_mut().zip(v.iter()) {
+        o.set_lane(l, *v);
     }
 }

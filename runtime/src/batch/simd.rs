@@ -150,7 +150,13 @@ macro_rules! lanes {
             }
             #[inline(always)]
             fn lane(self, l: usize) -> f64 {
-                self.to_array()[l % $n]
+                self.to_array()[l]
+            }
+            #[inline(always)]
+            fn set_lane(&mut self, l: usize, v: f64) {
+                let mut a = self.to_array();
+                a[l] = v;
+                *self = $name::from_array(a);
             }
         }
     };
