@@ -87,32 +87,42 @@ mod imp {
             .fold(f64::INFINITY, f64::min)
     }
 
-    /// `$n` times the instructions `$ins`, eight independent ones reading `$input` (2.0 in each
-    /// lane: a value that takes no fast path) and each writing its own register of `$out`, so
-    /// that none waits for another.
-    macro_rules! block {
-        ($n:expr, $input:tt = $value:expr, [$($out:tt),+], $($ins:literal),+) => {
+    /// `$n` times eight independent `$op dst, src` (`$op dst, src, src` with `, three`), each
+    /// writing its own register of class `$class`, every one first loaded with `$input` (2.0 in
+    /// each lane: a value that takes no fast path), so that none waits for another or for its
+    /// previous value.
+    macro_rules! eight {
+        ($n:expr, $class:ident = $input:expr, $op:literal $(, $three:ident)?) => {{
+            let input = $input;
             for _ in 0..$n {
-                // SAFETY: arithmetic on registers the block declares as clobbered (the callers of
-                // the 256-bit blocks have AVX).
-                unsafe { asm!($($ins,)+ in($input) $value, $(out($out) _,)+ options(nomem, nostack)) }
+                // SAFETY: arithmetic on registers the block allocates (the callers of the 256-bit
+                // blocks have AVX).
+                unsafe {
+                    asm!(
+                        concat!($op, " {0}, {i}" $(, eight!(@$three))?),
+                        concat!($op, " {1}, {i}" $(, eight!(@$three))?),
+                        concat!($op, " {2}, {i}" $(, eight!(@$three))?),
+                        concat!($op, " {3}, {i}" $(, eight!(@$three))?),
+                        concat!($op, " {4}, {i}" $(, eight!(@$three))?),
+                        concat!($op, " {5}, {i}" $(, eight!(@$three))?),
+                        concat!($op, " {6}, {i}" $(, eight!(@$three))?),
+                        concat!($op, " {7}, {i}" $(, eight!(@$three))?),
+                        inout($class) input => _,
+                        inout($class) input => _,
+                        inout($class) input => _,
+                        inout($class) input => _,
+                        inout($class) input => _,
+                        inout($class) input => _,
+                        inout($class) input => _,
+                        inout($class) input => _,
+                        i = in($class) input,
+                        options(nomem, nostack),
+                    )
+                }
             }
-        };
-    }
-
-    /// [`block`] on `xmm1`..`xmm9`.
-    macro_rules! xmm_block {
-        ($n:expr, $($ins:literal),+) => {
-            block!($n, "xmm1" = f64x2_two(),
-                ["xmm2", "xmm3", "xmm4", "xmm5", "xmm6", "xmm7", "xmm8", "xmm9"], $($ins),+)
-        };
-    }
-
-    /// [`block`] on `ymm1`..`ymm9`.
-    macro_rules! ymm_block {
-        ($n:expr, $($ins:literal),+) => {
-            block!($n, "ymm1" = std::arch::x86_64::_mm256_set1_pd(2.0),
-                ["ymm2", "ymm3", "ymm4", "ymm5", "ymm6", "ymm7", "ymm8", "ymm9"], $($ins),+)
+        }};
+        (@three) => {
+            ", {i}"
         };
     }
 
@@ -123,109 +133,33 @@ mod imp {
     }
 
     fn sqrt_sd(n: u64) {
-        xmm_block!(
-            n,
-            "sqrtsd xmm2, xmm1",
-            "sqrtsd xmm3, xmm1",
-            "sqrtsd xmm4, xmm1",
-            "sqrtsd xmm5, xmm1",
-            "sqrtsd xmm6, xmm1",
-            "sqrtsd xmm7, xmm1",
-            "sqrtsd xmm8, xmm1",
-            "sqrtsd xmm9, xmm1"
-        );
+        eight!(n, xmm_reg = f64x2_two(), "sqrtsd");
     }
 
     fn sqrt_pd(n: u64) {
-        xmm_block!(
-            n,
-            "sqrtpd xmm2, xmm1",
-            "sqrtpd xmm3, xmm1",
-            "sqrtpd xmm4, xmm1",
-            "sqrtpd xmm5, xmm1",
-            "sqrtpd xmm6, xmm1",
-            "sqrtpd xmm7, xmm1",
-            "sqrtpd xmm8, xmm1",
-            "sqrtpd xmm9, xmm1"
-        );
+        eight!(n, xmm_reg = f64x2_two(), "sqrtpd");
     }
 
     fn div_sd(n: u64) {
-        xmm_block!(
-            n,
-            "movapd xmm2, xmm1",
-            "divsd xmm2, xmm1",
-            "movapd xmm3, xmm1",
-            "divsd xmm3, xmm1",
-            "movapd xmm4, xmm1",
-            "divsd xmm4, xmm1",
-            "movapd xmm5, xmm1",
-            "divsd xmm5, xmm1",
-            "movapd xmm6, xmm1",
-            "divsd xmm6, xmm1",
-            "movapd xmm7, xmm1",
-            "divsd xmm7, xmm1",
-            "movapd xmm8, xmm1",
-            "divsd xmm8, xmm1",
-            "movapd xmm9, xmm1",
-            "divsd xmm9, xmm1"
-        );
+        eight!(n, xmm_reg = f64x2_two(), "divsd");
     }
 
     fn div_pd(n: u64) {
-        xmm_block!(
-            n,
-            "movapd xmm2, xmm1",
-            "divpd xmm2, xmm1",
-            "movapd xmm3, xmm1",
-            "divpd xmm3, xmm1",
-            "movapd xmm4, xmm1",
-            "divpd xmm4, xmm1",
-            "movapd xmm5, xmm1",
-            "divpd xmm5, xmm1",
-            "movapd xmm6, xmm1",
-            "divpd xmm6, xmm1",
-            "movapd xmm7, xmm1",
-            "divpd xmm7, xmm1",
-            "movapd xmm8, xmm1",
-            "divpd xmm8, xmm1",
-            "movapd xmm9, xmm1",
-            "divpd xmm9, xmm1"
-        );
+        eight!(n, xmm_reg = f64x2_two(), "divpd");
     }
 
     /// # Safety
     /// The CPU must have AVX.
     #[target_feature(enable = "avx")]
     unsafe fn sqrt_ymm(n: u64) {
-        ymm_block!(
-            n,
-            "vsqrtpd ymm2, ymm1",
-            "vsqrtpd ymm3, ymm1",
-            "vsqrtpd ymm4, ymm1",
-            "vsqrtpd ymm5, ymm1",
-            "vsqrtpd ymm6, ymm1",
-            "vsqrtpd ymm7, ymm1",
-            "vsqrtpd ymm8, ymm1",
-            "vsqrtpd ymm9, ymm1"
-        );
+        eight!(n, ymm_reg = std::arch::x86_64::_mm256_set1_pd(2.0), "vsqrtpd");
     }
 
     /// # Safety
     /// The CPU must have AVX.
     #[target_feature(enable = "avx")]
     unsafe fn div_ymm(n: u64) {
-        ymm_block!(
-            n,
-            "vdivpd ymm2, ymm1, ymm1",
-            "vdivpd ymm3, ymm1, ymm1",
-            "vdivpd ymm4, ymm1, ymm1",
-            "vdivpd ymm5, ymm1, ymm1",
-            "vdivpd ymm6, ymm1, ymm1",
-            "vdivpd ymm7, ymm1, ymm1",
-            "vdivpd ymm8, ymm1, ymm1",
-            "vdivpd ymm9, ymm1, ymm1"
-        );
+        eight!(n, ymm_reg = std::arch::x86_64::_mm256_set1_pd(2.0), "vdivpd", three);
     }
 
     pub(super) fn measure(iterations: u64, repeats: usize) -> Option<DividerTimes> {
