@@ -379,6 +379,9 @@ macro_rules! sweeps {
     };
 }
 
+// The parameter functions' sweeps use it too (`crate::parameters`).
+pub(crate) use sweeps;
+
 sweeps! {
     /// The loop alone, for subtracting its cost from callgrind counts.
     none: poses => |x, inp| x;

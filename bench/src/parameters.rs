@@ -12,7 +12,7 @@ use kinegen_codegen::internals::generate::parameter_programs;
 use kinegen_codegen::OpCounts;
 use serde::Serialize;
 
-use crate::cases::Inputs;
+use crate::cases::{sweeps, Inputs};
 use crate::timing::{measure_sweeps, Options, Sweep};
 
 /// R0 with every base coordinate and link length read from the value.
@@ -81,23 +81,16 @@ fn djac_cd(x: &kinegen::nalgebra::Vector2<f64>) -> [SMatrix<f64, 3, 2>; 12] {
     })
 }
 
-/// Sweeps the circle poses calling `$call(x)` with input and output behind `black_box`.
-macro_rules! sweep {
-    ($name:ident, |$x:ident| $call:expr) => {
-        #[inline(never)]
-        fn $name(inp: &Inputs) {
-            for $x in &inp.poses {
-                let $x = black_box($x);
-                black_box($call);
-            }
-        }
-    };
+sweeps! {
+    /// Generated `∂θ/∂p`.
+    dtheta_generated: poses => |x, inp| black_box(R0).ik_parameter_jacobian(x);
+    /// `∂θ/∂p` by central differences.
+    dtheta_differences: poses => |x, inp| dtheta_cd(x);
+    /// Generated `∂J/∂p`.
+    djac_generated: poses => |x, inp| black_box(R0).jacobian_parameter_derivative(x);
+    /// `∂J/∂p` by central differences.
+    djac_differences: poses => |x, inp| djac_cd(x);
 }
-
-sweep!(dtheta_generated, |x| black_box(R0).ik_parameter_jacobian(x));
-sweep!(dtheta_differences, |x| dtheta_cd(x));
-sweep!(djac_generated, |x| black_box(R0).jacobian_parameter_derivative(x));
-sweep!(djac_differences, |x| djac_cd(x));
 
 /// One generated function's row.
 #[derive(Clone, Debug, PartialEq, Serialize)]
