@@ -306,13 +306,8 @@ fn a_sample_at_a_singular_pose_is_an_error() {
     samples[5] = Sample { pose: x, angles: built.inverse_kinematics(&x) };
     let mut model = nominal();
     let result = fit(&mut model, &samples, &Options::default());
-    assert!(
-        matches!(
-            result,
-            Err(CalibrationError::Degenerate { .. }
-                | CalibrationError::Unreachable { sample: 5, chain: 0 })
-        ),
-        "{result:?}"
-    );
+    // Reachable to rounding at the starting geometry, so the fit starts and meets the
+    // non-finite Jacobian in its first iteration.
+    assert!(matches!(result, Err(CalibrationError::Degenerate { iterations: 1 })), "{result:?}");
     assert_eq!(model, nominal());
 }
