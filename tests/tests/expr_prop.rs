@@ -785,8 +785,7 @@ proptest! {
         }
     }
 
-    /// Lowering keeps values: `Program::run` of `f` and its partial derivatives against
-    /// `ExprPool::eval` of the same nodes.
+    /// The count that sign sinking weighs candidates by is the lowering's own.
     #[test]
     fn op_count_is_what_lowering_emits((t, x) in case()) {
         let (mut p, syms) = pool(x.len());
@@ -794,6 +793,7 @@ proptest! {
         prop_assert_eq!(op_count(&p, &[id]), lower(&p, &[id]).counts().total());
     }
 
+    /// Sign sinking never costs an operation and keeps every value.
     #[test]
     fn sinking_signs_keeps_values_and_adds_no_operation((t, x) in case()) {
         let (mut p, syms) = pool(x.len());
@@ -808,6 +808,8 @@ proptest! {
         prop_assert!(a == b || (a.is_nan() && b.is_nan()), "{} against {}", a, b);
     }
 
+    /// Lowering keeps values: `Program::run` of `f` and its partial derivatives against
+    /// `ExprPool::eval` of the same nodes.
     #[test]
     fn lowering_preserves_values((t, x) in case()) {
         let (mut p, syms) = pool(x.len());
