@@ -197,11 +197,7 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
     #[doc(hidden)]
     #[inline(always)]
     fn __inverse_kinematics_lanes<T: Lanes>(&self, x: &SVector<T, M>) -> SVector<T, N> {
-        let mut out = SVector::from_element(T::constant(0.0));
-        for l in 0..T::LANES {
-            set_lane(&mut out, l, &self.inverse_kinematics(&lane_of(x, l)));
-        }
-        out
+        lanewise(|l| self.inverse_kinematics(&lane_of(x, l)))
     }
 
     /// [`moment_arms`](Self::moment_arms) on SIMD lanes; see
@@ -209,11 +205,7 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
     #[doc(hidden)]
     #[inline(always)]
     fn __moment_arms_lanes<T: Lanes>(&self, x: &SVector<T, M>) -> SVector<T, N> {
-        let mut out = SVector::from_element(T::constant(0.0));
-        for l in 0..T::LANES {
-            set_lane(&mut out, l, &self.moment_arms(&lane_of(x, l)));
-        }
-        out
+        lanewise(|l| self.moment_arms(&lane_of(x, l)))
     }
 
     /// [`jacobian`](Self::jacobian) on SIMD lanes; see
@@ -221,11 +213,7 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
     #[doc(hidden)]
     #[inline(always)]
     fn __jacobian_lanes<T: Lanes>(&self, x: &SVector<T, M>) -> SMatrix<T, N, M> {
-        let mut out = SMatrix::from_element(T::constant(0.0));
-        for l in 0..T::LANES {
-            set_lane(&mut out, l, &self.jacobian(&lane_of(x, l)));
-        }
-        out
+        lanewise(|l| self.jacobian(&lane_of(x, l)))
     }
 
     /// [`jacobian_and_hessian`](Self::jacobian_and_hessian) on SIMD lanes; see
@@ -259,12 +247,7 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
         tau: &SVector<T, N>,
         k: &SVector<T, N>,
     ) -> SMatrix<T, M, M> {
-        let mut out = SMatrix::from_element(T::constant(0.0));
-        for l in 0..T::LANES {
-            let kl = self.stiffness(&lane_of(x, l), &lane_of(tau, l), &lane_of(k, l));
-            set_lane(&mut out, l, &kl);
-        }
-        out
+        lanewise(|l| self.stiffness(&lane_of(x, l), &lane_of(tau, l), &lane_of(k, l)))
     }
 
     /// Checks that every chain can reach `x` and none is singular there.
@@ -372,6 +355,18 @@ fn lane_of<T: Lanes, const R: usize, const C: usize>(
     l: usize,
 ) -> SMatrix<f64, R, C> {
     m.map(|v| v.lane(l))
+}
+
+/// The vector or matrix of lanes whose lane `l` is `f(l)`, each lane evaluated once.
+#[inline(always)]
+fn lanewise<T: Lanes, const R: usize, const C: usize>(
+    f: impl Fn(usize) -> SMatrix<f64, R, C>,
+) -> SMatrix<T, R, C> {
+    let mut out = SMatrix::from_element(T::constant(0.0));
+    for l in 0..T::LANES {
+        set_lane(&mut out, l, &f(l));
+    }
+    out
 }
 
 /// Writes `v` into lane `l` of `out`.
