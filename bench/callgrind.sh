@@ -28,9 +28,9 @@ ir() {
 
 objdump -d -C --no-show-raw-insn "$bin" > "$out/asm"
 # The disassembly of one sweep function, e.g. kinegen_bench::cases::jh_generated (the batch
-# sweeps are in kinegen_bench::batch_cases).
+# and plain-loop sweeps are in kinegen_bench::slice_cases).
 body() {
-    awk -v name="kinegen_bench::(batch_)?cases::$1>:" '$0 ~ name { p = 1; next } p && /^$/ { exit } p' "$out/asm"
+    awk -v name="kinegen_bench::(slice_)?cases::$1>:" '$0 ~ name { p = 1; next } p && /^$/ { exit } p' "$out/asm"
 }
 
 declare -A base

@@ -20,9 +20,12 @@ use kinegen::simba::simd::{SimdValue, WideF64x4};
 use kinegen::ParallelRobot;
 use serde::Serialize;
 
-use crate::batch_cases::{ik_batch, j_batch, jh_batch, k_batch};
 use crate::limits::LimitsInputs;
 use crate::robot::{self, LoadedR0, LoadedR1, Reference, R1};
+use crate::slice_cases::{
+    ik_batch, ik_loop, j_batch, j_loop, j_wfloop, jh_batch, jh_loop, jh_wfloop, k_batch, k_loop,
+    k_wfloop,
+};
 use crate::{diff, dual, hand, wrenfold};
 
 /// Four poses in SIMD lanes.
@@ -116,9 +119,16 @@ pub enum Method {
     /// the widest path detected at run time (AVX2 on this machine, without `RUSTFLAGS`), into a
     /// preallocated slice; timed per pose.
     Batch,
+    /// A plain `for` loop over the poses calling the generated `f64` method and writing each
+    /// result into a preallocated slice, as a user's own sweep would. Nothing stands between two
+    /// calls, so the compiler may interleave them or vectorise the loop across poses (it does,
+    /// two poses per SSE2 register, for `J`, `J+H` and `K`); timed per pose.
+    Loop,
     /// wrenfold 0.5.3's generated Rust from docs/model.md §3's formulas as written
     /// ([`crate::wrenfold`]).
     Wrenfold,
+    /// wrenfold's functions in the plain loop of [`Method::Loop`].
+    WrenfoldLoop,
     /// num-dual forward-mode AD over the hand-written trig inverse kinematics.
     NumDual,
     /// Central differences over the hand-written trig inverse kinematics.
@@ -131,25 +141,29 @@ pub enum Method {
 
 impl Method {
     /// Every method, in column order.
-    pub const ALL: [Method; 8] = [
+    pub const ALL: [Method; 10] = [
         Method::Generated,
         Method::GeneratedX4,
         Method::Batch,
+        Method::Loop,
         Method::Wrenfold,
+        Method::WrenfoldLoop,
         Method::NumDual,
         Method::CentralDiff,
         Method::Hand,
         Method::HandFused,
     ];
 
-    /// The short name (`gen`, `x4`, `batch`, `wf`, `dual`, `cd`, `hand`, `fused`), the callgrind loop's
-    /// suffix.
+    /// The short name (`gen`, `x4`, `batch`, `loop`, `wf`, `wfloop`, `dual`, `cd`, `hand`,
+    /// `fused`), the callgrind loop's suffix.
     pub fn name(self) -> &'static str {
         match self {
             Method::Generated => "gen",
             Method::GeneratedX4 => "x4",
             Method::Batch => "batch",
+            Method::Loop => "loop",
             Method::Wrenfold => "wf",
+            Method::WrenfoldLoop => "wfloop",
             Method::NumDual => "dual",
             Method::CentralDiff => "cd",
             Method::Hand => "hand",
@@ -163,7 +177,9 @@ impl Method {
             Method::Generated => "kinegen f64",
             Method::GeneratedX4 => "kinegen f64x4",
             Method::Batch => "kinegen batch",
+            Method::Loop => "kinegen loop",
             Method::Wrenfold => "wrenfold",
+            Method::WrenfoldLoop => "wrenfold loop",
             Method::NumDual => "num-dual",
             Method::CentralDiff => "central diff",
             Method::Hand => "hand nalgebra",
@@ -493,11 +509,14 @@ pub fn cases() -> Vec<Case> {
         case(F::Ik, M::Generated, ik_generated as fn(&Inputs)),
         case(F::Ik, M::GeneratedX4, ik_x4),
         case(F::Ik, M::Batch, ik_batch),
+        case(F::Ik, M::Loop, ik_loop),
         case(F::Ik, M::Hand, ik_hand),
         case(F::J, M::Generated, j_generated),
         case(F::J, M::GeneratedX4, j_x4),
         case(F::J, M::Batch, j_batch),
+        case(F::J, M::Loop, j_loop),
         case(F::J, M::Wrenfold, j_wf),
+        case(F::J, M::WrenfoldLoop, j_wfloop),
         case(F::J, M::NumDual, j_dual),
         case(F::J, M::CentralDiff, j_cd),
         case(F::J, M::Hand, j_hand),
@@ -505,13 +524,17 @@ pub fn cases() -> Vec<Case> {
         case(F::Jh, M::Generated, jh_generated),
         case(F::Jh, M::GeneratedX4, jh_x4),
         case(F::Jh, M::Batch, jh_batch),
+        case(F::Jh, M::Loop, jh_loop),
         case(F::Jh, M::Wrenfold, jh_wf),
+        case(F::Jh, M::WrenfoldLoop, jh_wfloop),
         case(F::Jh, M::NumDual, jh_dual),
         case(F::Jh, M::CentralDiff, jh_cd),
         case(F::K, M::Generated, k_generated),
         case(F::K, M::GeneratedX4, k_x4),
         case(F::K, M::Batch, k_batch),
+        case(F::K, M::Loop, k_loop),
         case(F::K, M::Wrenfold, k_wf),
+        case(F::K, M::WrenfoldLoop, k_wfloop),
         case(F::K, M::NumDual, k_dual),
         case(F::K, M::CentralDiff, k_cd),
         case(F::MinMax, M::Generated, minmax_generated),

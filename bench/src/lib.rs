@@ -37,7 +37,6 @@
 //! under criterion; the `callgrind_loop` binary runs one sweep repeatedly for instruction counts
 //! (see the crate's README).
 
-mod batch_cases;
 pub mod cases;
 pub mod cli;
 pub mod compare;
@@ -50,6 +49,7 @@ pub mod limits;
 pub mod parameters;
 mod report;
 pub mod robot;
+mod slice_cases;
 mod timing;
 pub mod wrenfold;
 

@@ -10,12 +10,13 @@ fn quick_report_has_every_row_and_cell() {
     assert_eq!(report.poses, 360);
     assert_eq!(report.rows.len(), Function::ALL.len());
     let cells = |f| report.row(f).expect("row").cells.len();
-    // IK: kinegen f64, f64x4 and batch, and the hand-written trig.
-    assert_eq!(cells(Function::Ik), 4);
-    // J, J+H, K: kinegen f64, f64x4 and batch, wrenfold, num-dual, central diff (+ two hand Js).
-    assert_eq!(cells(Function::J), 8);
-    assert_eq!(cells(Function::Jh), 6);
-    assert_eq!(cells(Function::K), 6);
+    // IK: kinegen f64, f64x4, batch and loop, and the hand-written trig.
+    assert_eq!(cells(Function::Ik), 5);
+    // J, J+H, K: kinegen f64, f64x4, batch and loop, wrenfold per call and in the loop, num-dual,
+    // central diff (+ two hand Js).
+    assert_eq!(cells(Function::J), 10);
+    assert_eq!(cells(Function::Jh), 8);
+    assert_eq!(cells(Function::K), 8);
     assert_eq!(cells(Function::MinMax), 2);
     assert_eq!(cells(Function::ForwardStep), 2);
     assert_eq!(cells(Function::Modes), 1);
@@ -31,7 +32,9 @@ fn quick_report_has_every_row_and_cell() {
     for needle in [
         "kinegen f64x4",
         "kinegen batch",
+        "kinegen loop",
         "wrenfold",
+        "wrenfold loop",
         "num-dual",
         "central diff",
         "J+H",

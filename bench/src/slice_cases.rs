@@ -1,0 +1,144 @@
+//! The sweeps of [`crate::cases`] that write into output slices allocated once per thread
+//! (allocating per sweep would time the allocator): `kinegen::batch::Batch::new()` over all of
+//! R0's poses at once, and the plain loops a user would write instead, one call per pose with its
+//! result stored into the slice ([`Method::Loop`](crate::Method::Loop)).
+//!
+//! The loops differ from the per-call sweeps of [`crate::cases`] in one way only: no
+//! `black_box` separates one pose's call from the next, so the compiler may overlap and
+//! vectorise them, as it would in the user's code.
+
+use std::cell::RefCell;
+use std::hint::black_box;
+
+use kinegen::batch::Batch;
+use kinegen::nalgebra::{Matrix2, Matrix3x2, Vector3};
+
+use crate::cases::Inputs;
+use kinegen::ParallelRobot;
+
+use crate::robot::Reference;
+use crate::wrenfold;
+
+thread_local! {
+    /// The output slices, allocated once: the batch API and the loops write into the caller's
+    /// memory.
+    static BATCH_OUT: RefCell<BatchOut> = RefCell::new(BatchOut::default());
+}
+
+/// One output slice per function.
+#[derive(Default)]
+struct BatchOut {
+    theta: Vec<Vector3<f64>>,
+    j: Vec<Matrix3x2<f64>>,
+    jh: Vec<(Matrix3x2<f64>, [Matrix3x2<f64>; 2])>,
+    k: Vec<Matrix2<f64>>,
+}
+
+/// Runs `f` on the output buffers, each sized to `n`.
+fn with_batch_out(n: usize, f: impl FnOnce(&mut BatchOut)) {
+    BATCH_OUT.with(|b| {
+        let mut b = b.borrow_mut();
+        b.theta.resize(n, Vector3::zeros());
+        b.j.resize(n, Matrix3x2::zeros());
+        b.jh.resize(n, (Matrix3x2::zeros(), [Matrix3x2::zeros(); 2]));
+        b.k.resize(n, Matrix2::zeros());
+        f(&mut b);
+    });
+}
+
+/// `θ` of every pose by [`Batch::new`].
+#[inline(never)]
+pub fn ik_batch(inp: &Inputs) {
+    with_batch_out(inp.poses.len(), |o| {
+        black_box(Batch::new().inverse_kinematics(&Reference, black_box(&inp.poses), &mut o.theta))
+            .ok();
+        black_box(&o.theta);
+    });
+}
+
+/// `J` of every pose by [`Batch::new`].
+#[inline(never)]
+pub fn j_batch(inp: &Inputs) {
+    with_batch_out(inp.poses.len(), |o| {
+        black_box(Batch::new().jacobians(&Reference, black_box(&inp.poses), &mut o.j)).ok();
+        black_box(&o.j);
+    });
+}
+
+/// `J` and `H` of every pose by [`Batch::new`].
+#[inline(never)]
+pub fn jh_batch(inp: &Inputs) {
+    with_batch_out(inp.poses.len(), |o| {
+        let poses = black_box(&inp.poses);
+        black_box(Batch::new().jacobians_and_hessians(&Reference, poses, &mut o.jh)).ok();
+        black_box(&o.jh);
+    });
+}
+
+/// `K` of every pose by [`Batch::new`], each pose with the same `τ`.
+#[inline(never)]
+pub fn k_batch(inp: &Inputs) {
+    with_batch_out(inp.poses.len(), |o| {
+        let (poses, taus, k) = (black_box(&inp.poses), black_box(&inp.taus), black_box(&inp.k));
+        black_box(Batch::new().stiffnesses(&Reference, poses, taus, k, &mut o.k)).ok();
+        black_box(&o.k);
+    });
+}
+
+/// Stores `f(x)` for every pose `x` of `inp` into `out`, the pose slice behind a `black_box`
+/// (the loop itself is left to the compiler).
+#[inline(always)]
+fn each<T>(inp: &Inputs, out: &mut [T], f: impl Fn(&kinegen::nalgebra::Vector2<f64>) -> T) {
+    for (x, o) in black_box(&inp.poses).iter().zip(out.iter_mut()) {
+        *o = f(x);
+    }
+    black_box(out);
+}
+
+/// `θ` of every pose, a plain loop over the generated method.
+#[inline(never)]
+pub fn ik_loop(inp: &Inputs) {
+    with_batch_out(inp.poses.len(), |o| {
+        each(inp, &mut o.theta, |x| Reference.inverse_kinematics(x))
+    });
+}
+
+/// `J` of every pose, a plain loop over the generated method.
+#[inline(never)]
+pub fn j_loop(inp: &Inputs) {
+    with_batch_out(inp.poses.len(), |o| each(inp, &mut o.j, |x| Reference.jacobian(x)));
+}
+
+/// `J` and `H` of every pose, a plain loop over the generated method.
+#[inline(never)]
+pub fn jh_loop(inp: &Inputs) {
+    with_batch_out(inp.poses.len(), |o| {
+        each(inp, &mut o.jh, |x| Reference.jacobian_and_hessian(x))
+    });
+}
+
+/// `K` of every pose, a plain loop over the generated method, each pose with the same `τ`.
+#[inline(never)]
+pub fn k_loop(inp: &Inputs) {
+    let (tau, k) = (black_box(&inp.tau), black_box(&inp.k));
+    with_batch_out(inp.poses.len(), |o| each(inp, &mut o.k, |x| Reference.stiffness(x, tau, k)));
+}
+
+/// wrenfold's `J` of every pose in the loop of [`j_loop`].
+#[inline(never)]
+pub fn j_wfloop(inp: &Inputs) {
+    with_batch_out(inp.poses.len(), |o| each(inp, &mut o.j, wrenfold::jacobian));
+}
+
+/// wrenfold's `J` and `H` of every pose in the loop of [`jh_loop`].
+#[inline(never)]
+pub fn jh_wfloop(inp: &Inputs) {
+    with_batch_out(inp.poses.len(), |o| each(inp, &mut o.jh, wrenfold::jacobian_and_hessian));
+}
+
+/// wrenfold's `K` of every pose in the loop of [`k_loop`].
+#[inline(never)]
+pub fn k_wfloop(inp: &Inputs) {
+    let (tau, k) = (black_box(&inp.tau), black_box(&inp.k));
+    with_batch_out(inp.poses.len(), |o| each(inp, &mut o.k, |x| wrenfold::stiffness(x, tau, k)));
+}
