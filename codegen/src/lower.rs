@@ -3,7 +3,8 @@
 //! outputs is one instruction.
 //!
 //! Two fusions keep the program readable and cheap: a reciprocal used once, by a product, becomes a
-//! division `a / b`; a negation used once, by a sum, becomes a subtraction `a - b`, and so does a
+//! division `a / b` (except a decoupled one, `√w · 1/(x·w)`, whose point is that its division
+//! does not wait for `√w`); a negation used once, by a sum, becomes a subtraction `a - b`, and so does a
 //! term `(−c)·t` used once by a sum where the program computes `c·t` anyway. Integer powers
 //! become products by repeated squaring, so no `powi` call reaches the generated code.
 //!
@@ -15,6 +16,7 @@ use std::collections::HashMap;
 use std::fmt;
 
 use crate::expr::{ExprId, ExprPool, Node, SymId};
+use crate::share::kept_apart;
 
 /// An operand of an [`Instr`]: a literal, a symbol or an earlier temporary.
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -194,7 +196,11 @@ fn fusions(pool: &ExprPool, uses: &[usize]) -> (Vec<bool>, Vec<Option<Fusion>>) 
             _ if n == 0 => continue,
             Node::Mul(a, b) => [(a, b), (b, a)].into_iter().find_map(|(kept, inner)| {
                 match pool.node(inner) {
-                    Node::Recip(den) if single(inner) => Some((inner, Fusion::Div { kept, den })),
+                    // A decoupled reciprocal stays a product: fused, its division would wait
+                    // for the square root again (`share::kept_apart`).
+                    Node::Recip(den) if single(inner) && !kept_apart(pool, kept, den) => {
+                        Some((inner, Fusion::Div { kept, den }))
+                    }
                     _ => None,
                 }
             }),

@@ -12,6 +12,12 @@
 //!   products `p·(1/w)` with no negation after them, four of one kind side by side, which the
 //!   compiler's vectoriser packs into one register without shuffles (measured: without it
 //!   `-C target-cpu=native` made `J` slower than the default build).
+//! - Square-root decoupling (only for the methods that ask for it, see `Method::decouple`): a
+//!   reciprocal of a product with a square root, `1/(x·√w)`, becomes `√w · 1/(x·w)`. Both are the
+//!   same number up to a rounding, but in the second the division no longer waits for the square
+//!   root: the two run side by side in the divider instead of one after the other, which shortens
+//!   the body's longest dependency chain by a square root's latency at the price of one product
+//!   (and where `w = 0` it gives `0·∞ = NaN` where the first gives `∞`: both are not finite).
 
 use std::collections::HashMap;
 
@@ -81,6 +87,33 @@ fn rebuild(
 /// nodes below `at` (children have smaller ids, so nothing below `at` changes).
 fn substitute(pool: &mut ExprPool, outputs: &[ExprId], at: ExprId, by: ExprId) -> Vec<ExprId> {
     rebuild(pool, outputs, at.index(), |_, id, _| (id == at).then_some(by))
+}
+
+/// Square-root decoupling (see the module doc): every reciprocal `1/(x·√w)` under `outputs`
+/// becomes `√w · 1/(x·w)`. Lowering keeps that product a product (`kept_apart`), not the
+/// division `√w / (x·w)`, which would wait for the square root again.
+pub fn decouple_square_roots(pool: &mut ExprPool, outputs: &[ExprId]) -> Vec<ExprId> {
+    rebuild(pool, outputs, 0, |pool, id, new| {
+        let Node::Recip(u) = pool.node(id) else { return None };
+        let Node::Mul(a, b) = pool.node(u) else { return None };
+        let (x, w) = match (pool.node(a), pool.node(b)) {
+            (_, Node::Sqrt(w)) => (a, w),
+            (Node::Sqrt(w), _) => (b, w),
+            _ => return None,
+        };
+        let (x, w) = (new[x.index()], new[w.index()]);
+        let root = pool.sqrt(w);
+        let xw = pool.mul(x, w);
+        let r = pool.recip(xw);
+        Some(pool.mul(root, r))
+    })
+}
+
+/// Whether `root · (1/den)` is a decoupled reciprocal ([`decouple_square_roots`]): `root = √w`
+/// and `den` a product with `w` as a factor. Lowering leaves such a product unfused.
+pub(crate) fn kept_apart(pool: &ExprPool, root: ExprId, den: ExprId) -> bool {
+    let (Node::Sqrt(w), Node::Mul(a, b)) = (pool.node(root), pool.node(den)) else { return false };
+    a == w || b == w
 }
 
 /// Sign sinking (see the module doc): each negation of a product under `outputs`, in id order,
@@ -209,6 +242,80 @@ mod tests {
             let (b, a) = (before.run(&v), after.run(&v));
             assert!(b.iter().zip(&a).all(|(b, a)| b.to_bits() == a.to_bits()), "{v:?}: {b:?} {a:?}");
         }
+    }
+
+    /// Whether instruction `i` of `program` reads, directly or through others, a square root.
+    fn waits_for_a_root(program: &crate::lower::Program, i: usize) -> bool {
+        use crate::lower::{Instr, Operand};
+        let operands = |ins: &Instr| -> Vec<Operand> {
+            match *ins {
+                Instr::Add(a, b)
+                | Instr::Sub(a, b)
+                | Instr::Mul(a, b)
+                | Instr::Div(a, b)
+                | Instr::Atan2(a, b) => vec![a, b],
+                Instr::Neg(a) | Instr::Recip(a) | Instr::Sqrt(a) | Instr::Sin(a) | Instr::Cos(a) => {
+                    vec![a]
+                }
+            }
+        };
+        operands(&program.instrs[i]).into_iter().any(|o| match o {
+            Operand::Temp(t) => {
+                matches!(program.instrs[t], crate::lower::Instr::Sqrt(_)) || waits_for_a_root(program, t)
+            }
+            _ => false,
+        })
+    }
+
+    #[test]
+    fn a_decoupled_division_does_not_wait_for_its_square_root() {
+        // `J`'s reciprocal shape: q = 1/(d·√w), used by two products and by itself.
+        let mut p = ExprPool::new();
+        let [d, w, a, b] = ["d", "w", "a", "b"].map(|s| p.symbol(s));
+        let root = p.sqrt(w);
+        let dr = p.mul(d, root);
+        let q = p.recip(dr);
+        let (qa, qb) = (p.mul(q, a), p.mul(q, b));
+        let outputs = [qa, qb, q];
+        let before = lower(&p, &outputs);
+        let decoupled = decouple_square_roots(&mut p, &outputs);
+        let after = lower(&p, &decoupled);
+        let division = |program: &crate::lower::Program| {
+            let is_division = |i: &crate::lower::Instr| {
+                matches!(i, crate::lower::Instr::Recip(_) | crate::lower::Instr::Div(..))
+            };
+            let divisions: Vec<usize> =
+                (0..program.instrs.len()).filter(|&i| is_division(&program.instrs[i])).collect();
+            assert_eq!(divisions.len(), 1, "{program:?}");
+            divisions[0]
+        };
+        assert!(waits_for_a_root(&before, division(&before)));
+        assert!(!waits_for_a_root(&after, division(&after)), "{after:?}");
+        // One product more (√w · 1/(d·w)), the same square root and division.
+        let (b, a) = (before.counts(), after.counts());
+        assert_eq!((a.sqrt, a.div, a.mul), (b.sqrt, b.div, b.mul + 1));
+        // The same values up to a rounding or two, with w > 0 and d away from 0.
+        let mut state = 0xdec0;
+        for _ in 0..200 {
+            let v: Vec<f64> = (0..4).map(|k| if k < 2 { 0.5 + 4.0 * uniform(&mut state) } else { 4.0 * uniform(&mut state) - 2.0 }).collect();
+            for (x, y) in before.run(&v).iter().zip(after.run(&v)) {
+                assert!((x - y).abs() <= 4.0 * f64::EPSILON * x.abs(), "{v:?}: {x} {y}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_single_use_decoupled_reciprocal_stays_a_product() {
+        // Fused into `√w / (d·w)`, the division would read the root again.
+        let mut p = ExprPool::new();
+        let [d, w] = ["d", "w"].map(|s| p.symbol(s));
+        let root = p.sqrt(w);
+        let dr = p.mul(d, root);
+        let q = p.recip(dr);
+        let decoupled = decouple_square_roots(&mut p, &[q]);
+        let program = lower(&p, &decoupled);
+        assert!(program.instrs.iter().any(|i| matches!(i, crate::lower::Instr::Recip(_))), "{program:?}");
+        assert!(!program.instrs.iter().any(|i| matches!(i, crate::lower::Instr::Div(..))), "{program:?}");
     }
 
     #[test]

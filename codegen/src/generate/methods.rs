@@ -61,6 +61,12 @@ pub struct Method {
     /// generic over the runtime's `Arith`, and both the method and its `__{name}_lanes` twin of
     /// the trait call it.
     pub batch: bool,
+    /// Whether its reciprocals `1/(x·√w)` are computed as `√w · 1/(x·w)`, so that each division
+    /// runs beside its square root rather than after it (`share::decouple_square_roots`). It
+    /// costs a product per chain, and pays only where the longest dependency chain, not the
+    /// operation count, sets the time: measured for `K` (the stiffness sums every chain's terms
+    /// into each entry, after every chain's division), not for `J` or `J+H`, which got slower.
+    pub decouple: bool,
 }
 
 fn per_chain(k: &Kinematics, f: impl Fn(&ChainExprs) -> Vec<ExprId>) -> Vec<ExprId> {
@@ -84,6 +90,7 @@ pub const METHODS: &[Method] = &[
         shape: Shape::Vector,
         outputs: |k| per_chain(k, |c| vec![c.theta]),
         batch: true,
+        decouple: false,
     },
     Method {
         name: "attachment_points",
@@ -92,6 +99,7 @@ pub const METHODS: &[Method] = &[
         shape: Shape::Points,
         outputs: |k| per_chain(k, |c| c.attachment.to_vec()),
         batch: false,
+        decouple: false,
     },
     Method {
         name: "passive_joints",
@@ -100,6 +108,7 @@ pub const METHODS: &[Method] = &[
         shape: Shape::Points,
         outputs: |k| per_chain(k, |c| c.passive.to_vec()),
         batch: false,
+        decouple: false,
     },
     Method {
         name: "distal_directions",
@@ -108,6 +117,7 @@ pub const METHODS: &[Method] = &[
         shape: Shape::Points,
         outputs: |k| per_chain(k, |c| c.distal_direction.to_vec()),
         batch: false,
+        decouple: false,
     },
     Method {
         name: "moment_arms",
@@ -116,6 +126,7 @@ pub const METHODS: &[Method] = &[
         shape: Shape::Vector,
         outputs: |k| per_chain(k, |c| vec![c.moment_arm]),
         batch: true,
+        decouple: false,
     },
     Method {
         name: "deviation_angles",
@@ -124,6 +135,7 @@ pub const METHODS: &[Method] = &[
         shape: Shape::Vector,
         outputs: |k| per_chain(k, |c| vec![c.deviation]),
         batch: false,
+        decouple: false,
     },
     Method {
         name: "link_angles",
@@ -132,6 +144,7 @@ pub const METHODS: &[Method] = &[
         shape: Shape::Vector,
         outputs: |k| per_chain(k, |c| vec![c.link_angle]),
         batch: false,
+        decouple: false,
     },
     Method {
         name: "jacobian",
@@ -140,6 +153,7 @@ pub const METHODS: &[Method] = &[
         shape: Shape::Matrix,
         outputs: jacobian,
         batch: true,
+        decouple: false,
     },
     Method {
         name: "hessian",
@@ -148,6 +162,7 @@ pub const METHODS: &[Method] = &[
         shape: Shape::Slices,
         outputs: hessian,
         batch: false,
+        decouple: false,
     },
     Method {
         name: "jacobian_and_hessian",
@@ -156,6 +171,7 @@ pub const METHODS: &[Method] = &[
         shape: Shape::MatrixAndSlices,
         outputs: |k| [jacobian(k), hessian(k)].concat(),
         batch: true,
+        decouple: false,
     },
     Method {
         name: "distal_lines",
@@ -165,6 +181,7 @@ pub const METHODS: &[Method] = &[
         shape: Shape::Lines,
         outputs: |k| per_chain(k, |c| c.line.to_vec()),
         batch: false,
+        decouple: false,
     },
     Method {
         name: "line_forces",
@@ -173,6 +190,7 @@ pub const METHODS: &[Method] = &[
         shape: Shape::Vector,
         outputs: |k| per_chain(k, |c| vec![c.line_force]),
         batch: false,
+        decouple: false,
     },
     Method {
         name: "stiffness",
@@ -182,6 +200,7 @@ pub const METHODS: &[Method] = &[
         shape: Shape::Square,
         outputs: |k| k.stiffness.concat(),
         batch: true,
+        decouple: true,
     },
     Method {
         name: "screw_stiffness",
@@ -191,6 +210,7 @@ pub const METHODS: &[Method] = &[
         shape: Shape::Square,
         outputs: |k| k.screw_stiffness.concat(),
         batch: false,
+        decouple: false,
     },
     Method {
         name: "forward_step",
@@ -200,6 +220,7 @@ pub const METHODS: &[Method] = &[
         shape: Shape::Pose,
         outputs: |k| k.forward_step.clone(),
         batch: false,
+        decouple: false,
     },
     Method {
         name: "mass_matrix",
@@ -208,6 +229,7 @@ pub const METHODS: &[Method] = &[
         shape: Shape::Square,
         outputs: |k| k.mass_matrix.concat(),
         batch: false,
+        decouple: false,
     },
     Method {
         name: "inverse_dynamics",
@@ -217,6 +239,7 @@ pub const METHODS: &[Method] = &[
         shape: Shape::Pose,
         outputs: |k| k.inverse_dynamics.clone(),
         batch: false,
+        decouple: false,
     },
     Method {
         name: "kinetic_energy",
@@ -225,6 +248,7 @@ pub const METHODS: &[Method] = &[
         shape: Shape::Scalar,
         outputs: |k| vec![k.kinetic_energy],
         batch: false,
+        decouple: false,
     },
     Method {
         name: "potential_energy",
@@ -233,5 +257,6 @@ pub const METHODS: &[Method] = &[
         shape: Shape::Scalar,
         outputs: |k| vec![k.potential_energy],
         batch: false,
+        decouple: false,
     },
 ];

@@ -16,7 +16,7 @@ use crate::emit::{emit_program, float_literal};
 use crate::kinematics::Kinematics;
 use crate::lower::{lower, OpCounts, Program};
 use crate::model::{Elbow, ValidRobot, Value};
-use crate::share::{share_reciprocals, sink_signs};
+use crate::share::{decouple_square_roots, share_reciprocals, sink_signs};
 
 /// One generated method: its table entry and its program (for operation counts and tests).
 pub struct GeneratedFunction {
@@ -40,7 +40,10 @@ pub fn functions(robot: &ValidRobot) -> Vec<GeneratedFunction> {
 }
 
 pub(crate) fn program(k: &mut Kinematics, method: &Method) -> Program {
-    let outputs = (method.outputs)(k);
+    let mut outputs = (method.outputs)(k);
+    if method.decouple {
+        outputs = decouple_square_roots(&mut k.pool, &outputs);
+    }
     lowered(k, &outputs)
 }
 
