@@ -1,6 +1,7 @@
 //! What is timed: one [`Case`] per function and method, each a sweep over R0's 360 circle poses
 //! ([`cases`]) or R1's 360 poses ([`r1_cases`]) with inputs and outputs behind [`black_box`], so
-//! nothing is hoisted out of the loop or removed as dead code.
+//! nothing is hoisted out of the loop or removed as dead code. The per-call sweeps here box each
+//! result; the batch and plain-loop sweeps (`slice_cases`) write into a slice and box that.
 //!
 //! Forward kinematics (docs/model.md §10) is timed on the same paths: `forward_step` from the
 //! previous pose of the path to the measured `θ = IK(pose)` (what a controller does once per
