@@ -95,50 +95,33 @@ fn each<T>(inp: &Inputs, out: &mut [T], f: impl Fn(&kinegen::nalgebra::Vector2<f
     black_box(out);
 }
 
-/// `θ` of every pose, a plain loop over the generated method.
-#[inline(never)]
-pub fn ik_loop(inp: &Inputs) {
-    with_batch_out(inp.poses.len(), |o| {
-        each(inp, &mut o.theta, |x| Reference.inverse_kinematics(x))
-    });
+/// The plain-loop sweeps: `$name` stores `$call` for every pose `$x` into the slice `$out`. A
+/// sweep is `#[inline(never)]` and reached through a function pointer, so its inputs are not
+/// constants to fold; within the loop the compiler is free, as in a user's code (it may load
+/// `τ` and `k` once).
+macro_rules! loops {
+    ($($(#[$doc:meta])* $name:ident: $out:ident => |$x:ident, $inp:ident| $call:expr;)*) => {$(
+        $(#[$doc])*
+        #[inline(never)]
+        pub fn $name($inp: &Inputs) {
+            with_batch_out($inp.poses.len(), |o| each($inp, &mut o.$out, |$x| $call));
+        }
+    )*};
 }
 
-/// `J` of every pose, a plain loop over the generated method.
-#[inline(never)]
-pub fn j_loop(inp: &Inputs) {
-    with_batch_out(inp.poses.len(), |o| each(inp, &mut o.j, |x| Reference.jacobian(x)));
-}
-
-/// `J` and `H` of every pose, a plain loop over the generated method.
-#[inline(never)]
-pub fn jh_loop(inp: &Inputs) {
-    with_batch_out(inp.poses.len(), |o| {
-        each(inp, &mut o.jh, |x| Reference.jacobian_and_hessian(x))
-    });
-}
-
-/// `K` of every pose, a plain loop over the generated method, each pose with the same `τ`.
-#[inline(never)]
-pub fn k_loop(inp: &Inputs) {
-    let (tau, k) = (black_box(&inp.tau), black_box(&inp.k));
-    with_batch_out(inp.poses.len(), |o| each(inp, &mut o.k, |x| Reference.stiffness(x, tau, k)));
-}
-
-/// wrenfold's `J` of every pose in the loop of [`j_loop`].
-#[inline(never)]
-pub fn j_wfloop(inp: &Inputs) {
-    with_batch_out(inp.poses.len(), |o| each(inp, &mut o.j, wrenfold::jacobian));
-}
-
-/// wrenfold's `J` and `H` of every pose in the loop of [`jh_loop`].
-#[inline(never)]
-pub fn jh_wfloop(inp: &Inputs) {
-    with_batch_out(inp.poses.len(), |o| each(inp, &mut o.jh, wrenfold::jacobian_and_hessian));
-}
-
-/// wrenfold's `K` of every pose in the loop of [`k_loop`].
-#[inline(never)]
-pub fn k_wfloop(inp: &Inputs) {
-    let (tau, k) = (black_box(&inp.tau), black_box(&inp.k));
-    with_batch_out(inp.poses.len(), |o| each(inp, &mut o.k, |x| wrenfold::stiffness(x, tau, k)));
+loops! {
+    /// `θ` of every pose, a plain loop over the generated method.
+    ik_loop: theta => |x, inp| Reference.inverse_kinematics(x);
+    /// `J` of every pose, a plain loop over the generated method.
+    j_loop: j => |x, inp| Reference.jacobian(x);
+    /// `J` and `H` of every pose, a plain loop over the generated method.
+    jh_loop: jh => |x, inp| Reference.jacobian_and_hessian(x);
+    /// `K` of every pose, a plain loop over the generated method, each pose with the same `τ`.
+    k_loop: k => |x, inp| Reference.stiffness(x, &inp.tau, &inp.k);
+    /// wrenfold's `J` of every pose in the loop of [`j_loop`].
+    j_wfloop: j => |x, inp| wrenfold::jacobian(x);
+    /// wrenfold's `J` and `H` of every pose in the loop of [`jh_loop`].
+    jh_wfloop: jh => |x, inp| wrenfold::jacobian_and_hessian(x);
+    /// wrenfold's `K` of every pose in the loop of [`k_loop`].
+    k_wfloop: k => |x, inp| wrenfold::stiffness(x, &inp.tau, &inp.k);
 }
