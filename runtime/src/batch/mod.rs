@@ -16,6 +16,14 @@
 //! contracts a multiply and an add into an FMA), and calls the same libm for `atan2`, `sin` and
 //! `cos`, lane by lane, so every path gives the scalar results bit for bit.
 //!
+//! A plain loop over the scalar method into a slice is the thing to compare with: with nothing
+//! between two calls the compiler overlaps them, and on x86-64 it may already pack two poses
+//! per 128-bit register. The batch gains most over that where a body is long and its results
+//! are few (the stiffness: four entries per pose), and least where its results are many
+//! (`J` and `H`, eighteen per pose for the point task, each moved from lanes into its pose's
+//! matrices) or its body is short (`J`). The README's performance section has the measured
+//! times of all three.
+//!
 //! Results go into caller-provided slices: the loops do not allocate. A pose that is unreachable
 //! or singular gives non-finite entries in its own output only, as for the scalar functions.
 //! Run-time detection needs the `std` feature; without it [`Simd::Avx2`] is not available and
