@@ -13,6 +13,7 @@
 pub struct Readme;
 
 pub mod expansion;
+pub mod forward;
 pub mod robots;
 pub mod sample;
 

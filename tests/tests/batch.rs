@@ -5,9 +5,10 @@
 //! workspace must come out non-finite exactly where the scalar ones do.
 
 use kinegen::batch::{Batch, LengthMismatch, Simd};
-use kinegen::nalgebra::{Matrix2, Matrix3, Matrix3x2, SMatrix, Vector2, Vector3};
+use kinegen::nalgebra::{Matrix2, Matrix3, Matrix3x2, SMatrix, SVector, Vector2, Vector3};
 use kinegen::reference::{R0, R1};
-use kinegen::ParallelRobot;
+use kinegen::{ParallelRobot, Real};
+use kinegen_tests::forward::{Edits, Forwarding};
 use kinegen_tests::sample::SplitMix;
 
 /// Every path this machine runs, `Scalar` first.
@@ -137,97 +138,24 @@ fn detection_picks_an_available_path() {
     assert_eq!(Batch::new().simd(), simd);
 }
 
-/// A robot whose `ParallelRobot` implementation is written by hand: it forwards every method
-/// to the generated one, negates the moment arms so that a batch taking the generated body
-/// instead of this implementation's methods would show, and counts its `J` evaluations.
-struct ByHand<'a, R>(R, &'a std::cell::Cell<usize>);
+/// The edits of a hand-written robot ([`Forwarding`]) that negate the moment arms, so that a
+/// batch taking the generated body instead of the robot's own methods would show, and count the
+/// robot's `J` evaluations.
+struct NegatedArmsCountingJ<'a>(&'a std::cell::Cell<usize>);
 
-mod by_hand {
-    use kinegen::nalgebra::{SMatrix, SVector};
-    use kinegen::{ChainGeometry, ParallelRobot, Real};
-
-    use super::ByHand;
-
-    impl<R: ParallelRobot<N, M>, const N: usize, const M: usize> ParallelRobot<N, M> for ByHand<'_, R> {
-        fn chains(&self) -> [ChainGeometry; N] {
-            self.0.chains()
+impl Edits for NegatedArmsCountingJ<'_> {
+    fn moment_arms<T: Real, const N: usize>(&self, r: SVector<T, N>) -> SVector<T, N> {
+        -r
+    }
+    fn jacobian<T: Real, const N: usize, const M: usize>(
+        &self,
+        j: SMatrix<T, N, M>,
+        alone: bool,
+    ) -> SMatrix<T, N, M> {
+        if alone {
+            self.0.set(self.0.get() + 1);
         }
-        fn inverse_kinematics<T: Real>(&self, x: &SVector<T, M>) -> SVector<T, N> {
-            self.0.inverse_kinematics(x)
-        }
-        fn attachment_points<T: Real>(&self, x: &SVector<T, M>) -> [SVector<T, 2>; N] {
-            self.0.attachment_points(x)
-        }
-        fn passive_joints<T: Real>(&self, x: &SVector<T, M>) -> [SVector<T, 2>; N] {
-            self.0.passive_joints(x)
-        }
-        fn distal_directions<T: Real>(&self, x: &SVector<T, M>) -> [SVector<T, 2>; N] {
-            self.0.distal_directions(x)
-        }
-        fn moment_arms<T: Real>(&self, x: &SVector<T, M>) -> SVector<T, N> {
-            -self.0.moment_arms(x)
-        }
-        fn deviation_angles<T: Real>(&self, x: &SVector<T, M>) -> SVector<T, N> {
-            self.0.deviation_angles(x)
-        }
-        fn link_angles<T: Real>(&self, x: &SVector<T, M>) -> SVector<T, N> {
-            self.0.link_angles(x)
-        }
-        fn jacobian<T: Real>(&self, x: &SVector<T, M>) -> SMatrix<T, N, M> {
-            self.1.set(self.1.get() + 1);
-            self.0.jacobian(x)
-        }
-        fn hessian<T: Real>(&self, x: &SVector<T, M>) -> [SMatrix<T, N, M>; M] {
-            self.0.hessian(x)
-        }
-        fn jacobian_and_hessian<T: Real>(
-            &self,
-            x: &SVector<T, M>,
-        ) -> (SMatrix<T, N, M>, [SMatrix<T, N, M>; M]) {
-            self.0.jacobian_and_hessian(x)
-        }
-        fn distal_lines<T: Real>(&self, x: &SVector<T, M>) -> [SVector<T, 3>; N] {
-            self.0.distal_lines(x)
-        }
-        fn line_forces<T: Real>(&self, x: &SVector<T, M>, tau: &SVector<T, N>) -> SVector<T, N> {
-            self.0.line_forces(x, tau)
-        }
-        fn stiffness<T: Real>(
-            &self,
-            x: &SVector<T, M>,
-            tau: &SVector<T, N>,
-            k: &SVector<T, N>,
-        ) -> SMatrix<T, M, M> {
-            self.0.stiffness(x, tau, k)
-        }
-        fn screw_stiffness<T: Real>(
-            &self,
-            x: &SVector<T, M>,
-            tau: &SVector<T, N>,
-            k: &SVector<T, N>,
-        ) -> SMatrix<T, M, M> {
-            self.0.screw_stiffness(x, tau, k)
-        }
-        fn forward_step<T: Real>(&self, theta: &SVector<T, N>, x: &SVector<T, M>) -> SVector<T, M> {
-            self.0.forward_step(theta, x)
-        }
-        fn mass_matrix<T: Real>(&self, x: &SVector<T, M>) -> SMatrix<T, M, M> {
-            self.0.mass_matrix(x)
-        }
-        fn inverse_dynamics<T: Real>(
-            &self,
-            x: &SVector<T, M>,
-            xd: &SVector<T, M>,
-            xdd: &SVector<T, M>,
-        ) -> SVector<T, M> {
-            self.0.inverse_dynamics(x, xd, xdd)
-        }
-        fn kinetic_energy<T: Real>(&self, x: &SVector<T, M>, xd: &SVector<T, M>) -> T {
-            self.0.kinetic_energy(x, xd)
-        }
-        fn potential_energy<T: Real>(&self, x: &SVector<T, M>) -> T {
-            self.0.potential_energy(x)
-        }
+        j
     }
 }
 
@@ -236,7 +164,7 @@ mod by_hand {
 #[test]
 fn a_hand_written_robot_batches_through_its_own_methods() {
     let calls = std::cell::Cell::new(0);
-    let robot = ByHand(R1, &calls);
+    let robot = Forwarding { robot: R1, edits: NegatedArmsCountingJ(&calls) };
     let (tau, k) = (Vector3::new(50.0, 60.0, -70.0), Vector3::new(1.0e4, 1.0e4, 1.0e4));
     let poses = r1_poses(19);
     let taus = vec![tau; poses.len()];

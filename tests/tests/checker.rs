@@ -17,6 +17,7 @@ use kinegen::nalgebra::{SMatrix, SVector, Vector2, Vector3};
 use kinegen::reference::{R0, R1, R2};
 use kinegen::testing::{check_derivatives, DerivativeReport, TOLERANCE};
 use kinegen::{ChainGeometry, ParallelRobot, Real};
+use kinegen_tests::forward::{Edits, Forwarding};
 use kinegen_tests::robots::{Param3, Param4, PoseParam3, PoseParam4, PoseParam5, Reference};
 use kinegen_tests::sample::{self, SplitMix};
 
@@ -320,7 +321,8 @@ fn no_false_alarm_on_random_pose_robots_near_an_edge() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Planted bugs: a correct robot wrapped in an impl of the trait that perturbs one result.
+// Planted bugs: a correct robot wrapped in a hand-written impl of the trait that perturbs one
+// result (`kinegen_tests::forward`).
 
 /// What the wrapper changes.
 #[derive(Copy, Clone, Debug)]
@@ -337,22 +339,17 @@ enum Plant {
     JacobianAlone(f64),
 }
 
-struct Planted<R> {
-    robot: R,
-    plant: Plant,
-}
-
 fn scaled<T: Real>(v: T, rel: f64) -> T {
     v * kinegen::nalgebra::convert::<f64, T>(1.0 + rel)
 }
 
-impl<R> Planted<R> {
+impl Edits for Plant {
     fn jacobian<T: Real, const N: usize, const M: usize>(
         &self,
         mut j: SMatrix<T, N, M>,
         alone: bool,
     ) -> SMatrix<T, N, M> {
-        match self.plant {
+        match *self {
             Plant::Jacobian(rel) => j = j.map(|v| scaled(v, rel)),
             Plant::JacobianEntry(i, k, rel) => j[(i, k)] = scaled(j[(i, k)], rel),
             Plant::JacobianAlone(rel) if alone => {
@@ -371,94 +368,12 @@ impl<R> Planted<R> {
         &self,
         mut h: [SMatrix<T, N, M>; M],
     ) -> [SMatrix<T, N, M>; M] {
-        match self.plant {
+        match *self {
             Plant::Hessian(rel) => h = h.map(|m| m.map(|v| scaled(v, rel))),
             Plant::HessianEntry(k, i, p, rel) => h[k][(i, p)] = scaled(h[k][(i, p)], rel),
             _ => {}
         }
         h
-    }
-}
-
-impl<R: ParallelRobot<N, M>, const N: usize, const M: usize> ParallelRobot<N, M> for Planted<R> {
-    fn chains(&self) -> [ChainGeometry; N] {
-        self.robot.chains()
-    }
-    fn inverse_kinematics<T: Real>(&self, x: &SVector<T, M>) -> SVector<T, N> {
-        self.robot.inverse_kinematics(x)
-    }
-    fn attachment_points<T: Real>(&self, x: &SVector<T, M>) -> [SVector<T, 2>; N] {
-        self.robot.attachment_points(x)
-    }
-    fn passive_joints<T: Real>(&self, x: &SVector<T, M>) -> [SVector<T, 2>; N] {
-        self.robot.passive_joints(x)
-    }
-    fn distal_directions<T: Real>(&self, x: &SVector<T, M>) -> [SVector<T, 2>; N] {
-        self.robot.distal_directions(x)
-    }
-    fn moment_arms<T: Real>(&self, x: &SVector<T, M>) -> SVector<T, N> {
-        self.robot.moment_arms(x)
-    }
-    fn deviation_angles<T: Real>(&self, x: &SVector<T, M>) -> SVector<T, N> {
-        self.robot.deviation_angles(x)
-    }
-    fn link_angles<T: Real>(&self, x: &SVector<T, M>) -> SVector<T, N> {
-        self.robot.link_angles(x)
-    }
-    fn jacobian<T: Real>(&self, x: &SVector<T, M>) -> SMatrix<T, N, M> {
-        Planted::jacobian(self, self.robot.jacobian(x), true)
-    }
-    fn hessian<T: Real>(&self, x: &SVector<T, M>) -> [SMatrix<T, N, M>; M] {
-        Planted::hessian(self, self.robot.hessian(x))
-    }
-    fn jacobian_and_hessian<T: Real>(
-        &self,
-        x: &SVector<T, M>,
-    ) -> (SMatrix<T, N, M>, [SMatrix<T, N, M>; M]) {
-        let (j, h) = self.robot.jacobian_and_hessian(x);
-        (Planted::jacobian(self, j, false), Planted::hessian(self, h))
-    }
-    fn distal_lines<T: Real>(&self, x: &SVector<T, M>) -> [SVector<T, 3>; N] {
-        self.robot.distal_lines(x)
-    }
-    fn line_forces<T: Real>(&self, x: &SVector<T, M>, tau: &SVector<T, N>) -> SVector<T, N> {
-        self.robot.line_forces(x, tau)
-    }
-    fn stiffness<T: Real>(
-        &self,
-        x: &SVector<T, M>,
-        tau: &SVector<T, N>,
-        k: &SVector<T, N>,
-    ) -> SMatrix<T, M, M> {
-        self.robot.stiffness(x, tau, k)
-    }
-    fn screw_stiffness<T: Real>(
-        &self,
-        x: &SVector<T, M>,
-        tau: &SVector<T, N>,
-        k: &SVector<T, N>,
-    ) -> SMatrix<T, M, M> {
-        self.robot.screw_stiffness(x, tau, k)
-    }
-    fn forward_step<T: Real>(&self, theta: &SVector<T, N>, x: &SVector<T, M>) -> SVector<T, M> {
-        self.robot.forward_step(theta, x)
-    }
-    fn mass_matrix<T: Real>(&self, x: &SVector<T, M>) -> SMatrix<T, M, M> {
-        self.robot.mass_matrix(x)
-    }
-    fn inverse_dynamics<T: Real>(
-        &self,
-        x: &SVector<T, M>,
-        xd: &SVector<T, M>,
-        xdd: &SVector<T, M>,
-    ) -> SVector<T, M> {
-        self.robot.inverse_dynamics(x, xd, xdd)
-    }
-    fn kinetic_energy<T: Real>(&self, x: &SVector<T, M>, xd: &SVector<T, M>) -> T {
-        self.robot.kinetic_energy(x, xd)
-    }
-    fn potential_energy<T: Real>(&self, x: &SVector<T, M>) -> T {
-        self.robot.potential_energy(x)
     }
 }
 
@@ -476,7 +391,7 @@ fn planted_bugs_are_reported() {
         let poses = fixed_robot_poses(&robot, count, &mut Rng::new(seed));
         let xs: Vec<_> = poses.iter().map(|p| p.0).collect();
         for &plant in plants {
-            let bad = Planted { robot, plant };
+            let bad = Forwarding { robot, edits: plant };
             let report = check_derivatives(&bad, &xs);
             assert!(!report.passed(), "{name} {plant:?} went unnoticed: {report}");
             let mut caught = 0;
