@@ -89,31 +89,45 @@ fn inverse_kinematics_bit_for_bit_on_every_path() {
 
 #[test]
 fn pose_robot_batches_are_bit_for_bit_the_scalar_code() {
+    pose_batches_match(&R1, &r1_poses(23), None);
+}
+
+/// Every batched function of the pose robot `robot` at `poses` on every path, against its own
+/// scalar methods bit for bit; with `j_calls`, also that the batch's `J` evaluated the robot's
+/// `jacobian` once per pose (`j_calls` counting them).
+fn pose_batches_match<R: ParallelRobot<3, 3>>(
+    robot: &R,
+    poses: &[Vector3<f64>],
+    j_calls: Option<&std::cell::Cell<usize>>,
+) {
     let (tau, k) = (Vector3::new(50.0, 60.0, -70.0), Vector3::new(1.0e4, 1.0e4, 1.0e4));
-    let poses = r1_poses(23);
     let taus = vec![tau; poses.len()];
     for batch in paths() {
+        let mut theta = vec![Vector3::zeros(); poses.len()];
+        let mut r = vec![Vector3::zeros(); poses.len()];
         let mut j = vec![Matrix3::zeros(); poses.len()];
         let mut jh = vec![(Matrix3::zeros(), [Matrix3::zeros(); 3]); poses.len()];
         let mut ks = vec![Matrix3::zeros(); poses.len()];
-        let mut theta = vec![Vector3::zeros(); poses.len()];
-        let mut r = vec![Vector3::zeros(); poses.len()];
-        batch.inverse_kinematics(&R1, &poses, &mut theta).unwrap();
-        batch.moment_arms(&R1, &poses, &mut r).unwrap();
-        batch.jacobians(&R1, &poses, &mut j).unwrap();
-        batch.jacobians_and_hessians(&R1, &poses, &mut jh).unwrap();
-        batch.stiffnesses(&R1, &poses, &taus, &k, &mut ks).unwrap();
+        batch.inverse_kinematics(robot, poses, &mut theta).unwrap();
+        batch.moment_arms(robot, poses, &mut r).unwrap();
+        j_calls.inspect(|c| c.set(0));
+        batch.jacobians(robot, poses, &mut j).unwrap();
+        if let Some(c) = j_calls {
+            assert_eq!(c.get(), poses.len(), "J evaluations ({:?})", batch.simd());
+        }
+        batch.jacobians_and_hessians(robot, poses, &mut jh).unwrap();
+        batch.stiffnesses(robot, poses, &taus, &k, &mut ks).unwrap();
         for (p, x) in poses.iter().enumerate() {
             let what = format!("at {x:?} ({:?})", batch.simd());
-            assert!(same(&theta[p], &R1.inverse_kinematics(x)), "θ {what}");
-            assert!(same(&r[p], &R1.moment_arms(x)), "r {what}");
-            assert!(same(&j[p], &R1.jacobian(x)), "J {what}");
-            let (sj, sh) = R1.jacobian_and_hessian(x);
+            assert!(same(&theta[p], &robot.inverse_kinematics(x)), "θ {what}");
+            assert!(same(&r[p], &robot.moment_arms(x)), "r {what}");
+            assert!(same(&j[p], &robot.jacobian(x)), "J {what}");
+            let (sj, sh) = robot.jacobian_and_hessian(x);
             assert!(same(&jh[p].0, &sj), "J of J+H {what}");
             for (d, (b, s)) in jh[p].1.iter().zip(&sh).enumerate() {
                 assert!(same(b, s), "H_{d} {what}");
             }
-            assert!(same(&ks[p], &R1.stiffness(x, &tau, &k)), "K {what}");
+            assert!(same(&ks[p], &robot.stiffness(x, &tau, &k)), "K {what}");
         }
     }
 }
@@ -165,33 +179,5 @@ impl Edits for NegatedArmsCountingJ<'_> {
 fn a_hand_written_robot_batches_through_its_own_methods() {
     let calls = std::cell::Cell::new(0);
     let robot = Forwarding { robot: R1, edits: NegatedArmsCountingJ(&calls) };
-    let (tau, k) = (Vector3::new(50.0, 60.0, -70.0), Vector3::new(1.0e4, 1.0e4, 1.0e4));
-    let poses = r1_poses(19);
-    let taus = vec![tau; poses.len()];
-    for batch in paths() {
-        let mut theta = vec![Vector3::zeros(); poses.len()];
-        let mut r = vec![Vector3::zeros(); poses.len()];
-        let mut j = vec![Matrix3::zeros(); poses.len()];
-        let mut jh = vec![(Matrix3::zeros(), [Matrix3::zeros(); 3]); poses.len()];
-        let mut ks = vec![Matrix3::zeros(); poses.len()];
-        batch.inverse_kinematics(&robot, &poses, &mut theta).unwrap();
-        batch.moment_arms(&robot, &poses, &mut r).unwrap();
-        calls.set(0);
-        batch.jacobians(&robot, &poses, &mut j).unwrap();
-        assert_eq!(calls.get(), poses.len(), "J evaluations ({:?})", batch.simd());
-        batch.jacobians_and_hessians(&robot, &poses, &mut jh).unwrap();
-        batch.stiffnesses(&robot, &poses, &taus, &k, &mut ks).unwrap();
-        for (p, x) in poses.iter().enumerate() {
-            let what = format!("at {x:?} ({:?})", batch.simd());
-            assert!(same(&theta[p], &robot.inverse_kinematics(x)), "θ {what}");
-            assert!(same(&r[p], &robot.moment_arms(x)), "r {what}");
-            assert!(same(&j[p], &robot.jacobian(x)), "J {what}");
-            let (sj, sh) = robot.jacobian_and_hessian(x);
-            assert!(same(&jh[p].0, &sj), "J of J+H {what}");
-            for (d, (b, s)) in jh[p].1.iter().zip(&sh).enumerate() {
-                assert!(same(b, s), "H_{d} {what}");
-            }
-            assert!(same(&ks[p], &robot.stiffness(x, &tau, &k)), "K {what}");
-        }
-    }
+    pose_batches_match(&robot, &r1_poses(19), Some(&calls));
 }
