@@ -24,6 +24,20 @@ use nalgebra::SVector;
 use super::{scalar, Kernel, Segments};
 use crate::__private::{Arith, Lanes};
 
+/// The four arithmetic operators of a lane type, each one intrinsic.
+macro_rules! binary {
+    ($name:ident: $($trait:ident $method:ident $op:ident),*) => {$(
+        impl $trait for $name {
+            type Output = $name;
+            #[inline(always)]
+            fn $method(self, b: $name) -> $name {
+                // SAFETY: see the module documentation: only reached with the features enabled.
+                $name(unsafe { $op(self.0, b.0) })
+            }
+        }
+    )*};
+}
+
 macro_rules! lanes {
     ($(#[$doc:meta])* $name:ident($reg:ty, $n:literal): $set1:ident, $add:ident, $sub:ident,
      $mul:ident, $div:ident, $sqrt:ident, $xor:ident) => {
@@ -66,47 +80,13 @@ macro_rules! lanes {
             }
         }
 
-        impl Add for $name {
-            type Output = $name;
-            #[inline(always)]
-            fn add(self, b: $name) -> $name {
-                // SAFETY: see the module documentation: only reached with the features enabled.
-                $name(unsafe { $add(self.0, b.0) })
-            }
-        }
-
-        impl Sub for $name {
-            type Output = $name;
-            #[inline(always)]
-            fn sub(self, b: $name) -> $name {
-                // SAFETY: as for `add`.
-                $name(unsafe { $sub(self.0, b.0) })
-            }
-        }
-
-        impl Mul for $name {
-            type Output = $name;
-            #[inline(always)]
-            fn mul(self, b: $name) -> $name {
-                // SAFETY: as for `add`.
-                $name(unsafe { $mul(self.0, b.0) })
-            }
-        }
-
-        impl Div for $name {
-            type Output = $name;
-            #[inline(always)]
-            fn div(self, b: $name) -> $name {
-                // SAFETY: as for `add`.
-                $name(unsafe { $div(self.0, b.0) })
-            }
-        }
+        binary!($name: Add add $add, Sub sub $sub, Mul mul $mul, Div div $div);
 
         impl Neg for $name {
             type Output = $name;
             #[inline(always)]
             fn neg(self) -> $name {
-                // SAFETY: as for `add`. Flipping the sign bit is what `-x` does to an `f64`.
+                // SAFETY: as for the operators. Flipping the sign bit is what `-x` does to an `f64`.
                 $name(unsafe { $xor(self.0, $set1(-0.0)) })
             }
         }
@@ -114,7 +94,7 @@ macro_rules! lanes {
         impl Arith for $name {
             #[inline(always)]
             fn constant(v: f64) -> $name {
-                // SAFETY: as for `add`.
+                // SAFETY: as for the operators.
                 $name(unsafe { $set1(v) })
             }
             #[inline(always)]
@@ -123,7 +103,7 @@ macro_rules! lanes {
             }
             #[inline(always)]
             fn sqrt(self) -> $name {
-                // SAFETY: as for `add`.
+                // SAFETY: as for the operators.
                 $name(unsafe { $sqrt(self.0) })
             }
             #[inline(always)]
