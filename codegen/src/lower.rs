@@ -54,6 +54,23 @@ pub enum Instr {
     Cos(Operand),
 }
 
+impl Instr {
+    /// The operands, in order (one or two).
+    pub fn operands(&self) -> impl Iterator<Item = Operand> {
+        let (a, b) = match *self {
+            Instr::Add(a, b)
+            | Instr::Sub(a, b)
+            | Instr::Mul(a, b)
+            | Instr::Div(a, b)
+            | Instr::Atan2(a, b) => (a, Some(b)),
+            Instr::Neg(a) | Instr::Recip(a) | Instr::Sqrt(a) | Instr::Sin(a) | Instr::Cos(a) => {
+                (a, None)
+            }
+        };
+        core::iter::once(a).chain(b)
+    }
+}
+
 /// Operation counts of a generated method's straight-line body, per kind. Divisions include reciprocals; transcendental
 /// calls are `atan2`, `sin` and `cos`.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]

@@ -247,21 +247,9 @@ mod tests {
     /// Whether instruction `i` of `program` reads, directly or through others, a square root.
     fn waits_for_a_root(program: &crate::lower::Program, i: usize) -> bool {
         use crate::lower::{Instr, Operand};
-        let operands = |ins: &Instr| -> Vec<Operand> {
-            match *ins {
-                Instr::Add(a, b)
-                | Instr::Sub(a, b)
-                | Instr::Mul(a, b)
-                | Instr::Div(a, b)
-                | Instr::Atan2(a, b) => vec![a, b],
-                Instr::Neg(a) | Instr::Recip(a) | Instr::Sqrt(a) | Instr::Sin(a) | Instr::Cos(a) => {
-                    vec![a]
-                }
-            }
-        };
-        operands(&program.instrs[i]).into_iter().any(|o| match o {
+        program.instrs[i].operands().any(|o| match o {
             Operand::Temp(t) => {
-                matches!(program.instrs[t], crate::lower::Instr::Sqrt(_)) || waits_for_a_root(program, t)
+                matches!(program.instrs[t], Instr::Sqrt(_)) || waits_for_a_root(program, t)
             }
             _ => false,
         })

@@ -184,7 +184,7 @@ impl Tape {
         // The last instruction reading each temporary; an output lives to the end.
         let mut last_use = vec![0usize; program.instrs.len()];
         for (i, instr) in program.instrs.iter().enumerate() {
-            for o in operands(instr) {
+            for o in instr.operands() {
                 if let Operand::Temp(t) = o {
                     last_use[t] = i;
                 }
@@ -220,7 +220,7 @@ impl Tape {
             };
             // Operands are read before the result is written, so a slot whose last reader is
             // this instruction may take the result.
-            for o in operands(instr) {
+            for o in instr.operands() {
                 if let Operand::Temp(t) = o {
                     if last_use[t] == i && !free.contains(&slot_of[t]) {
                         free.push(slot_of[t]);
@@ -242,20 +242,6 @@ impl Tape {
         let outputs = program.outputs.iter().map(|o| src(*o, &slot_of)).collect();
         Tape { ops, outputs, inputs: inputs.len(), slots }
     }
-}
-
-fn operands(instr: &Instr) -> impl Iterator<Item = Operand> {
-    let (a, b) = match *instr {
-        Instr::Add(a, b)
-        | Instr::Sub(a, b)
-        | Instr::Mul(a, b)
-        | Instr::Div(a, b)
-        | Instr::Atan2(a, b) => (a, Some(b)),
-        Instr::Neg(a) | Instr::Recip(a) | Instr::Sqrt(a) | Instr::Sin(a) | Instr::Cos(a) => {
-            (a, None)
-        }
-    };
-    std::iter::once(a).chain(b)
 }
 
 /// The declared geometry of one chain of an [`Interpreted`] robot.
