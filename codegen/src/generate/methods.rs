@@ -22,6 +22,30 @@ pub enum Args {
     PoseVelocityAcceleration,
 }
 
+/// The length of a vector argument: the chain count `N` or the task dimension `M`.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Dim {
+    /// `N`, one entry per chain.
+    Chains,
+    /// `M`, one entry per task coordinate.
+    Task,
+}
+
+impl Args {
+    /// Every argument after `&self`, in order: its name and its vector length.
+    pub fn params(self) -> &'static [(&'static str, Dim)] {
+        use Dim::{Chains, Task};
+        match self {
+            Args::Pose => &[("x", Task)],
+            Args::Torques => &[("x", Task), ("tau", Chains)],
+            Args::TorquesAndStiffnesses => &[("x", Task), ("tau", Chains), ("k", Chains)],
+            Args::AnglesThenPose => &[("theta", Chains), ("x", Task)],
+            Args::PoseVelocity => &[("x", Task), ("xd", Task)],
+            Args::PoseVelocityAcceleration => &[("x", Task), ("xd", Task), ("xdd", Task)],
+        }
+    }
+}
+
 /// What a method returns, so the emitter can build the value from the program's outputs.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub enum Shape {

@@ -8,7 +8,7 @@ mod parameters;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
-pub use methods::{Args, Method, Shape, METHODS};
+pub use methods::{Args, Dim, Method, Shape, METHODS};
 #[cfg(feature = "internals")]
 pub use parameters::parameter_programs;
 
@@ -135,22 +135,14 @@ impl Context {
     ) -> TokenStream {
         let (n, m) = (&self.n, &self.m);
         let (vector, matrix) = (self.vector(), self.matrix());
-        let arg = |name: &str| if used { format_ident!("{name}") } else { format_ident!("_{name}") };
-        let (x, tau, k, theta) = (arg("x"), arg("tau"), arg("k"), arg("theta"));
-        let (xd, xdd) = (arg("xd"), arg("xdd"));
-        let pose = quote!(#x: &#vector<T, #m>);
-        let args = match method.args {
-            Args::Pose => pose,
-            Args::Torques => quote!(#pose, #tau: &#vector<T, #n>),
-            Args::TorquesAndStiffnesses => {
-                quote!(#pose, #tau: &#vector<T, #n>, #k: &#vector<T, #n>)
-            }
-            Args::AnglesThenPose => quote!(#theta: &#vector<T, #n>, #pose),
-            Args::PoseVelocity => quote!(#pose, #xd: &#vector<T, #m>),
-            Args::PoseVelocityAcceleration => {
-                quote!(#pose, #xd: &#vector<T, #m>, #xdd: &#vector<T, #m>)
-            }
-        };
+        let args = method.args.params().iter().map(|&(name, dim)| {
+            let name = if used { format_ident!("{name}") } else { format_ident!("_{name}") };
+            let len = match dim {
+                Dim::Chains => n,
+                Dim::Task => m,
+            };
+            quote!(#name: &#vector<T, #len>)
+        });
         let ret = match method.shape {
             Shape::Vector => quote!(#vector<T, #n>),
             Shape::Points => quote!([#vector<T, 2>; #n]),
@@ -162,19 +154,13 @@ impl Context {
             Shape::Pose => quote!(#vector<T, #m>),
             Shape::Scalar => quote!(T),
         };
-        quote!(fn #name<T: #bound>(&self, #args) -> #ret)
+        quote!(fn #name<T: #bound>(&self, #(#args),*) -> #ret)
     }
 
     /// The argument names of `method`, for a call that forwards them.
     fn forwarded(method: &Method) -> TokenStream {
-        match method.args {
-            Args::Pose => quote!(x),
-            Args::Torques => quote!(x, tau),
-            Args::TorquesAndStiffnesses => quote!(x, tau, k),
-            Args::AnglesThenPose => quote!(theta, x),
-            Args::PoseVelocity => quote!(x, xd),
-            Args::PoseVelocityAcceleration => quote!(x, xd, xdd),
-        }
+        let names = method.args.params().iter().map(|(name, _)| format_ident!("{name}"));
+        quote!(#(#names),*)
     }
 
     /// A `rows×cols` matrix from row-major `vals`, built with `From` by its full path.
