@@ -8,7 +8,8 @@ mod parameters;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
-pub use methods::{Args, Dim, Method, Shape, METHODS};
+pub use methods::{Args, Method, Shape, METHODS};
+use methods::Dim;
 #[cfg(feature = "internals")]
 pub use parameters::parameter_programs;
 
