@@ -8,8 +8,11 @@ mod parameters;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
-pub use methods::{Args, Method, Shape, METHODS};
 use methods::Dim;
+// The interpreted tape (`build`) picks each method's inputs by its `Args`.
+#[cfg(any(feature = "build", feature = "internals"))]
+pub use methods::Args;
+pub use methods::{Method, Shape, METHODS};
 #[cfg(feature = "internals")]
 pub use parameters::parameter_programs;
 
