@@ -8,8 +8,8 @@
 # `r1none` loop (`r1none:x4` for lanes), R0's against `none` (`none:x4`).
 #
 # BIN overrides the binary (default $CARGO_TARGET_DIR/release/callgrind_loop, or target/…; built if
-# missing). METHOD is one of callgrind_loop's (gen, x4, batch, loop, wf, wfloop, dual, cd, hand,
-# fused); `wf` is wrenfold's generated code and `wfloop` the same in a plain loop (j, jh, k only).
+# missing). METHOD is one of callgrind_loop's (gen, x4, batch, entries, loop, wf, wfloop, dual, cd,
+# hand, fused); `entries` is the batch by entry, `wf` is wrenfold's generated code and `wfloop` the same in a plain loop (j, jh, k only).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 reps=${1:-100}

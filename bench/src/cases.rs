@@ -24,8 +24,8 @@ use serde::Serialize;
 use crate::limits::LimitsInputs;
 use crate::robot::{self, LoadedR0, LoadedR1, Reference, R1};
 use crate::slice_cases::{
-    ik_batch, ik_loop, j_batch, j_loop, j_wfloop, jh_batch, jh_loop, jh_wfloop, k_batch, k_loop,
-    k_wfloop,
+    ik_batch, ik_entries, ik_loop, j_batch, j_entries, j_loop, j_wfloop, jh_batch, jh_entries,
+    jh_loop, jh_wfloop, k_batch, k_entries, k_loop, k_wfloop,
 };
 use crate::{diff, dual, hand, wrenfold};
 
@@ -120,6 +120,10 @@ pub enum Method {
     /// the widest path detected at run time (AVX2 on this machine, without `RUSTFLAGS`), into a
     /// preallocated slice; timed per pose.
     Batch,
+    /// [`Method::Batch`] with the results stored by entry (`Batch::jacobians_by_entry` and its
+    /// siblings: entry `e` of pose `p` at `e · poses + p`), so that the lanes are stored as they
+    /// are, without moving each pose's entries into its own matrices; timed per pose.
+    BatchByEntry,
     /// A plain `for` loop over the poses calling the generated `f64` method and writing each
     /// result into a preallocated slice, as a user's own sweep would. Nothing stands between two
     /// calls, so the compiler may interleave them or vectorise the loop across poses (it does,
@@ -142,10 +146,11 @@ pub enum Method {
 
 impl Method {
     /// Every method, in column order.
-    pub const ALL: [Method; 10] = [
+    pub const ALL: [Method; 11] = [
         Method::Generated,
         Method::GeneratedX4,
         Method::Batch,
+        Method::BatchByEntry,
         Method::Loop,
         Method::Wrenfold,
         Method::WrenfoldLoop,
@@ -155,13 +160,14 @@ impl Method {
         Method::HandFused,
     ];
 
-    /// The short name (`gen`, `x4`, `batch`, `loop`, `wf`, `wfloop`, `dual`, `cd`, `hand`,
+    /// The short name (`gen`, `x4`, `batch`, `entries`, `loop`, `wf`, `wfloop`, `dual`, `cd`, `hand`,
     /// `fused`), the callgrind loop's suffix.
     pub fn name(self) -> &'static str {
         match self {
             Method::Generated => "gen",
             Method::GeneratedX4 => "x4",
             Method::Batch => "batch",
+            Method::BatchByEntry => "entries",
             Method::Loop => "loop",
             Method::Wrenfold => "wf",
             Method::WrenfoldLoop => "wfloop",
@@ -178,6 +184,7 @@ impl Method {
             Method::Generated => "kinegen f64",
             Method::GeneratedX4 => "kinegen f64x4",
             Method::Batch => "kinegen batch",
+            Method::BatchByEntry => "batch by entry",
             Method::Loop => "kinegen loop",
             Method::Wrenfold => "wrenfold",
             Method::WrenfoldLoop => "wrenfold loop",
@@ -510,11 +517,13 @@ pub fn cases() -> Vec<Case> {
         case(F::Ik, M::Generated, ik_generated as fn(&Inputs)),
         case(F::Ik, M::GeneratedX4, ik_x4),
         case(F::Ik, M::Batch, ik_batch),
+        case(F::Ik, M::BatchByEntry, ik_entries),
         case(F::Ik, M::Loop, ik_loop),
         case(F::Ik, M::Hand, ik_hand),
         case(F::J, M::Generated, j_generated),
         case(F::J, M::GeneratedX4, j_x4),
         case(F::J, M::Batch, j_batch),
+        case(F::J, M::BatchByEntry, j_entries),
         case(F::J, M::Loop, j_loop),
         case(F::J, M::Wrenfold, j_wf),
         case(F::J, M::WrenfoldLoop, j_wfloop),
@@ -525,6 +534,7 @@ pub fn cases() -> Vec<Case> {
         case(F::Jh, M::Generated, jh_generated),
         case(F::Jh, M::GeneratedX4, jh_x4),
         case(F::Jh, M::Batch, jh_batch),
+        case(F::Jh, M::BatchByEntry, jh_entries),
         case(F::Jh, M::Loop, jh_loop),
         case(F::Jh, M::Wrenfold, jh_wf),
         case(F::Jh, M::WrenfoldLoop, jh_wfloop),
@@ -533,6 +543,7 @@ pub fn cases() -> Vec<Case> {
         case(F::K, M::Generated, k_generated),
         case(F::K, M::GeneratedX4, k_x4),
         case(F::K, M::Batch, k_batch),
+        case(F::K, M::BatchByEntry, k_entries),
         case(F::K, M::Loop, k_loop),
         case(F::K, M::Wrenfold, k_wf),
         case(F::K, M::WrenfoldLoop, k_wfloop),

@@ -9,7 +9,7 @@ use serde::Serialize;
 use serde_json::Value;
 
 /// The methods compared: kinegen's own (the alternatives are not what a build flag is about).
-const METHODS: [&str; 4] = ["generated", "generated-x4", "batch", "loop"];
+const METHODS: [&str; 5] = ["generated", "generated-x4", "batch", "batch-by-entry", "loop"];
 
 /// One kinegen cell in both builds.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -18,7 +18,7 @@ pub struct ComparedCell {
     pub robot: String,
     /// The function's name in the report (`j`, `jh`, `k`, …).
     pub function: String,
-    /// `generated`, `generated-x4`, `batch` or `loop`.
+    /// `generated`, `generated-x4`, `batch`, `batch-by-entry` or `loop`.
     pub method: String,
     /// The fastest median of the first build's reports, ns.
     pub first_ns: f64,

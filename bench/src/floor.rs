@@ -52,6 +52,8 @@ pub struct FloorRow {
     pub scalar_ns: f64,
     /// `kinegen::batch`, ns per pose (from the timing table).
     pub batch_ns: f64,
+    /// `kinegen::batch` by entry, ns per pose (from the timing table).
+    pub by_entry_ns: f64,
 }
 
 /// The floor section of the report.

@@ -249,6 +249,7 @@ fn floor_section(rows: &[Row], counts: &[OpCount], options: &Options) -> floor::
                 widest_ns,
                 scalar_ns: ns(Method::Generated),
                 batch_ns: ns(Method::Batch),
+                by_entry_ns: ns(Method::BatchByEntry),
             })
         })
         .collect();

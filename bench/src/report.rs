@@ -458,14 +458,28 @@ impl fmt::Display for FloorSection {
         )?;
         writeln!(
             f,
-            "  {:<10}{:>6}{:>6}{:>10}{:>10}{:>14}{:>15}",
-            "function", "sqrt", "div", "1 lane", "widest", "kinegen f64", "kinegen batch"
+            "  {:<10}{:>6}{:>6}{:>10}{:>10}{:>14}{:>15}{:>16}",
+            "function",
+            "sqrt",
+            "div",
+            "1 lane",
+            "widest",
+            "kinegen f64",
+            "kinegen batch",
+            "batch by entry"
         )?;
         for r in &self.rows {
             writeln!(
                 f,
-                "  {:<10}{:>6}{:>6}{:>10.1}{:>10.1}{:>14.1}{:>15.1}",
-                r.function, r.sqrt, r.div, r.one_lane_ns, r.widest_ns, r.scalar_ns, r.batch_ns
+                "  {:<10}{:>6}{:>6}{:>10.1}{:>10.1}{:>14.1}{:>15.1}{:>16.1}",
+                r.function,
+                r.sqrt,
+                r.div,
+                r.one_lane_ns,
+                r.widest_ns,
+                r.scalar_ns,
+                r.batch_ns,
+                r.by_entry_ns
             )?;
         }
         Ok(())

@@ -34,6 +34,21 @@ struct BatchOut {
     k: Vec<Matrix2<f64>>,
 }
 
+thread_local! {
+    /// The output of the batch by entry, allocated once, apart from [`BATCH_OUT`] so that the
+    /// other sweeps' instruction counts do not include zeroing it.
+    static FLAT_OUT: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Runs `f` on the output by entry, sized to `len`.
+fn with_flat_out(len: usize, f: impl FnOnce(&mut [f64])) {
+    FLAT_OUT.with(|b| {
+        let mut b = b.borrow_mut();
+        b.resize(len, 0.0);
+        f(&mut b);
+    });
+}
+
 /// Runs `f` on the output buffers, each sized to `n`.
 fn with_batch_out(n: usize, f: impl FnOnce(&mut BatchOut)) {
     BATCH_OUT.with(|b| {
@@ -82,6 +97,46 @@ pub fn k_batch(inp: &Inputs) {
         let (poses, taus, k) = (black_box(&inp.poses), black_box(&inp.taus), black_box(&inp.k));
         black_box(Batch::new().stiffnesses(&Reference, poses, taus, k, &mut o.k)).ok();
         black_box(&o.k);
+    });
+}
+
+/// `θ` of every pose by [`Batch::new`], by entry.
+#[inline(never)]
+pub fn ik_entries(inp: &Inputs) {
+    with_flat_out(3 * inp.poses.len(), |out| {
+        let poses = black_box(&inp.poses);
+        black_box(Batch::new().inverse_kinematics_by_entry(&Reference, poses, out)).ok();
+        black_box(out);
+    });
+}
+
+/// `J` of every pose by [`Batch::new`], by entry.
+#[inline(never)]
+pub fn j_entries(inp: &Inputs) {
+    with_flat_out(6 * inp.poses.len(), |out| {
+        let poses = black_box(&inp.poses);
+        black_box(Batch::new().jacobians_by_entry(&Reference, poses, out)).ok();
+        black_box(out);
+    });
+}
+
+/// `J` and `H` of every pose by [`Batch::new`], by entry.
+#[inline(never)]
+pub fn jh_entries(inp: &Inputs) {
+    with_flat_out(18 * inp.poses.len(), |out| {
+        let poses = black_box(&inp.poses);
+        black_box(Batch::new().jacobians_and_hessians_by_entry(&Reference, poses, out)).ok();
+        black_box(out);
+    });
+}
+
+/// `K` of every pose by [`Batch::new`], by entry, each pose with the same `τ`.
+#[inline(never)]
+pub fn k_entries(inp: &Inputs) {
+    with_flat_out(4 * inp.poses.len(), |out| {
+        let (poses, taus, k) = (black_box(&inp.poses), black_box(&inp.taus), black_box(&inp.k));
+        black_box(Batch::new().stiffnesses_by_entry(&Reference, poses, taus, k, out)).ok();
+        black_box(out);
     });
 }
 

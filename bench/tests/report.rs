@@ -10,13 +10,13 @@ fn quick_report_has_every_row_and_cell() {
     assert_eq!(report.poses, 360);
     assert_eq!(report.rows.len(), Function::ALL.len());
     let cells = |f| report.row(f).expect("row").cells.len();
-    // IK: kinegen f64, f64x4, batch and loop, and the hand-written trig.
-    assert_eq!(cells(Function::Ik), 5);
-    // J, J+H, K: kinegen f64, f64x4, batch and loop, wrenfold per call and in the loop, num-dual,
-    // central diff (+ two hand Js).
-    assert_eq!(cells(Function::J), 10);
-    assert_eq!(cells(Function::Jh), 8);
-    assert_eq!(cells(Function::K), 8);
+    // IK: kinegen f64, f64x4, batch, batch by entry and loop, and the hand-written trig.
+    assert_eq!(cells(Function::Ik), 6);
+    // J, J+H, K: kinegen f64, f64x4, batch, batch by entry and loop, wrenfold per call and in
+    // the loop, num-dual, central diff (+ two hand Js).
+    assert_eq!(cells(Function::J), 11);
+    assert_eq!(cells(Function::Jh), 9);
+    assert_eq!(cells(Function::K), 9);
     assert_eq!(cells(Function::MinMax), 2);
     assert_eq!(cells(Function::ForwardStep), 2);
     assert_eq!(cells(Function::Modes), 1);
@@ -32,6 +32,7 @@ fn quick_report_has_every_row_and_cell() {
     for needle in [
         "kinegen f64x4",
         "kinegen batch",
+        "batch by entry",
         "kinegen loop",
         "wrenfold",
         "wrenfold loop",
@@ -64,6 +65,7 @@ fn quick_report_has_every_row_and_cell() {
         let row = report.row(function).expect("row");
         assert_eq!(r.scalar_ns, row.cell(Method::Generated).expect("generated").ns);
         assert_eq!(r.batch_ns, row.cell(Method::Batch).expect("batch").ns);
+        assert_eq!(r.by_entry_ns, row.cell(Method::BatchByEntry).expect("by entry").ns);
         if cfg!(target_arch = "x86_64") {
             for ns in [r.one_lane_ns, r.widest_ns] {
                 assert!(ns > 0.0 && ns.is_finite(), "{r:?}");

@@ -137,12 +137,84 @@ fn mismatched_slices_are_an_error_and_write_nothing() {
     let poses = r0_poses(5);
     let mut j = vec![Matrix3x2::repeat(7.0); 4];
     let err = Batch::new().jacobians(&R0, &poses, &mut j).unwrap_err();
-    assert_eq!(err, LengthMismatch { poses: 5, other: 4 });
+    assert_eq!(err, LengthMismatch { poses: 5, expected: 5, other: 4 });
     assert!(j.iter().all(|m| m == &Matrix3x2::repeat(7.0)));
     let mut ks = vec![Matrix2::zeros(); 5];
     let taus = vec![Vector3::zeros(); 6];
     let err = Batch::new().stiffnesses(&R0, &poses, &taus, &Vector3::zeros(), &mut ks);
-    assert_eq!(err, Err(LengthMismatch { poses: 5, other: 6 }));
+    assert_eq!(err, Err(LengthMismatch { poses: 5, expected: 5, other: 6 }));
+    // By entry: `J` of R0 has six entries per pose, so five poses need thirty.
+    let mut flat = vec![7.0; 29];
+    let err = Batch::new().jacobians_by_entry(&R0, &poses, &mut flat);
+    assert_eq!(err, Err(LengthMismatch { poses: 5, expected: 30, other: 29 }));
+    assert!(flat.iter().all(|&v| v == 7.0));
+    let mut flat = vec![7.0; 5 * 18 + 1];
+    let err = Batch::new().jacobians_and_hessians_by_entry(&R0, &poses, &mut flat);
+    assert_eq!(err, Err(LengthMismatch { poses: 5, expected: 90, other: 91 }));
+    let mut flat = vec![7.0; 20];
+    let err = Batch::new().stiffnesses_by_entry(&R0, &poses, &taus, &Vector3::zeros(), &mut flat);
+    assert_eq!(err, Err(LengthMismatch { poses: 5, expected: 5, other: 6 }), "τ checked too");
+    assert!(flat.iter().all(|&v| v == 7.0));
+}
+
+/// Bit-for-bit, NaN matching NaN, for single entries.
+fn same_entry(a: f64, b: f64) -> bool {
+    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
+}
+
+/// The outputs by entry of `robot` at `poses` on every path hold the scalar methods' results
+/// bit for bit, each entry where the batch's documentation puts it (the index formulas below are
+/// the documented ones, not the implementation's).
+fn by_entry_matches<R: ParallelRobot<N, M>, const N: usize, const M: usize>(
+    robot: &R,
+    poses: &[SVector<f64, M>],
+) {
+    let n = poses.len();
+    let k = SVector::<f64, N>::from_fn(|i, _| 1.0e4 + 1.0e3 * i as f64);
+    let taus: Vec<_> = (0..n)
+        .map(|p| SVector::<f64, N>::from_fn(|i, _| 40.0 * (i as f64 - 1.0) + p as f64))
+        .collect();
+    for batch in paths() {
+        let (mut theta, mut j) = (vec![f64::NAN; N * n], vec![f64::NAN; N * M * n]);
+        let mut jh = vec![f64::NAN; N * M * (M + 1) * n];
+        let mut ks = vec![f64::NAN; M * M * n];
+        batch.inverse_kinematics_by_entry(robot, poses, &mut theta).unwrap();
+        batch.jacobians_by_entry(robot, poses, &mut j).unwrap();
+        batch.jacobians_and_hessians_by_entry(robot, poses, &mut jh).unwrap();
+        batch.stiffnesses_by_entry(robot, poses, &taus, &k, &mut ks).unwrap();
+        for (p, x) in poses.iter().enumerate() {
+            let what = |e: &str| format!("{e} at pose {p} of {n} ({:?})", batch.simd());
+            let t = robot.inverse_kinematics(x);
+            for i in 0..N {
+                assert!(same_entry(theta[i * n + p], t[i]), "{}", what(&format!("θ_{i}")));
+            }
+            let (sj, sh) = robot.jacobian_and_hessian(x);
+            let sk = robot.stiffness(x, &taus[p], &k);
+            for (i, c) in (0..N).flat_map(|i| (0..M).map(move |c| (i, c))) {
+                let e = c * N + i;
+                assert!(same_entry(j[e * n + p], sj[(i, c)]), "{}", what(&format!("J{i}{c}")));
+                assert!(same_entry(jh[e * n + p], sj[(i, c)]), "{}", what(&format!("J+H J{i}{c}")));
+                for (d, h) in sh.iter().enumerate() {
+                    let e = (d + 1) * N * M + e;
+                    assert!(same_entry(jh[e * n + p], h[(i, c)]), "{}", what(&format!("H{d}")));
+                }
+            }
+            for (i, c) in (0..M).flat_map(|i| (0..M).map(move |c| (i, c))) {
+                let e = c * M + i;
+                assert!(same_entry(ks[e * n + p], sk[(i, c)]), "{}", what(&format!("K{i}{c}")));
+            }
+        }
+    }
+}
+
+/// Lengths on both sides of every lane count and tail, for the point robot (whose `J+H` is a
+/// pair of a matrix and an array) and the pose robot.
+#[test]
+fn by_entry_outputs_put_every_scalar_result_where_documented() {
+    for n in [0, 1, 3, 4, 5, 8, 9, 17, 64] {
+        by_entry_matches(&R0, &r0_poses(n));
+        by_entry_matches(&R1, &r1_poses(n));
+    }
 }
 
 #[test]

@@ -3,7 +3,7 @@
 //!
 //! FUNCTION is `ik`, `j`, `jh`, `k`, `minmax`, `fwd`, `modes`, or `none` (the loop with no call,
 //! to subtract) for R0; `r1j`, `r1jh`, `r1k`, `r1fwd`, `r1modes` or `r1none` for R1 (task
-//! "pose", its own 360 poses). METHOD is `gen` (the default), `x4`, `batch`, `loop`, `wf`,
+//! "pose", its own 360 poses). METHOD is `gen` (the default), `x4`, `batch`, `entries`, `loop`, `wf`,
 //! `wfloop`, `dual`, `cd`, `hand` or `fused` (R1: `gen`, `x4`, and `cd` for `r1jh`; `modes` only
 //! `gen`).
 //! Instructions per evaluation = (Ir(FUNCTION) − Ir(none)) / (360 · REPS); for `x4` subtract
@@ -18,7 +18,7 @@ fn main() -> ExitCode {
     let usage = || {
         eprintln!(
             "usage: callgrind_loop FUNCTION[:METHOD] REPS\n  FUNCTION: ik j jh k minmax fwd \
-             modes none (R0) | r1j r1jh r1k r1fwd r1modes r1none (R1)\n  METHOD: gen x4 batch loop wf \
+             modes none (R0) | r1j r1jh r1k r1fwd r1modes r1none (R1)\n  METHOD: gen x4 batch entries loop wf \
              wfloop dual cd hand fused"
         );
         ExitCode::FAILURE

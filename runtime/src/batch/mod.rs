@@ -24,6 +24,34 @@
 //! matrices) or its body is short (`J`). The README's performance section has the measured
 //! times of all three.
 //!
+//! # Outputs by entry
+//!
+//! Moving four poses' results from lanes into four matrices takes shuffles, which compete with
+//! the arithmetic for the same execution port. The `*_by_entry` functions skip them: they store
+//! each entry of every pose contiguously (a structure of arrays), entry `e` of pose `p` at
+//! `out[e · poses.len() + p]`, so that one lane value is one store. The entries of a result are
+//! numbered as its matrices store them, column by column (nalgebra's order), and for `J` and `H`
+//! the entries of `J` come first, then those of `H_0`, `H_1`, …. This is the layout to pick when
+//! the results feed another batch computation, a plot or a columnar file rather than per-pose
+//! matrix code; the values are the same bit for bit.
+//!
+//! ```
+//! use kinegen::batch::Batch;
+//! use kinegen::nalgebra::Vector2;
+//! use kinegen::reference::R0;
+//! use kinegen::ParallelRobot;
+//!
+//! let poses: Vec<Vector2<f64>> = (0..10).map(|k| Vector2::new(180.0 + k as f64, 110.0)).collect();
+//! let n = poses.len();
+//! let mut jh = vec![0.0; 3 * 2 * 3 * n]; // J and H_0, H_1: 18 entries per pose
+//! Batch::new().jacobians_and_hessians_by_entry(&R0, &poses, &mut jh)?;
+//! let (j, h) = R0.jacobian_and_hessian(&poses[4]);
+//! // `J[(2, 1)]` is entry 1 · 3 + 2 = 5; `H_1[(0, 1)]` is entry 2 · 6 + 1 · 3 + 0 = 15.
+//! assert_eq!(jh[5 * n + 4], j[(2, 1)]);
+//! assert_eq!(jh[15 * n + 4], h[1][(0, 1)]);
+//! # Ok::<(), kinegen::batch::LengthMismatch>(())
+//! ```
+//!
 //! Results go into caller-provided slices: the loops do not allocate. A pose that is unreachable
 //! or singular gives non-finite entries in its own output only, as for the scalar functions.
 //! Run-time detection needs the `std` feature; without it [`Simd::Avx2`] is not available and
@@ -126,18 +154,22 @@ fn avx512_detected() -> bool {
     false
 }
 
-/// An input slice and an output slice of different lengths.
+/// A slice whose length does not fit the number of poses.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub struct LengthMismatch {
     /// The number of poses.
     pub poses: usize,
+    /// The length the slice should have: `poses` for a slice of per-pose values, `poses` times
+    /// the entries of one result for an output by entry.
+    pub expected: usize,
     /// The length of the slice that differs.
     pub other: usize,
 }
 
 impl fmt::Display for LengthMismatch {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} poses but a slice of {} entries", self.poses, self.other)
+        let (poses, expected, other) = (self.poses, self.expected, self.other);
+        write!(f, "{poses} poses need a slice of {expected} elements, not {other}")
     }
 }
 
@@ -154,13 +186,29 @@ impl std::error::Error for LengthMismatch {}
 /// `W`s into the value, the runs do not overlap and cover every byte, and the runs of a result
 /// over lanes and of the same result over `f64` hold the same entries in the same order.
 unsafe trait Segments<W>: Copy {
-    /// `(offset, len)` in `W`s of each run; an unused second run has `len` 0. (The portable
-    /// loop needs only the layout guarantee: its scratch reads and writes the same offsets.)
-    #[cfg_attr(
-        not(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64"))),
-        allow(dead_code)
-    )]
+    /// `(offset, len)` in `W`s of each run, in the order of the result's fields; an unused
+    /// second run has `len` 0.
     fn runs() -> [(usize, usize); 2];
+
+    /// The number of entries (`W`s).
+    #[inline(always)]
+    fn entries() -> usize {
+        let r = Self::runs();
+        r[0].1 + r[1].1
+    }
+
+    /// The offset in `W`s of entry `e < entries()` in the fields' order: the first run's
+    /// entries, then the second's (the order [`Batch`]'s outputs by entry use, whatever order
+    /// the compiler laid the fields out in).
+    #[inline(always)]
+    fn word(e: usize) -> usize {
+        let r = Self::runs();
+        if e < r[0].1 {
+            r[0].0 + e
+        } else {
+            r[1].0 + e - r[0].1
+        }
+    }
 }
 
 // SAFETY: `SMatrix<W, R, C>` is `ArrayStorage<W, R, C>`, a `[[W; R]; C]` (`repr(C)`), entry
@@ -284,17 +332,137 @@ fn extra_at<const E: usize>(extra: &[SVector<f64, E>], p: usize) -> SVector<f64,
     extra.get(p).copied().unwrap_or_else(SVector::zeros)
 }
 
-/// The scalar loop.
+/// Where the loops put their results: one result per pose ([`PerPose`]) or entry by entry
+/// ([`ByEntry`]).
+trait Sink<T: Segments<f64>> {
+    /// Whether the output fits `poses` poses.
+    fn check(&self, poses: usize) -> Result<(), LengthMismatch>;
+
+    /// The result `v` of pose `p`.
+    fn one(&mut self, p: usize, v: &T);
+
+    /// The results of the poses `p..p + LANES`, lane-major: `scratch[w][l]` is word `w` of
+    /// pose `p + l`'s result.
+    fn four(&mut self, p: usize, scratch: &[[f64; LANES]]);
+
+    /// The results over lanes `r` of the poses `p..p + V::LANES`.
+    ///
+    /// # Safety
+    /// `U` is `T` with `V` in place of `f64` (the same runs of the same lengths); `p + V::LANES`
+    /// is at most the number of poses [`Sink::check`] accepted; the CPU has what `V` and `S`
+    /// need.
+    #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+    unsafe fn lanes<V: Lanes, S: simd::Transpose<V>, U: Segments<V>>(&mut self, p: usize, r: &U);
+}
+
+/// One result per pose, `out[p]` for pose `p`.
+struct PerPose<'a, T>(&'a mut [T]);
+
+impl<T: Segments<f64>> Sink<T> for PerPose<'_, T> {
+    fn check(&self, poses: usize) -> Result<(), LengthMismatch> {
+        let other = self.0.len();
+        (other == poses).then_some(()).ok_or(LengthMismatch { poses, expected: poses, other })
+    }
+
+    #[inline(always)]
+    fn one(&mut self, p: usize, v: &T) {
+        self.0[p] = *v;
+    }
+
+    #[inline(always)]
+    fn four(&mut self, p: usize, scratch: &[[f64; LANES]]) {
+        for (l, slot) in self.0[p..p + LANES].iter_mut().enumerate() {
+            let w = (slot as *mut T).cast::<f64>();
+            for (e, s) in scratch.iter().enumerate() {
+                // SAFETY: `T: Segments<f64>`, so every word of `*slot` is an `f64`, and
+                // `scratch` has one row per word (the portable loop's).
+                unsafe { w.add(e).write(s[l]) };
+            }
+        }
+    }
+
+    #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+    #[inline(always)]
+    unsafe fn lanes<V: Lanes, S: simd::Transpose<V>, U: Segments<V>>(&mut self, p: usize, r: &U) {
+        let (many, one) = (U::runs(), T::runs());
+        let rows = (r as *const U).cast::<V>();
+        // SAFETY: `check` made `self.0` one result per pose, and the caller passes
+        // `p + V::LANES` poses at most. (Unchecked: a bounds check here made the four-lane
+        // `J+H` and `K` loops keep fewer values in registers, about 8 instructions per pose.)
+        let o = unsafe { self.0.get_unchecked_mut(p..p + V::LANES) };
+        // SAFETY: run `(from, len)` of `r` is `len` lanes, each `V::LANES` `f64`s (`V: Lanes`),
+        // and the same run of every `T` starts `to` `f64`s in (`Segments`); `o` holds `V::LANES`
+        // results. The two runs are written out rather than looped over so that, with every
+        // offset a constant, the result stays in registers.
+        unsafe {
+            S::transpose(rows.add(many[0].0), many[0].1, o, one[0].0);
+            if many[1].1 > 0 {
+                S::transpose(rows.add(many[1].0), many[1].1, o, one[1].0);
+            }
+        }
+    }
+}
+
+/// Entry by entry: entry `e` of pose `p` at `out[e · poses + p]`, the entries in the order of
+/// [`Segments::word`]. Checked to be `entries · poses` long before any loop writes.
+struct ByEntry<'a> {
+    out: &'a mut [f64],
+    poses: usize,
+}
+
+impl<T: Segments<f64>> Sink<T> for ByEntry<'_> {
+    fn check(&self, poses: usize) -> Result<(), LengthMismatch> {
+        let (expected, other) = (T::entries() * poses, self.out.len());
+        match other == expected {
+            true => Ok(()),
+            false => Err(LengthMismatch { poses, expected, other }),
+        }
+    }
+
+    #[inline(always)]
+    fn one(&mut self, p: usize, v: &T) {
+        let v = (v as *const T).cast::<f64>();
+        for e in 0..T::entries() {
+            // SAFETY: `T: Segments<f64>`: word `T::word(e)` of `*v` is an initialised `f64`.
+            self.out[e * self.poses + p] = unsafe { v.add(T::word(e)).read() };
+        }
+    }
+
+    #[inline(always)]
+    fn four(&mut self, p: usize, scratch: &[[f64; LANES]]) {
+        for e in 0..T::entries() {
+            self.out[e * self.poses + p..][..LANES].copy_from_slice(&scratch[T::word(e)]);
+        }
+    }
+
+    #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
+    #[inline(always)]
+    unsafe fn lanes<V: Lanes, S: simd::Transpose<V>, U: Segments<V>>(&mut self, p: usize, r: &U) {
+        let rows = (r as *const U).cast::<V>();
+        let out = self.out.as_mut_ptr();
+        for e in 0..U::entries() {
+            // SAFETY: `check` made `out` `entries · poses` long and the loops pass
+            // `p + V::LANES <= poses`, so the `V::LANES` words at `e · poses + p` are in it; row
+            // `U::word(e)` of `r` is an initialised `V` (`Segments`), `V::LANES` `f64`s.
+            unsafe {
+                let to = out.add(e * self.poses + p).cast::<V>();
+                to.write_unaligned(rows.add(U::word(e)).read());
+            }
+        }
+    }
+}
+
+/// The scalar loop, from pose `from` on.
 #[inline(always)]
 fn scalar<const M: usize, const E: usize, K: Kernel<M, E>>(
     poses: &[SVector<f64, M>],
     extra: &[SVector<f64, E>],
-    out: &mut [K::One],
+    sink: &mut impl Sink<K::One>,
     kernel: &K,
-    offset: usize,
+    from: usize,
 ) {
-    for (p, (x, o)) in poses.iter().zip(out.iter_mut()).enumerate() {
-        *o = kernel.one(x, &extra_at(extra, offset + p));
+    for (p, x) in poses.iter().enumerate().skip(from) {
+        sink.one(p, &kernel.one(x, &extra_at(extra, p)));
     }
 }
 
@@ -306,18 +474,17 @@ fn scalar<const M: usize, const E: usize, K: Kernel<M, E>>(
 fn packed<const M: usize, const E: usize, K: Kernel<M, E>>(
     poses: &[SVector<f64, M>],
     extra: &[SVector<f64, E>],
-    out: &mut [K::One],
+    sink: &mut impl Sink<K::One>,
     kernel: &K,
 ) {
     const L: usize = LANES;
     let entries = core::mem::size_of::<K::One>() / 8;
     if entries > MAX_ENTRIES {
-        return scalar(poses, extra, out, kernel, 0);
+        return scalar(poses, extra, sink, kernel, 0);
     }
     let mut scratch = [[0.0f64; L]; MAX_ENTRIES];
     let zeros = [SVector::<f64, E>::zeros(); L];
-    let chunks = poses.chunks_exact(L).zip(out.chunks_exact_mut(L));
-    for (c, (x, o)) in chunks.enumerate() {
+    for (c, x) in poses.chunks_exact(L).enumerate() {
         // Every check before the four bodies, so that they are one basic block (the vectoriser
         // works within one).
         let p = c * L;
@@ -333,16 +500,9 @@ fn packed<const M: usize, const E: usize, K: Kernel<M, E>>(
                 s[l] = unsafe { v.add(e).read() };
             }
         }
-        for (l, slot) in o.iter_mut().enumerate() {
-            let w = (slot as *mut K::One).cast::<f64>();
-            for (e, s) in scratch[..entries].iter().enumerate() {
-                // SAFETY: `K::One: Segments<f64>`, so every word of `*slot` is an `f64`.
-                unsafe { w.add(e).write(s[l]) };
-            }
-        }
+        sink.four(p, &scratch[..entries]);
     }
-    let done = poses.len() / L * L;
-    scalar(&poses[done..], extra, &mut out[done..], kernel, done);
+    scalar(poses, extra, sink, kernel, poses.len() / L * L);
 }
 
 /// Evaluates generated functions over slices of poses in one [`Simd`] path.
@@ -374,37 +534,37 @@ impl Batch {
         self.simd
     }
 
-    /// Runs `kernel` over `poses` and the per-pose `extra` (empty for none) into `out`.
+    /// Runs `kernel` over `poses` and the per-pose `extra` (empty for none) into `sink`, after
+    /// checking every length.
     #[inline(always)]
     fn run<const M: usize, const E: usize, K: Kernel<M, E>>(
         &self,
         poses: &[SVector<f64, M>],
         extra: &[SVector<f64, E>],
-        out: &mut [K::One],
+        mut sink: impl Sink<K::One>,
         kernel: &K,
     ) -> Result<(), LengthMismatch> {
-        let mismatch = |other: usize| LengthMismatch { poses: poses.len(), other };
-        if out.len() != poses.len() {
-            return Err(mismatch(out.len()));
+        let n = poses.len();
+        sink.check(n)?;
+        if E > 0 && extra.len() != n {
+            return Err(LengthMismatch { poses: n, expected: n, other: extra.len() });
         }
-        if E > 0 && extra.len() != poses.len() {
-            return Err(mismatch(extra.len()));
-        }
+        let sink = &mut sink;
         match self.simd {
-            Simd::Scalar => scalar(poses, extra, out, kernel, 0),
-            Simd::Portable => packed(poses, extra, out, kernel),
+            Simd::Scalar => scalar(poses, extra, sink, kernel, 0),
+            Simd::Portable => packed(poses, extra, sink, kernel),
             #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
             // SAFETY: a `Batch` holds `Simd::Avx2` only where `is_available` said the CPU has
             // AVX2 and FMA (`new` and `forced` are its only constructors).
-            Simd::Avx2 => unsafe { simd::lanes_avx2(poses, extra, out, kernel) },
+            Simd::Avx2 => unsafe { simd::lanes_avx2(poses, extra, sink, kernel) },
             #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
             // SAFETY: as for `Avx2`, with AVX-512 F, VL and DQ as well.
-            Simd::Avx512 if K::WIDE => unsafe { simd::lanes_avx512(poses, extra, out, kernel) },
+            Simd::Avx512 if K::WIDE => unsafe { simd::lanes_avx512(poses, extra, sink, kernel) },
             #[cfg(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64")))]
             // SAFETY: a CPU with AVX-512 has AVX2 and FMA too (`is_available` checks them all).
-            Simd::Avx512 => unsafe { simd::lanes_avx2(poses, extra, out, kernel) },
+            Simd::Avx512 => unsafe { simd::lanes_avx2(poses, extra, sink, kernel) },
             #[cfg(not(all(feature = "std", any(target_arch = "x86", target_arch = "x86_64"))))]
-            Simd::Avx2 | Simd::Avx512 => packed(poses, extra, out, kernel),
+            Simd::Avx2 | Simd::Avx512 => packed(poses, extra, sink, kernel),
         }
         Ok(())
     }
@@ -422,7 +582,7 @@ impl Batch {
     where
         R: ParallelRobot<N, M>,
     {
-        self.run(poses, &[], out, &Ik(robot))
+        self.run(poses, &[], PerPose(out), &Ik(robot))
     }
 
     /// The signed moment arms `r_i` (mm) at every pose into `out`.
@@ -438,7 +598,7 @@ impl Batch {
     where
         R: ParallelRobot<N, M>,
     {
-        self.run(poses, &[], out, &Arms(robot))
+        self.run(poses, &[], PerPose(out), &Arms(robot))
     }
 
     /// `J` (`θ̇ = J ẋ`) at every pose into `out`.
@@ -454,7 +614,7 @@ impl Batch {
     where
         R: ParallelRobot<N, M>,
     {
-        self.run(poses, &[], out, &Jac(robot))
+        self.run(poses, &[], PerPose(out), &Jac(robot))
     }
 
     /// `J` and `H_k = ∂J/∂X_k` at every pose into `out`, as
@@ -472,7 +632,7 @@ impl Batch {
     where
         R: ParallelRobot<N, M>,
     {
-        self.run(poses, &[], out, &JacHess(robot))
+        self.run(poses, &[], PerPose(out), &JacHess(robot))
     }
 
     /// The stiffness `K` at every pose, for that pose's torques `taus[p]` (N·mm) and the actuator
@@ -491,7 +651,80 @@ impl Batch {
     where
         R: ParallelRobot<N, M>,
     {
-        let kernel = Stiff { robot, k: *k };
-        self.run(poses, taus, out, &kernel)
+        self.run(poses, taus, PerPose(out), &Stiff { robot, k: *k })
+    }
+
+    /// [`Batch::inverse_kinematics`] by entry (see [the module](self)): `θ_i` of pose `p` at
+    /// `out[i · poses.len() + p]`.
+    ///
+    /// # Errors
+    /// [`LengthMismatch`] if `out` does not have `N · poses.len()` elements.
+    pub fn inverse_kinematics_by_entry<R, const N: usize, const M: usize>(
+        &self,
+        robot: &R,
+        poses: &[SVector<f64, M>],
+        out: &mut [f64],
+    ) -> Result<(), LengthMismatch>
+    where
+        R: ParallelRobot<N, M>,
+    {
+        self.run(poses, &[], ByEntry { out, poses: poses.len() }, &Ik(robot))
+    }
+
+    /// [`Batch::jacobians`] by entry (see [the module](self)): `J[(i, j)]` of pose `p` at
+    /// `out[(j · N + i) · poses.len() + p]`.
+    ///
+    /// # Errors
+    /// [`LengthMismatch`] if `out` does not have `N · M · poses.len()` elements.
+    pub fn jacobians_by_entry<R, const N: usize, const M: usize>(
+        &self,
+        robot: &R,
+        poses: &[SVector<f64, M>],
+        out: &mut [f64],
+    ) -> Result<(), LengthMismatch>
+    where
+        R: ParallelRobot<N, M>,
+    {
+        self.run(poses, &[], ByEntry { out, poses: poses.len() }, &Jac(robot))
+    }
+
+    /// [`Batch::jacobians_and_hessians`] by entry (see [the module](self)): the `N · M` entries
+    /// of `J` as in [`Batch::jacobians_by_entry`], then those of `H_0`, …, `H_{M−1}`, each
+    /// column-major: `H_k[(i, j)]` of pose `p` at `out[((k + 1) · N · M + j · N + i) ·
+    /// poses.len() + p]`.
+    ///
+    /// # Errors
+    /// [`LengthMismatch`] if `out` does not have `N · M · (M + 1) · poses.len()` elements.
+    pub fn jacobians_and_hessians_by_entry<R, const N: usize, const M: usize>(
+        &self,
+        robot: &R,
+        poses: &[SVector<f64, M>],
+        out: &mut [f64],
+    ) -> Result<(), LengthMismatch>
+    where
+        R: ParallelRobot<N, M>,
+    {
+        self.run(poses, &[], ByEntry { out, poses: poses.len() }, &JacHess(robot))
+    }
+
+    /// [`Batch::stiffnesses`] by entry (see [the module](self)): `K[(i, j)]` of pose `p` at
+    /// `out[(j · M + i) · poses.len() + p]` (both off-diagonal entries are stored).
+    ///
+    /// # Errors
+    /// [`LengthMismatch`] if `taus` is not as long as `poses`, or `out` does not have
+    /// `M · M · poses.len()` elements.
+    pub fn stiffnesses_by_entry<R, const N: usize, const M: usize>(
+        &self,
+        robot: &R,
+        poses: &[SVector<f64, M>],
+        taus: &[SVector<f64, N>],
+        k: &SVector<f64, N>,
+        out: &mut [f64],
+    ) -> Result<(), LengthMismatch>
+    where
+        R: ParallelRobot<N, M>,
+    {
+        let sink = ByEntry { out, poses: poses.len() };
+        self.run(poses, taus, sink, &Stiff { robot, k: *k })
     }
 }

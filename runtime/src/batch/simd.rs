@@ -21,7 +21,7 @@ use core::ops::{Add, Div, Mul, Neg, Sub};
 
 use nalgebra::SVector;
 
-use super::{scalar, Kernel, Segments};
+use super::{scalar, Kernel, Sink};
 use crate::__private::{Arith, Lanes};
 
 /// The four arithmetic operators of a lane type, each one intrinsic.
@@ -368,7 +368,7 @@ impl Transpose<F64x8> for Eight {
 }
 
 /// The AVX2 and AVX-512 loops: `V::LANES` poses per step through the kernel's body on lanes, the
-/// results moved into the caller's slice by the [`Transpose`]s.
+/// results handed to the sink (per pose through the [`Transpose`]s, or by entry as they are).
 ///
 /// # Safety
 /// The CPU must have what `V`'s operations and `S` need (the caller's target features).
@@ -376,35 +376,22 @@ impl Transpose<F64x8> for Eight {
 unsafe fn lanes<V: Lanes, const M: usize, const E: usize, K: Kernel<M, E>, S: Transpose<V>>(
     poses: &[SVector<f64, M>],
     extra: &[SVector<f64, E>],
-    out: &mut [K::One],
+    sink: &mut impl Sink<K::One>,
     kernel: &K,
 ) {
     let n = V::LANES;
-    let (many, one) = (K::Many::<V>::runs(), K::One::runs());
-    for (g, o) in out.chunks_exact_mut(n).enumerate() {
+    for (g, x) in poses.chunks_exact(n).enumerate() {
         let p = g * n;
-        let (Some(x), Some(e)) =
-            (poses.get(p..p + n), extra.get(p..p + n).or((E == 0).then_some(&[][..])))
-        else {
+        let Some(e) = extra.get(p..p + n).or((E == 0).then_some(&[][..])) else {
             continue;
         };
-        // SAFETY: `x` and `e` hold `n` poses (or none, for `E = 0`).
-        let (x, e) = unsafe { (S::gather(x), S::gather(e)) };
-        let r = kernel.lanes(&x, &e);
-        let rows = (&r as *const K::Many<V>).cast::<V>();
-        // SAFETY: run `(from, len)` of `r` is `len` lanes, each `n` `f64`s (`V: Lanes`), and the
-        // same run of every `K::One` starts `to` `f64`s in (`Segments`); `o` holds `n` results.
-        // The two runs are written out rather than looped over so that, with every offset a
-        // constant, the result stays in registers.
+        // SAFETY: `x` and `e` hold `n` poses (or none, for `E = 0`); the caller's features.
         unsafe {
-            S::transpose(rows.add(many[0].0), many[0].1, o, one[0].0);
-            if many[1].1 > 0 {
-                S::transpose(rows.add(many[1].0), many[1].1, o, one[1].0);
-            }
+            let (x, e) = (S::gather(x), S::gather(e));
+            sink.lanes::<V, S, K::Many<V>>(p, &kernel.lanes(&x, &e));
         }
     }
-    let done = poses.len() / n * n;
-    scalar(&poses[done..], extra, &mut out[done..], kernel, done);
+    scalar(poses, extra, sink, kernel, poses.len() / n * n);
 }
 
 /// [`lanes()`] on four lanes compiled for AVX2 and FMA.
@@ -415,11 +402,11 @@ unsafe fn lanes<V: Lanes, const M: usize, const E: usize, K: Kernel<M, E>, S: Tr
 pub(super) unsafe fn lanes_avx2<const M: usize, const E: usize, K: Kernel<M, E>>(
     poses: &[SVector<f64, M>],
     extra: &[SVector<f64, E>],
-    out: &mut [K::One],
+    sink: &mut impl Sink<K::One>,
     kernel: &K,
 ) {
     // SAFETY: `F64x4` and its transposes need AVX, which this function has.
-    unsafe { lanes::<F64x4, M, E, K, Four>(poses, extra, out, kernel) }
+    unsafe { lanes::<F64x4, M, E, K, Four>(poses, extra, sink, kernel) }
 }
 
 /// [`lanes()`] on eight lanes compiled for AVX-512 besides AVX2 and FMA.
@@ -430,11 +417,11 @@ pub(super) unsafe fn lanes_avx2<const M: usize, const E: usize, K: Kernel<M, E>>
 pub(super) unsafe fn lanes_avx512<const M: usize, const E: usize, K: Kernel<M, E>>(
     poses: &[SVector<f64, M>],
     extra: &[SVector<f64, E>],
-    out: &mut [K::One],
+    sink: &mut impl Sink<K::One>,
     kernel: &K,
 ) {
     // SAFETY: `F64x8` and its transposes need AVX-512 F and DQ, which this function has.
-    unsafe { lanes::<F64x8, M, E, K, Eight>(poses, extra, out, kernel) }
+    unsafe { lanes::<F64x8, M, E, K, Eight>(poses, extra, sink, kernel) }
 }
 
 #[cfg(test)]
