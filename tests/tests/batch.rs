@@ -176,17 +176,21 @@ fn by_entry_matches<R: ParallelRobot<N, M>, const N: usize, const M: usize>(
         .collect();
     for batch in paths() {
         let (mut theta, mut j) = (vec![f64::NAN; N * n], vec![f64::NAN; N * M * n]);
+        let mut arms = vec![f64::NAN; N * n];
         let mut jh = vec![f64::NAN; N * M * (M + 1) * n];
         let mut ks = vec![f64::NAN; M * M * n];
         batch.inverse_kinematics_by_entry(robot, poses, &mut theta).unwrap();
+        batch.moment_arms_by_entry(robot, poses, &mut arms).unwrap();
         batch.jacobians_by_entry(robot, poses, &mut j).unwrap();
         batch.jacobians_and_hessians_by_entry(robot, poses, &mut jh).unwrap();
         batch.stiffnesses_by_entry(robot, poses, &taus, &k, &mut ks).unwrap();
         for (p, x) in poses.iter().enumerate() {
             let what = |e: &str| format!("{e} at pose {p} of {n} ({:?})", batch.simd());
             let t = robot.inverse_kinematics(x);
+            let r = robot.moment_arms(x);
             for i in 0..N {
                 assert!(same_entry(theta[i * n + p], t[i]), "{}", what(&format!("θ_{i}")));
+                assert!(same_entry(arms[i * n + p], r[i]), "{}", what(&format!("r_{i}")));
             }
             let (sj, sh) = robot.jacobian_and_hessian(x);
             let sk = robot.stiffness(x, &taus[p], &k);

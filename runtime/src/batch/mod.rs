@@ -671,6 +671,23 @@ impl Batch {
         self.run(poses, &[], ByEntry { out, poses: poses.len() }, &Ik(robot))
     }
 
+    /// [`Batch::moment_arms`] by entry (see [the module](self)): `r_i` of pose `p` at
+    /// `out[i · poses.len() + p]`.
+    ///
+    /// # Errors
+    /// [`LengthMismatch`] if `out` does not have `N · poses.len()` elements.
+    pub fn moment_arms_by_entry<R, const N: usize, const M: usize>(
+        &self,
+        robot: &R,
+        poses: &[SVector<f64, M>],
+        out: &mut [f64],
+    ) -> Result<(), LengthMismatch>
+    where
+        R: ParallelRobot<N, M>,
+    {
+        self.run(poses, &[], ByEntry { out, poses: poses.len() }, &Arms(robot))
+    }
+
     /// [`Batch::jacobians`] by entry (see [the module](self)): `J[(i, j)]` of pose `p` at
     /// `out[(j · N + i) · poses.len() + p]`.
     ///
