@@ -100,44 +100,34 @@ pub fn k_batch(inp: &Inputs) {
     });
 }
 
-/// `θ` of every pose by [`Batch::new`], by entry.
-#[inline(never)]
-pub fn ik_entries(inp: &Inputs) {
-    with_flat_out(3 * inp.poses.len(), |out| {
-        let poses = black_box(&inp.poses);
-        black_box(Batch::new().inverse_kinematics_by_entry(&Reference, poses, out)).ok();
-        black_box(out);
-    });
+/// The sweeps of the batch by entry: `$name` writes `$call` (which reads the poses `$poses` and
+/// the output `$out`, `$entries` per pose) into [`FLAT_OUT`].
+macro_rules! by_entry {
+    ($($(#[$doc:meta])* $name:ident: $entries:literal => |$poses:ident, $out:ident, $inp:ident| $call:expr;)*) => {$(
+        $(#[$doc])*
+        #[inline(never)]
+        pub fn $name($inp: &Inputs) {
+            with_flat_out($entries * $inp.poses.len(), |$out| {
+                let $poses = black_box(&$inp.poses);
+                black_box($call).ok();
+                black_box($out);
+            });
+        }
+    )*};
 }
 
-/// `J` of every pose by [`Batch::new`], by entry.
-#[inline(never)]
-pub fn j_entries(inp: &Inputs) {
-    with_flat_out(6 * inp.poses.len(), |out| {
-        let poses = black_box(&inp.poses);
-        black_box(Batch::new().jacobians_by_entry(&Reference, poses, out)).ok();
-        black_box(out);
-    });
-}
-
-/// `J` and `H` of every pose by [`Batch::new`], by entry.
-#[inline(never)]
-pub fn jh_entries(inp: &Inputs) {
-    with_flat_out(18 * inp.poses.len(), |out| {
-        let poses = black_box(&inp.poses);
-        black_box(Batch::new().jacobians_and_hessians_by_entry(&Reference, poses, out)).ok();
-        black_box(out);
-    });
-}
-
-/// `K` of every pose by [`Batch::new`], by entry, each pose with the same `τ`.
-#[inline(never)]
-pub fn k_entries(inp: &Inputs) {
-    with_flat_out(4 * inp.poses.len(), |out| {
-        let (poses, taus, k) = (black_box(&inp.poses), black_box(&inp.taus), black_box(&inp.k));
-        black_box(Batch::new().stiffnesses_by_entry(&Reference, poses, taus, k, out)).ok();
-        black_box(out);
-    });
+by_entry! {
+    /// `θ` of every pose by [`Batch::new`], by entry.
+    ik_entries: 3 => |poses, out, inp| Batch::new().inverse_kinematics_by_entry(&Reference, poses, out);
+    /// `J` of every pose by [`Batch::new`], by entry.
+    j_entries: 6 => |poses, out, inp| Batch::new().jacobians_by_entry(&Reference, poses, out);
+    /// `J` and `H` of every pose by [`Batch::new`], by entry.
+    jh_entries: 18 => |poses, out, inp| Batch::new().jacobians_and_hessians_by_entry(&Reference, poses, out);
+    /// `K` of every pose by [`Batch::new`], by entry, each pose with the same `τ`.
+    k_entries: 4 => |poses, out, inp| {
+        let (taus, k) = (black_box(&inp.taus), black_box(&inp.k));
+        Batch::new().stiffnesses_by_entry(&Reference, poses, taus, k, out)
+    };
 }
 
 /// Stores `f(x)` for every pose `x` of `inp` into `out`, the pose slice behind a `black_box`
