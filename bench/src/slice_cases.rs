@@ -1,7 +1,8 @@
 //! The sweeps of [`crate::cases`] that write into output slices allocated once per thread
 //! (allocating per sweep would time the allocator): `kinegen::batch::Batch::new()` over all of
-//! R0's poses at once, and the plain loops a user would write instead, one call per pose with its
-//! result stored into the slice ([`Method::Loop`](crate::Method::Loop)).
+//! R0's poses at once, per pose and by entry ([`Method::BatchByEntry`](crate::Method::BatchByEntry)),
+//! and the plain loops a user would write instead, one call per pose with its result stored into
+//! the slice ([`Method::Loop`](crate::Method::Loop)).
 //!
 //! The loops differ from the per-call sweeps of [`crate::cases`] in one way only: no
 //! `black_box` separates one pose's call from the next, so the compiler may overlap and
