@@ -412,11 +412,9 @@ struct ByEntry<'a> {
 
 impl<T: Segments<f64>> Sink<T> for ByEntry<'_> {
     fn check(&self, poses: usize) -> Result<(), LengthMismatch> {
-        let (expected, other) = (T::entries() * poses, self.out.len());
-        match other == expected {
-            true => Ok(()),
-            false => Err(LengthMismatch { poses, expected, other }),
-        }
+        // (Saturating: no slice that long can exist, so a product past `usize::MAX` never fits.)
+        let (expected, other) = (T::entries().saturating_mul(poses), self.out.len());
+        (other == expected).then_some(()).ok_or(LengthMismatch { poses, expected, other })
     }
 
     #[inline(always)]
