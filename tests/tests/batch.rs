@@ -5,7 +5,7 @@
 //! workspace must come out non-finite exactly where the scalar ones do.
 
 use kinegen::batch::{Batch, LengthMismatch, Simd};
-use kinegen::nalgebra::{Matrix2, Matrix3, Matrix3x2, SMatrix, SVector, Vector2, Vector3};
+use kinegen::nalgebra::{Matrix2, Matrix3x2, SMatrix, SVector, Vector2, Vector3};
 use kinegen::reference::{R0, R1};
 use kinegen::{ParallelRobot, Real};
 use kinegen_tests::forward::{Edits, Forwarding};
@@ -35,100 +35,109 @@ fn r1_poses(n: usize) -> Vec<Vector3<f64>> {
 }
 
 /// Bit-for-bit, NaN matching NaN.
-fn same<const R: usize, const C: usize>(a: &SMatrix<f64, R, C>, b: &SMatrix<f64, R, C>) -> bool {
-    a.iter().zip(b.iter()).all(|(x, y)| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()))
+fn same_entry(a: f64, b: f64) -> bool {
+    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
 }
 
-#[test]
-fn r0_batch_is_bit_for_bit_the_scalar_code_on_every_path() {
-    let (tau, k) = (Vector3::new(120.0, -80.0, 40.0), Vector3::new(1.0e4, 1.2e4, 0.8e4));
-    for n in [0, 1, 3, 4, 7, 8, 15, 64, 101] {
-        let poses = r0_poses(n);
-        let taus: Vec<_> = (0..n).map(|p| tau * (1.0 + p as f64 / 8.0)).collect();
-        for batch in paths() {
-            let what = format!("{:?}, {n} poses", batch.simd());
-            let mut j = vec![Matrix3x2::zeros(); n];
-            let mut jh = vec![(Matrix3x2::zeros(), [Matrix3x2::zeros(); 2]); n];
-            let mut ks = vec![Matrix2::zeros(); n];
-            let mut r = vec![Vector3::zeros(); n];
-            batch.jacobians(&R0, &poses, &mut j).unwrap();
-            batch.jacobians_and_hessians(&R0, &poses, &mut jh).unwrap();
-            batch.stiffnesses(&R0, &poses, &taus, &k, &mut ks).unwrap();
-            batch.moment_arms(&R0, &poses, &mut r).unwrap();
-            for (p, x) in poses.iter().enumerate() {
-                assert!(same(&j[p], &R0.jacobian(x)), "J at {x:?} ({what})");
-                let (sj, sh) = R0.jacobian_and_hessian(x);
-                assert!(same(&jh[p].0, &sj), "J of J+H at {x:?} ({what})");
-                assert!(same(&jh[p].1[0], &sh[0]) && same(&jh[p].1[1], &sh[1]), "H at {x:?}");
-                assert!(same(&ks[p], &R0.stiffness(x, &taus[p], &k)), "K at {x:?} ({what})");
-                assert!(same(&r[p], &R0.moment_arms(x)), "r at {x:?} ({what})");
+/// [`same_entry`] for every entry.
+fn same<const R: usize, const C: usize>(a: &SMatrix<f64, R, C>, b: &SMatrix<f64, R, C>) -> bool {
+    a.iter().zip(b.iter()).all(|(x, y)| same_entry(*x, *y))
+}
+
+/// Every batched function of `robot` at `poses`, on every path and in both layouts, against its
+/// own scalar methods bit for bit: per pose, and by entry at the index the batch's
+/// documentation gives (the formulas below are the documented ones, not the implementation's).
+/// With `j_calls`, also that each `J` batch evaluated the robot's `jacobian` once per pose
+/// (`j_calls` counting them).
+fn batches_match<R: ParallelRobot<N, M>, const N: usize, const M: usize>(
+    robot: &R,
+    poses: &[SVector<f64, M>],
+    j_calls: Option<&std::cell::Cell<usize>>,
+) {
+    let n = poses.len();
+    let k = SVector::<f64, N>::from_fn(|i, _| 1.0e4 + 1.0e3 * i as f64);
+    let taus: Vec<_> = (0..n)
+        .map(|p| SVector::<f64, N>::from_fn(|i, _| 40.0 * (i as f64 - 1.0) + p as f64))
+        .collect();
+    let counted = |run: &mut dyn FnMut(), what: &str| {
+        j_calls.inspect(|c| c.set(0));
+        run();
+        if let Some(c) = j_calls {
+            assert_eq!(c.get(), n, "J evaluations ({what})");
+        }
+    };
+    for batch in paths() {
+        let path = format!("{:?}", batch.simd());
+        // Per pose.
+        let (mut theta, mut r) = (vec![SVector::zeros(); n], vec![SVector::zeros(); n]);
+        let mut j = vec![SMatrix::zeros(); n];
+        let mut jh = vec![(SMatrix::zeros(), [SMatrix::zeros(); M]); n];
+        let mut ks = vec![SMatrix::zeros(); n];
+        batch.inverse_kinematics(robot, poses, &mut theta).unwrap();
+        batch.moment_arms(robot, poses, &mut r).unwrap();
+        counted(&mut || batch.jacobians(robot, poses, &mut j).unwrap(), &path);
+        batch.jacobians_and_hessians(robot, poses, &mut jh).unwrap();
+        batch.stiffnesses(robot, poses, &taus, &k, &mut ks).unwrap();
+        // By entry.
+        let (mut theta_e, mut r_e) = (vec![f64::NAN; N * n], vec![f64::NAN; N * n]);
+        let (mut j_e, mut jh_e) = (vec![f64::NAN; N * M * n], vec![f64::NAN; N * M * (M + 1) * n]);
+        let mut ks_e = vec![f64::NAN; M * M * n];
+        batch.inverse_kinematics_by_entry(robot, poses, &mut theta_e).unwrap();
+        batch.moment_arms_by_entry(robot, poses, &mut r_e).unwrap();
+        counted(&mut || batch.jacobians_by_entry(robot, poses, &mut j_e).unwrap(), &path);
+        batch.jacobians_and_hessians_by_entry(robot, poses, &mut jh_e).unwrap();
+        batch.stiffnesses_by_entry(robot, poses, &taus, &k, &mut ks_e).unwrap();
+        for (p, x) in poses.iter().enumerate() {
+            let what = |e: &str| format!("{e} at pose {p} of {n}, {x:?} ({path})");
+            let (st, sr) = (robot.inverse_kinematics(x), robot.moment_arms(x));
+            let (sj, sh) = robot.jacobian_and_hessian(x);
+            let sk = robot.stiffness(x, &taus[p], &k);
+            assert!(same(&theta[p], &st) && same(&r[p], &sr), "{}", what("θ, r"));
+            assert!(same(&j[p], &robot.jacobian(x)) && same(&jh[p].0, &sj), "{}", what("J"));
+            for (d, (b, s)) in jh[p].1.iter().zip(&sh).enumerate() {
+                assert!(same(b, s), "{}", what(&format!("H_{d}")));
+            }
+            assert!(same(&ks[p], &sk), "{}", what("K"));
+            for i in 0..N {
+                assert!(same_entry(theta_e[i * n + p], st[i]), "{}", what(&format!("θ_{i}")));
+                assert!(same_entry(r_e[i * n + p], sr[i]), "{}", what(&format!("r_{i}")));
+            }
+            for (i, c) in (0..N).flat_map(|i| (0..M).map(move |c| (i, c))) {
+                let e = c * N + i;
+                assert!(same_entry(j_e[e * n + p], sj[(i, c)]), "{}", what(&format!("J{i}{c}")));
+                let (got, want) = (jh_e[e * n + p], sj[(i, c)]);
+                assert!(same_entry(got, want), "{}", what(&format!("J+H J{i}{c}")));
+                for (d, h) in sh.iter().enumerate() {
+                    let e = (d + 1) * N * M + e;
+                    assert!(same_entry(jh_e[e * n + p], h[(i, c)]), "{}", what(&format!("H{d}")));
+                }
+            }
+            for (i, c) in (0..M).flat_map(|i| (0..M).map(move |c| (i, c))) {
+                let e = c * M + i;
+                assert!(same_entry(ks_e[e * n + p], sk[(i, c)]), "{}", what(&format!("K{i}{c}")));
             }
         }
     }
 }
 
+/// Lengths on both sides of every lane count and tail, for the point robot R0 (whose `J+H` is a
+/// pair of a matrix and an array).
 #[test]
-fn unreachable_poses_stay_in_their_own_lane() {
+fn r0_batches_are_bit_for_bit_the_scalar_code_on_every_path() {
+    // The largest sample straddles the workspace boundary, so that non-finite lanes (unreachable
+    // poses) are compared beside finite ones.
     let poses = r0_poses(101);
     let outside = poses.iter().filter(|x| !R0.jacobian(x).iter().all(|v| v.is_finite())).count();
-    let inside = poses.len() - outside;
-    assert!(outside > 5 && inside > 5, "the sample straddles the boundary: {outside} / {inside}");
-}
-
-#[test]
-fn inverse_kinematics_bit_for_bit_on_every_path() {
-    let poses = r0_poses(37);
-    for batch in paths() {
-        let mut theta = vec![Vector3::zeros(); poses.len()];
-        batch.inverse_kinematics(&R0, &poses, &mut theta).unwrap();
-        for (t, x) in theta.iter().zip(&poses) {
-            assert!(same(t, &R0.inverse_kinematics(x)), "θ at {x:?} ({:?})", batch.simd());
-        }
+    assert!(outside > 5 && poses.len() - outside > 5, "{outside} of 101 outside");
+    for n in [0, 1, 3, 4, 5, 7, 8, 9, 15, 17, 64, 101] {
+        batches_match(&R0, &r0_poses(n), None);
     }
 }
 
 #[test]
 fn pose_robot_batches_are_bit_for_bit_the_scalar_code() {
-    pose_batches_match(&R1, &r1_poses(23), None);
-}
-
-/// Every batched function of the pose robot `robot` at `poses` on every path, against its own
-/// scalar methods bit for bit; with `j_calls`, also that the batch's `J` evaluated the robot's
-/// `jacobian` once per pose (`j_calls` counting them).
-fn pose_batches_match<R: ParallelRobot<3, 3>>(
-    robot: &R,
-    poses: &[Vector3<f64>],
-    j_calls: Option<&std::cell::Cell<usize>>,
-) {
-    let (tau, k) = (Vector3::new(50.0, 60.0, -70.0), Vector3::new(1.0e4, 1.0e4, 1.0e4));
-    let taus = vec![tau; poses.len()];
-    for batch in paths() {
-        let mut theta = vec![Vector3::zeros(); poses.len()];
-        let mut r = vec![Vector3::zeros(); poses.len()];
-        let mut j = vec![Matrix3::zeros(); poses.len()];
-        let mut jh = vec![(Matrix3::zeros(), [Matrix3::zeros(); 3]); poses.len()];
-        let mut ks = vec![Matrix3::zeros(); poses.len()];
-        batch.inverse_kinematics(robot, poses, &mut theta).unwrap();
-        batch.moment_arms(robot, poses, &mut r).unwrap();
-        j_calls.inspect(|c| c.set(0));
-        batch.jacobians(robot, poses, &mut j).unwrap();
-        if let Some(c) = j_calls {
-            assert_eq!(c.get(), poses.len(), "J evaluations ({:?})", batch.simd());
-        }
-        batch.jacobians_and_hessians(robot, poses, &mut jh).unwrap();
-        batch.stiffnesses(robot, poses, &taus, &k, &mut ks).unwrap();
-        for (p, x) in poses.iter().enumerate() {
-            let what = format!("at {x:?} ({:?})", batch.simd());
-            assert!(same(&theta[p], &robot.inverse_kinematics(x)), "θ {what}");
-            assert!(same(&r[p], &robot.moment_arms(x)), "r {what}");
-            assert!(same(&j[p], &robot.jacobian(x)), "J {what}");
-            let (sj, sh) = robot.jacobian_and_hessian(x);
-            assert!(same(&jh[p].0, &sj), "J of J+H {what}");
-            for (d, (b, s)) in jh[p].1.iter().zip(&sh).enumerate() {
-                assert!(same(b, s), "H_{d} {what}");
-            }
-            assert!(same(&ks[p], &robot.stiffness(x, &tau, &k)), "K {what}");
-        }
+    for n in [0, 1, 5, 9, 23] {
+        batches_match(&R1, &r1_poses(n), None);
     }
 }
 
@@ -155,70 +164,6 @@ fn mismatched_slices_are_an_error_and_write_nothing() {
     let err = Batch::new().stiffnesses_by_entry(&R0, &poses, &taus, &Vector3::zeros(), &mut flat);
     assert_eq!(err, Err(LengthMismatch { poses: 5, expected: 5, other: 6 }), "τ checked too");
     assert!(flat.iter().all(|&v| v == 7.0));
-}
-
-/// Bit-for-bit, NaN matching NaN, for single entries.
-fn same_entry(a: f64, b: f64) -> bool {
-    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
-}
-
-/// The outputs by entry of `robot` at `poses` on every path hold the scalar methods' results
-/// bit for bit, each entry where the batch's documentation puts it (the index formulas below are
-/// the documented ones, not the implementation's).
-fn by_entry_matches<R: ParallelRobot<N, M>, const N: usize, const M: usize>(
-    robot: &R,
-    poses: &[SVector<f64, M>],
-) {
-    let n = poses.len();
-    let k = SVector::<f64, N>::from_fn(|i, _| 1.0e4 + 1.0e3 * i as f64);
-    let taus: Vec<_> = (0..n)
-        .map(|p| SVector::<f64, N>::from_fn(|i, _| 40.0 * (i as f64 - 1.0) + p as f64))
-        .collect();
-    for batch in paths() {
-        let (mut theta, mut j) = (vec![f64::NAN; N * n], vec![f64::NAN; N * M * n]);
-        let mut arms = vec![f64::NAN; N * n];
-        let mut jh = vec![f64::NAN; N * M * (M + 1) * n];
-        let mut ks = vec![f64::NAN; M * M * n];
-        batch.inverse_kinematics_by_entry(robot, poses, &mut theta).unwrap();
-        batch.moment_arms_by_entry(robot, poses, &mut arms).unwrap();
-        batch.jacobians_by_entry(robot, poses, &mut j).unwrap();
-        batch.jacobians_and_hessians_by_entry(robot, poses, &mut jh).unwrap();
-        batch.stiffnesses_by_entry(robot, poses, &taus, &k, &mut ks).unwrap();
-        for (p, x) in poses.iter().enumerate() {
-            let what = |e: &str| format!("{e} at pose {p} of {n} ({:?})", batch.simd());
-            let t = robot.inverse_kinematics(x);
-            let r = robot.moment_arms(x);
-            for i in 0..N {
-                assert!(same_entry(theta[i * n + p], t[i]), "{}", what(&format!("θ_{i}")));
-                assert!(same_entry(arms[i * n + p], r[i]), "{}", what(&format!("r_{i}")));
-            }
-            let (sj, sh) = robot.jacobian_and_hessian(x);
-            let sk = robot.stiffness(x, &taus[p], &k);
-            for (i, c) in (0..N).flat_map(|i| (0..M).map(move |c| (i, c))) {
-                let e = c * N + i;
-                assert!(same_entry(j[e * n + p], sj[(i, c)]), "{}", what(&format!("J{i}{c}")));
-                assert!(same_entry(jh[e * n + p], sj[(i, c)]), "{}", what(&format!("J+H J{i}{c}")));
-                for (d, h) in sh.iter().enumerate() {
-                    let e = (d + 1) * N * M + e;
-                    assert!(same_entry(jh[e * n + p], h[(i, c)]), "{}", what(&format!("H{d}")));
-                }
-            }
-            for (i, c) in (0..M).flat_map(|i| (0..M).map(move |c| (i, c))) {
-                let e = c * M + i;
-                assert!(same_entry(ks[e * n + p], sk[(i, c)]), "{}", what(&format!("K{i}{c}")));
-            }
-        }
-    }
-}
-
-/// Lengths on both sides of every lane count and tail, for the point robot (whose `J+H` is a
-/// pair of a matrix and an array) and the pose robot.
-#[test]
-fn by_entry_outputs_put_every_scalar_result_where_documented() {
-    for n in [0, 1, 3, 4, 5, 8, 9, 17, 64] {
-        by_entry_matches(&R0, &r0_poses(n));
-        by_entry_matches(&R1, &r1_poses(n));
-    }
 }
 
 #[test]
@@ -255,5 +200,5 @@ impl Edits for NegatedArmsCountingJ<'_> {
 fn a_hand_written_robot_batches_through_its_own_methods() {
     let calls = std::cell::Cell::new(0);
     let robot = Forwarding { robot: R1, edits: NegatedArmsCountingJ(&calls) };
-    pose_batches_match(&robot, &r1_poses(19), Some(&calls));
+    batches_match(&robot, &r1_poses(19), Some(&calls));
 }
