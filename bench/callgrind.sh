@@ -9,7 +9,8 @@
 #
 # BIN overrides the binary (default $CARGO_TARGET_DIR/release/callgrind_loop, or target/…; built if
 # missing). METHOD is one of callgrind_loop's (gen, x4, batch, entries, loop, wf, wfloop, dual, cd,
-# hand, fused); `entries` is the batch by entry, `wf` is wrenfold's generated code and `wfloop` the same in a plain loop (j, jh, k only).
+# hand, fused); `entries` is the batch by entry, `wf` wrenfold's generated code and `wfloop` the
+# same in a plain loop (j, jh, k only).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 reps=${1:-100}

@@ -188,7 +188,7 @@ fn negated(pool: &mut ExprPool, e: ExprId, depth: u32) -> Option<ExprId> {
 mod tests {
     use super::*;
     use crate::test_rng::uniform;
-    use crate::lower::lower;
+    use crate::lower::{lower, Instr, Operand, Program};
 
     #[test]
     fn one_division_serves_both_reciprocals() {
@@ -245,8 +245,7 @@ mod tests {
     }
 
     /// Whether instruction `i` of `program` reads, directly or through others, a square root.
-    fn waits_for_a_root(program: &crate::lower::Program, i: usize) -> bool {
-        use crate::lower::{Instr, Operand};
+    fn waits_for_a_root(program: &Program, i: usize) -> bool {
         program.instrs[i].operands().any(|o| match o {
             Operand::Temp(t) => {
                 matches!(program.instrs[t], Instr::Sqrt(_)) || waits_for_a_root(program, t)
@@ -268,9 +267,9 @@ mod tests {
         let before = lower(&p, &outputs);
         let decoupled = decouple_square_roots(&mut p, &outputs);
         let after = lower(&p, &decoupled);
-        let division = |program: &crate::lower::Program| {
-            let is_division = |i: &crate::lower::Instr| {
-                matches!(i, crate::lower::Instr::Recip(_) | crate::lower::Instr::Div(..))
+        let division = |program: &Program| {
+            let is_division = |i: &Instr| {
+                matches!(i, Instr::Recip(_) | Instr::Div(..))
             };
             let divisions: Vec<usize> =
                 (0..program.instrs.len()).filter(|&i| is_division(&program.instrs[i])).collect();
@@ -302,8 +301,8 @@ mod tests {
         let q = p.recip(dr);
         let decoupled = decouple_square_roots(&mut p, &[q]);
         let program = lower(&p, &decoupled);
-        assert!(program.instrs.iter().any(|i| matches!(i, crate::lower::Instr::Recip(_))), "{program:?}");
-        assert!(!program.instrs.iter().any(|i| matches!(i, crate::lower::Instr::Div(..))), "{program:?}");
+        assert!(program.instrs.iter().any(|i| matches!(i, Instr::Recip(_))), "{program:?}");
+        assert!(!program.instrs.iter().any(|i| matches!(i, Instr::Div(..))), "{program:?}");
     }
 
     #[test]

@@ -251,9 +251,6 @@ pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
         let signature = ctx.signature(method, true);
         let statements = body.statements;
         let value = ctx.value(method, &body.outputs);
-        // `inline(always)`: a body inlined into its caller's loop is compiled with the caller's
-        // target features, which is how `kinegen::batch` runs it on AVX2 lanes without
-        // `RUSTFLAGS` (the inliner declines the larger bodies otherwise).
         let body = quote! {
             #[allow(unused_imports)]
             use #rt::__private as __rt;
@@ -261,6 +258,9 @@ pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
             #statements
             #value
         };
+        // `inline(always)`: a body inlined into its caller's loop is compiled with the caller's
+        // target features, which is how `kinegen::batch` runs it on AVX2 lanes without
+        // `RUSTFLAGS` (the inliner declines the larger bodies otherwise).
         let documented = |signature: &TokenStream, body: &TokenStream| {
             quote! {
                 #[doc = #doc]
