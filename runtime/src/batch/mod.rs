@@ -476,7 +476,7 @@ fn packed<const M: usize, const E: usize, K: Kernel<M, E>>(
     kernel: &K,
 ) {
     const L: usize = LANES;
-    let entries = core::mem::size_of::<K::One>() / 8;
+    let entries = K::One::entries();
     if entries > MAX_ENTRIES {
         return scalar(poses, extra, sink, kernel, 0);
     }
