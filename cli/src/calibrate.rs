@@ -6,9 +6,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
-use kinegen::calibrate::{fit_model, Calibration, Model, Options, Sample, Unknown};
-use kinegen::nalgebra::{DMatrix, DVector, SVector};
-use kinegen_codegen::build::GeometryModel;
+use kinegen::calibrate::{fit_model, Calibration, Options, Sample, Unknown};
+use kinegen::nalgebra::SVector;
+use kinegen_interp::{GeometryModel, TomlModel};
 
 use crate::output::{self, File};
 
@@ -133,56 +133,11 @@ struct Report {
     fitted: Vec<f64>,
 }
 
-/// The description's geometry as a [`Model`] of fixed size.
-struct Toml<'a> {
-    model: &'a GeometryModel,
-    p: DVector<f64>,
-}
-
-impl<const N: usize, const M: usize> Model<N, M> for Toml<'_> {
-    fn names(&self) -> Vec<String> {
-        self.model.names().to_vec()
-    }
-    fn values(&self) -> DVector<f64> {
-        self.p.clone()
-    }
-    fn set_values(&mut self, p: &DVector<f64>) {
-        self.p.copy_from(p);
-    }
-    fn angles(&self, x: &SVector<f64, M>) -> SVector<f64, N> {
-        SVector::from_column_slice(&self.model.angles(self.p.as_slice(), x.as_slice()))
-    }
-    fn angle_jacobian(&self, x: &SVector<f64, M>) -> DMatrix<f64> {
-        let d = self.model.angle_jacobian(self.p.as_slice(), x.as_slice());
-        DMatrix::from_row_slice(N, self.p.len(), &d)
-    }
-}
-
 /// Runs the fit with the sizes of `model` as constants.
 fn dispatch(model: &GeometryModel, rows: &[Vec<f64>], options: &Options) -> Result<Report> {
-    macro_rules! sizes {
-        ($(($n:literal, $m:literal)),*) => {
-            match (model.chains(), model.dimension()) {
-                $(($n, $m) => calibrate::<$n, $m>(model, rows, options),)*
-                (n, _) => bail!("the command line calibrates robots of up to 8 chains, this one has {n}"),
-            }
-        };
-    }
-    sizes!(
-        (2, 2),
-        (3, 2),
-        (4, 2),
-        (5, 2),
-        (6, 2),
-        (7, 2),
-        (8, 2),
-        (3, 3),
-        (4, 3),
-        (5, 3),
-        (6, 3),
-        (7, 3),
-        (8, 3)
-    )
+    kinegen_interp::with_sizes!(model.name(), (model.chains(), model.dimension()), |N, M| {
+        calibrate::<N, M>(model, rows, options)
+    })
 }
 
 fn calibrate<const N: usize, const M: usize>(
@@ -197,7 +152,7 @@ fn calibrate<const N: usize, const M: usize>(
             angles: SVector::from_column_slice(&r[M..]),
         })
         .collect();
-    let mut toml = Toml { model, p: DVector::from_column_slice(model.nominal()) };
+    let mut toml = TomlModel::<N, M>::new(model).expect("dispatched on the model's sizes");
     let c = fit_model(&mut toml, &samples, options)?;
     Ok(Report { table: table(model, &c, samples.len()), fitted: c.parameters.as_slice().to_vec() })
 }

@@ -17,7 +17,7 @@
 //!   fails on a stale copy, `--stats` prints operation counts).
 //!
 //! A robot from a TOML file is evaluated without compiling it: the generator's straight-line
-//! programs run as tapes (`interpreted`), with the same values as the generated code.
+//! programs run as tapes (the `kinegen-interp` crate), with the same values as the generated code.
 //!
 //! Every command computes everything first and writes its files last, each through a temporary
 //! file; any failure is printed once, with the path involved, and exits with status 1. Output to
@@ -35,7 +35,6 @@ mod calibrate;
 mod forward;
 mod generate;
 mod heatmap;
-mod interpreted;
 mod map;
 mod output;
 mod paper;

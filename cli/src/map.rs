@@ -32,7 +32,6 @@ use kinegen::{KinematicsError, ParallelRobot};
 use plotters::style::RGBColor;
 
 use crate::heatmap::{self, Heatmap, Scale, Value};
-use crate::interpreted;
 use crate::output::{self, File};
 use crate::ratings::{self, Load};
 use crate::robots::{parse_robot, Reference, RobotChoice, RobotName, R1, R2};
@@ -325,8 +324,8 @@ pub fn run(args: &Args) -> Result<()> {
         RobotChoice::Named(RobotName::R1) => run_for(&R1, "R1", args),
         RobotChoice::Named(RobotName::R2) => run_for(&R2, "R2", args),
         RobotChoice::File(path) => {
-            let robot = interpreted::load(&path)?;
-            crate::with_robot!(&robot, |r| run_for(r, robot.name(), args))
+            let robot = kinegen_interp::Description::load(&path)?;
+            kinegen_interp::with_robot!(&robot, |r| run_for(r, robot.name(), args))
         }
     }
 }

@@ -17,7 +17,6 @@ use kinegen::distribution::{distribute, max_abs, Method};
 use kinegen::nalgebra::{Matrix2, Vector2, Vector3};
 use kinegen::ParallelRobot;
 
-use crate::interpreted;
 use crate::output::{self, File};
 use crate::plot::{self, XAxis};
 use crate::ratings;
@@ -327,8 +326,8 @@ pub fn run(args: &Args) -> Result<()> {
         RobotChoice::Named(RobotName::R1) => custom::run(&R1, "R1", args),
         RobotChoice::Named(RobotName::R2) => custom::run(&R2, "R2", args),
         RobotChoice::File(path) => {
-            let robot = interpreted::load(path)?;
-            crate::with_robot!(&robot, |r| custom::run(r, robot.name(), args))
+            let robot = kinegen_interp::Description::load(path)?;
+            kinegen_interp::with_robot!(&robot, |r| custom::run(r, robot.name(), args))
         }
     }
 }

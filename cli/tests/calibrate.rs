@@ -4,7 +4,7 @@
 use std::path::Path;
 use std::process::Command;
 
-use kinegen_codegen::build::GeometryModel;
+use kinegen_interp::GeometryModel;
 
 fn kinegen() -> Command {
     Command::new(env!("CARGO_BIN_EXE_kinegen"))

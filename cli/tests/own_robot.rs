@@ -138,18 +138,20 @@ fn descriptions_the_commands_cannot_evaluate_are_refused_once() {
     fails(&["map".as_ref(), param.as_os_str()], "is read from `self`");
     let bad = fixtures.join("unknown_key.toml");
     fails(&["map".as_ref(), bad.as_os_str()], "unknown_key.toml:");
-    let mut seven = String::from("name = \"Seven\"\n");
-    for i in 0..7 {
-        let a = std::f64::consts::TAU * i as f64 / 7.0;
-        seven += &format!(
+    // One more chain than every command evaluates (`kinegen_interp::CHAINS`).
+    let mut nine = String::from("name = \"Nine\"\n");
+    for i in 0..9 {
+        let a = std::f64::consts::TAU * i as f64 / 9.0;
+        nine += &format!(
             "[[chain]]\nbase = [{}, {}]\nproximal = 200.0\ndistal = 200.0\nelbow = \"left\"\n",
             200.0 * a.cos(),
             200.0 * a.sin()
         );
     }
-    let path = dir.path().join("seven.toml");
-    std::fs::write(&path, seven).unwrap();
-    fails(&["map".as_ref(), path.as_os_str()], "has 7 chains");
+    let path = dir.path().join("nine.toml");
+    std::fs::write(&path, nine).unwrap();
+    fails(&["map".as_ref(), path.as_os_str()], "9 chains for 2 task coordinates cannot be evaluated");
+    fails(&["paper".as_ref(), "--robot".as_ref(), path.as_os_str()], "9 chains for 2 task");
     fails(&["paper".as_ref(), "--robot".as_ref(), "r9".as_ref()], "neither r0, r1, r2");
     let robot = four_chain();
     fails(

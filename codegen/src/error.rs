@@ -51,19 +51,6 @@ pub enum Error {
         /// Its type name.
         second_name: String,
     },
-    /// A robot evaluated at run time ([`Interpreted`](crate::build::Interpreted)) reads a value
-    /// from `self`, which only a compiled robot has.
-    #[error(
-        "{}: `{expression}` is read from `self`; a robot evaluated without compiling it needs \
-         every value as a number",
-        path.display()
-    )]
-    RuntimeValue {
-        /// The description file.
-        path: PathBuf,
-        /// The first such expression, for example `self.a[0]`.
-        expression: String,
-    },
     /// `OUT_DIR` is not set and no output directory was given (not running under a build script).
     #[error("OUT_DIR is not set: call this from a build script or set `Builder::out_dir`")]
     NoOutDir,

@@ -63,6 +63,9 @@ pub use lower::OpCounts;
 #[cfg(feature = "internals")]
 pub mod internals {
     pub use crate::attr;
+    /// The TOML reader, for the run-time robot crate.
+    #[cfg(feature = "build")]
+    pub use crate::build::description;
     pub use crate::emit;
     pub use crate::expr;
     pub use crate::front;

@@ -40,6 +40,27 @@ pub struct Forwarding<R, E> {
     pub edits: E,
 }
 
+/// One forwarded method: through the edits for the four results they may change, straight to
+/// the robot for every other.
+macro_rules! forward {
+    ($self:ident, moment_arms, $shape:ident, $x:ident) => {
+        $self.edits.moment_arms($self.robot.moment_arms($x))
+    };
+    ($self:ident, jacobian, $shape:ident, $x:ident) => {
+        $self.edits.jacobian($self.robot.jacobian($x), true)
+    };
+    ($self:ident, hessian, $shape:ident, $x:ident) => {
+        $self.edits.hessian($self.robot.hessian($x))
+    };
+    ($self:ident, jacobian_and_hessian, $shape:ident, $x:ident) => {{
+        let (j, h) = $self.robot.jacobian_and_hessian($x);
+        ($self.edits.jacobian(j, false), $self.edits.hessian(h))
+    }};
+    ($self:ident, $name:ident, $shape:ident, $($arg:ident),+) => {
+        $self.robot.$name($($arg),+)
+    };
+}
+
 impl<R, E, const N: usize, const M: usize> ParallelRobot<N, M> for Forwarding<R, E>
 where
     R: ParallelRobot<N, M>,
@@ -48,80 +69,6 @@ where
     fn chains(&self) -> [ChainGeometry; N] {
         self.robot.chains()
     }
-    fn inverse_kinematics<T: Real>(&self, x: &SVector<T, M>) -> SVector<T, N> {
-        self.robot.inverse_kinematics(x)
-    }
-    fn attachment_points<T: Real>(&self, x: &SVector<T, M>) -> [SVector<T, 2>; N] {
-        self.robot.attachment_points(x)
-    }
-    fn passive_joints<T: Real>(&self, x: &SVector<T, M>) -> [SVector<T, 2>; N] {
-        self.robot.passive_joints(x)
-    }
-    fn distal_directions<T: Real>(&self, x: &SVector<T, M>) -> [SVector<T, 2>; N] {
-        self.robot.distal_directions(x)
-    }
-    fn moment_arms<T: Real>(&self, x: &SVector<T, M>) -> SVector<T, N> {
-        self.edits.moment_arms(self.robot.moment_arms(x))
-    }
-    fn deviation_angles<T: Real>(&self, x: &SVector<T, M>) -> SVector<T, N> {
-        self.robot.deviation_angles(x)
-    }
-    fn link_angles<T: Real>(&self, x: &SVector<T, M>) -> SVector<T, N> {
-        self.robot.link_angles(x)
-    }
-    fn jacobian<T: Real>(&self, x: &SVector<T, M>) -> SMatrix<T, N, M> {
-        self.edits.jacobian(self.robot.jacobian(x), true)
-    }
-    fn hessian<T: Real>(&self, x: &SVector<T, M>) -> [SMatrix<T, N, M>; M] {
-        self.edits.hessian(self.robot.hessian(x))
-    }
-    fn jacobian_and_hessian<T: Real>(
-        &self,
-        x: &SVector<T, M>,
-    ) -> (SMatrix<T, N, M>, [SMatrix<T, N, M>; M]) {
-        let (j, h) = self.robot.jacobian_and_hessian(x);
-        (self.edits.jacobian(j, false), self.edits.hessian(h))
-    }
-    fn distal_lines<T: Real>(&self, x: &SVector<T, M>) -> [SVector<T, 3>; N] {
-        self.robot.distal_lines(x)
-    }
-    fn line_forces<T: Real>(&self, x: &SVector<T, M>, tau: &SVector<T, N>) -> SVector<T, N> {
-        self.robot.line_forces(x, tau)
-    }
-    fn stiffness<T: Real>(
-        &self,
-        x: &SVector<T, M>,
-        tau: &SVector<T, N>,
-        k: &SVector<T, N>,
-    ) -> SMatrix<T, M, M> {
-        self.robot.stiffness(x, tau, k)
-    }
-    fn screw_stiffness<T: Real>(
-        &self,
-        x: &SVector<T, M>,
-        tau: &SVector<T, N>,
-        k: &SVector<T, N>,
-    ) -> SMatrix<T, M, M> {
-        self.robot.screw_stiffness(x, tau, k)
-    }
-    fn forward_step<T: Real>(&self, theta: &SVector<T, N>, x: &SVector<T, M>) -> SVector<T, M> {
-        self.robot.forward_step(theta, x)
-    }
-    fn mass_matrix<T: Real>(&self, x: &SVector<T, M>) -> SMatrix<T, M, M> {
-        self.robot.mass_matrix(x)
-    }
-    fn inverse_dynamics<T: Real>(
-        &self,
-        x: &SVector<T, M>,
-        xd: &SVector<T, M>,
-        xdd: &SVector<T, M>,
-    ) -> SVector<T, M> {
-        self.robot.inverse_dynamics(x, xd, xdd)
-    }
-    fn kinetic_energy<T: Real>(&self, x: &SVector<T, M>, xd: &SVector<T, M>) -> T {
-        self.robot.kinetic_energy(x, xd)
-    }
-    fn potential_energy<T: Real>(&self, x: &SVector<T, M>) -> T {
-        self.robot.potential_energy(x)
-    }
+
+    kinegen_interp::parallel_robot_methods!(forward);
 }

@@ -1,4 +1,4 @@
-//! `kinegen_codegen::build::GeometryModel`, the run-time evaluation of a TOML robot's angles and
+//! `kinegen_interp::GeometryModel`, the run-time evaluation of a TOML robot's angles and
 //! their parameter Jacobian that `kinegen calibrate` fits, against the compiled robots: the same
 //! geometry declared with `#[derive(Robot)]` (`Param3`, `PoseParam3`) gives the same `θ` and
 //! `∂θ/∂p`, to rounding (1e-12 rad, 1e-13 rad/mm: the interpreter runs the same straight-line
@@ -8,7 +8,7 @@ use std::path::Path;
 
 use kinegen::nalgebra::{Vector2, Vector3};
 use kinegen::{ParallelRobot, Parameterized};
-use kinegen_codegen::build::GeometryModel;
+use kinegen_interp::GeometryModel;
 use kinegen_tests::robots::{Param3, PoseParam3};
 use kinegen_tests::sample::{param3, place_pose, SplitMix};
 

@@ -17,7 +17,7 @@ use crate::model::ValidRobot;
 /// [`Error::Description`] with every problem, each with its line and column: malformed TOML
 /// (only that, since nothing after it can be read), and otherwise every problem the shared
 /// validation finds.
-pub(crate) fn parse_description(source: &str, path: &Path) -> Result<ValidRobot, Error> {
+pub fn parse_description(source: &str, path: &Path) -> Result<ValidRobot, Error> {
     let fail = |problems: Vec<Problem<Range<usize>>>| {
         let mut problems: Vec<Diagnostic> =
             problems.into_iter().map(|p| diagnostic(source, p)).collect();
@@ -31,7 +31,7 @@ pub(crate) fn parse_description(source: &str, path: &Path) -> Result<ValidRobot,
 }
 
 /// The [`Raw`] description of a TOML file, or its syntax error.
-pub(crate) fn read(source: &str) -> Result<Raw<Range<usize>>, Problem<Range<usize>>> {
+pub fn read(source: &str) -> Result<Raw<Range<usize>>, Problem<Range<usize>>> {
     let table = DeTable::parse(source)
         .map_err(|e| Problem::new(e.span().unwrap_or(0..0), e.message().to_string()))?;
     let mut raw = Raw {
@@ -107,7 +107,7 @@ fn item(value: &Spanned<DeValue<'_>>) -> Item<Range<usize>> {
     Item { value: v, at: value.span() }
 }
 
-pub(crate) fn diagnostic(source: &str, p: Problem<Range<usize>>) -> Diagnostic {
+pub fn diagnostic(source: &str, p: Problem<Range<usize>>) -> Diagnostic {
     let (line, column) = line_column(source, p.at.start);
     let notes = p
         .notes

@@ -40,15 +40,15 @@
 //! `robot.toml:line:column: message` lines and no panic.
 //!
 //! # Evaluating a description without compiling it
-//! [`Interpreted::load`] reads the same description and compiles every generated method's
-//! straight-line program to a [`Tape`] that runs in any scalar ([`Arithmetic`]), for tools that
-//! meet a robot only at run time (`kinegen map ROBOT.toml`). Every value must be a number.
-//! [`GeometryModel`] turns every geometric number into a parameter and evaluates the actuator
-//! angles and their parameter Jacobian, for `kinegen calibrate ROBOT.toml SAMPLES.csv`.
+//! The `kinegen-interp` crate reads the same description and runs every generated method's
+//! straight-line program as a tape, for tools that meet a robot only at run time.
 
+// Public only for the run-time robot crate (`kinegen-interp`), through `internals`.
+#[cfg(feature = "internals")]
+#[doc(hidden)]
+pub mod description;
+#[cfg(not(feature = "internals"))]
 mod description;
-mod geometry;
-mod interpreted;
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -59,14 +59,11 @@ use proc_macro2::TokenStream;
 use quote::{quote, ToTokens};
 use syn::ext::IdentExt;
 
-pub use interpreted::{Arithmetic, Interpreted, InterpretedChain, Tape, F64};
-
 use crate::error::Error;
 
 use crate::generate::{functions, generate_impl};
 use crate::lower::OpCounts;
 use crate::model::{Robot, ValidRobot};
-pub use geometry::GeometryModel;
 
 /// Compiles `path` with the default [`Builder`] and returns the file written.
 ///

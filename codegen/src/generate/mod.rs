@@ -9,10 +9,7 @@ use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
 use methods::Dim;
-// The interpreted tape (`build`) picks each method's inputs by its `Args`.
-#[cfg(any(feature = "build", feature = "internals"))]
-pub use methods::Args;
-pub use methods::{Method, Shape, METHODS};
+pub use methods::{Args, Method, Shape, METHODS};
 #[cfg(feature = "internals")]
 pub use parameters::parameter_programs;
 
@@ -28,6 +25,10 @@ pub struct GeneratedFunction {
     pub method: &'static Method,
     /// The straight-line program of its body.
     pub program: Program,
+    /// The symbols of its arguments after `&self`, in argument order (`x`, then `tau` and `k`,
+    /// or `theta` then `x`, …, as [`Args::params`] lists them), element by element: what a
+    /// caller evaluating [`program`](Self::program) binds its inputs to.
+    pub inputs: Vec<crate::expr::SymId>,
 }
 
 impl GeneratedFunction {
@@ -40,7 +41,27 @@ impl GeneratedFunction {
 /// Lowers every method of `robot` without emitting tokens: the operation counts and programs.
 pub fn functions(robot: &ValidRobot) -> Vec<GeneratedFunction> {
     let mut k = Kinematics::build(robot);
-    METHODS.iter().map(|method| GeneratedFunction { method, program: program(&mut k, method) }).collect()
+    METHODS
+        .iter()
+        .map(|method| GeneratedFunction {
+            method,
+            program: program(&mut k, method),
+            inputs: inputs(&k, method.args),
+        })
+        .collect()
+}
+
+/// The symbols of the arguments `args`, in order.
+fn inputs(k: &Kinematics, args: Args) -> Vec<crate::expr::SymId> {
+    let ids = match args {
+        Args::Pose => [&k.input[..]].concat(),
+        Args::Torques => [&k.input[..], &k.torques].concat(),
+        Args::TorquesAndStiffnesses => [&k.input[..], &k.torques, &k.stiffnesses].concat(),
+        Args::AnglesThenPose => [&k.angles[..], &k.input].concat(),
+        Args::PoseVelocity => [&k.input[..], &k.velocities].concat(),
+        Args::PoseVelocityAcceleration => [&k.input[..], &k.velocities, &k.accelerations].concat(),
+    };
+    ids.iter().map(|id| k.pool.as_symbol(*id).expect("an argument is a symbol")).collect()
 }
 
 pub(crate) fn program(k: &mut Kinematics, method: &Method) -> Program {

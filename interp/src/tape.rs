@@ -1,32 +1,15 @@
-//! A robot known only at run time, evaluated without compiling it: every generated method's
-//! straight-line program (the very one the generated code is emitted from) as a flat [`Tape`]
-//! of operations over a small, reused set of slots.
-//!
-//! ```no_run
-//! use kinegen_codegen::build::{Interpreted, F64};
-//!
-//! let robot = Interpreted::load("robot.toml")?;
-//! let ik = robot.tape("inverse_kinematics").expect("every generated method has a tape");
-//! let mut scratch = vec![0.0; ik.slots()];
-//! let mut theta = vec![0.0; ik.outputs()];
-//! ik.eval::<F64>(&[250.0, 120.0], &mut scratch, &mut theta);
-//! # Ok::<(), kinegen_codegen::Error>(())
-//! ```
-//!
-//! The runtime crate's `ParallelRobot` trait cannot be implemented here (the runtime depends on
-//! this crate through its derive), so a tape evaluates over any scalar through [`Arithmetic`],
-//! and the caller wraps the tapes in its own type implementing the trait.
+//! Every generated method's straight-line program (the very one the generated code is emitted
+//! from) as a flat [`Tape`] of operations over a small, reused set of slots, run in any scalar
+//! through [`Arithmetic`].
 
 use std::collections::HashMap;
+use std::marker::PhantomData;
 use std::ops::{Add, Div, Mul, Neg, Sub};
-use std::path::Path;
 
-use crate::error::Error;
-use crate::expr::SymId;
-use crate::generate::{program, Args, METHODS};
-use crate::kinematics::Kinematics;
-use crate::lower::{Instr, Operand, Program};
-use crate::model::{Elbow, Value};
+use kinegen::nalgebra::convert;
+use kinegen::Real;
+use kinegen_codegen::internals::expr::SymId;
+use kinegen_codegen::internals::lower::{Instr, Operand, Program};
 
 /// The scalar operations a [`Tape`] needs, for a scalar type [`Arithmetic::Value`]. Implemented
 /// by [`F64`] for `f64`; implement it on a marker type of your own for another scalar.
@@ -70,6 +53,28 @@ impl Arithmetic for F64 {
     }
     fn cos(a: f64) -> f64 {
         a.cos()
+    }
+}
+
+/// [`Arithmetic`] in the runtime's scalar `T` (every `kinegen::Real`: `f64`, `f32`, SIMD lanes).
+pub struct RealOps<T>(PhantomData<T>);
+
+impl<T: Real> Arithmetic for RealOps<T> {
+    type Value = T;
+    fn constant(c: f64) -> T {
+        convert(c)
+    }
+    fn sqrt(a: T) -> T {
+        a.simd_sqrt()
+    }
+    fn atan2(y: T, x: T) -> T {
+        y.simd_atan2(x)
+    }
+    fn sin(a: T) -> T {
+        a.simd_sin()
+    }
+    fn cos(a: T) -> T {
+        a.simd_cos()
     }
 }
 
@@ -178,7 +183,7 @@ impl Tape {
     }
 
     /// Compiles `program`, whose symbol `inputs[k]` is input `k`.
-    pub(super) fn compile(program: &Program, inputs: &[SymId]) -> Tape {
+    pub(crate) fn compile(program: &Program, inputs: &[SymId]) -> Tape {
         let input_slot: HashMap<SymId, u32> =
             inputs.iter().enumerate().map(|(k, s)| (*s, k as u32)).collect();
         // The last instruction reading each temporary; an output lives to the end.
@@ -244,155 +249,25 @@ impl Tape {
     }
 }
 
-/// The declared geometry of one chain of an [`Interpreted`] robot.
-#[derive(Copy, Clone, Debug, PartialEq)]
-pub struct InterpretedChain {
-    /// `A_i`, the actuated base joint (mm).
-    pub base: [f64; 2],
-    /// `a_i`, the proximal link length (mm).
-    pub proximal: f64,
-    /// `b_i`, the distal link length (mm).
-    pub distal: f64,
-    /// `true` for `elbow = "left"` (`σ_i = +1`), `false` for `"right"`.
-    pub elbow_left: bool,
-    /// `c_i`, the attachment point in the platform frame (mm), for the pose task.
-    pub platform: Option<[f64; 2]>,
-    /// `τmax_i`, the actuator rating (N·mm), if declared.
-    pub rating: Option<f64>,
-}
-
-/// A robot description compiled to one [`Tape`] per generated method, for tools that evaluate a
-/// robot they only meet at run time. The values agree with the generated code's to rounding:
-/// both come from the same lowered programs.
-#[derive(Clone, Debug)]
-pub struct Interpreted {
-    name: String,
-    task_dimension: usize,
-    chains: Vec<InterpretedChain>,
-    tapes: Vec<(&'static str, Tape)>,
-}
-
-impl Interpreted {
-    /// Reads, validates and compiles the description at `path`.
-    ///
-    /// # Errors
-    /// As [`Builder::generate_to_string`](super::Builder::generate_to_string), and
-    /// [`Error::RuntimeValue`] for a value read from `self` (a run-time robot has no `self`).
-    ///
-    /// # Example
-    /// ```no_run
-    /// use kinegen_codegen::build::{Interpreted, F64};
-    ///
-    /// let robot = Interpreted::load("robot.toml")?;
-    /// let j = robot.tape("jacobian").expect("a generated method");
-    /// let (mut scratch, mut rows) = (vec![0.0; j.slots()], vec![0.0; j.outputs()]);
-    /// j.eval::<F64>(&[200.0, 115.0], &mut scratch, &mut rows); // J row-major, 1/mm
-    /// # Ok::<(), kinegen_codegen::Error>(())
-    /// ```
-    pub fn load(path: impl AsRef<Path>) -> Result<Self, Error> {
-        let path = path.as_ref();
-        let robot = super::Builder::new().load_valid(path)?;
-        let literal = |v: &Value| match v {
-            Value::Literal(c) => Ok(*c),
-            Value::Runtime(e) => Err(Error::RuntimeValue {
-                path: path.to_path_buf(),
-                expression: e.text().to_string(),
-            }),
-        };
-        let mut chains = Vec::with_capacity(robot.chains.len());
-        for c in &robot.chains {
-            // The bodies may also read `self`: every value must be a literal.
-            for v in c.values() {
-                literal(v)?;
-            }
-            chains.push(InterpretedChain {
-                base: [literal(&c.base[0])?, literal(&c.base[1])?],
-                proximal: literal(&c.proximal)?,
-                distal: literal(&c.distal)?,
-                elbow_left: c.elbow == Elbow::Left,
-                platform: match &c.platform {
-                    Some([x, y]) => Some([literal(x)?, literal(y)?]),
-                    None => None,
-                },
-                rating: c.rating.as_ref().map(literal).transpose()?,
-            });
-        }
-        for v in robot.bodies.values() {
-            literal(v)?;
-        }
-        let mut k = Kinematics::build(&robot);
-        let sym = |ids: &[crate::expr::ExprId], k: &Kinematics| -> Vec<SymId> {
-            ids.iter().filter_map(|id| k.pool.as_symbol(*id)).collect()
-        };
-        let mut tapes = Vec::with_capacity(METHODS.len());
-        for method in METHODS {
-            let inputs = match method.args {
-                Args::Pose => [&k.input[..]].concat(),
-                Args::Torques => [&k.input[..], &k.torques].concat(),
-                Args::TorquesAndStiffnesses => [&k.input[..], &k.torques, &k.stiffnesses].concat(),
-                Args::AnglesThenPose => [&k.angles[..], &k.input].concat(),
-                Args::PoseVelocity => [&k.input[..], &k.velocities].concat(),
-                Args::PoseVelocityAcceleration => {
-                    [&k.input[..], &k.velocities, &k.accelerations].concat()
-                }
-            };
-            let inputs = sym(&inputs, &k);
-            let program = program(&mut k, method);
-            tapes.push((method.name, Tape::compile(&program, &inputs)));
-        }
-        Ok(Interpreted {
-            name: robot.name.to_string(),
-            task_dimension: robot.task.dimension(),
-            chains,
-            tapes,
-        })
-    }
-
-    /// The description's `name`.
-    pub fn name(&self) -> &str {
-        &self.name
-    }
-
-    /// `M`: 2 for the point task, 3 for the pose task.
-    pub fn task_dimension(&self) -> usize {
-        self.task_dimension
-    }
-
-    /// `N`, the number of chains.
-    pub fn chain_count(&self) -> usize {
-        self.chains.len()
-    }
-
-    /// The chains, in actuator order.
-    pub fn chains(&self) -> &[InterpretedChain] {
-        &self.chains
-    }
-
-    /// The tape of the generated method `name` (as in the runtime trait, e.g. `"jacobian"`), or
-    /// `None` for a name that is not a generated method.
-    pub fn tape(&self, name: &str) -> Option<&Tape> {
-        self.tapes.iter().find(|(n, _)| *n == name).map(|(_, t)| t)
-    }
-
-    /// The names of every generated method, in the order of the runtime trait.
-    pub fn methods(&self) -> impl Iterator<Item = &'static str> + '_ {
-        self.tapes.iter().map(|(n, _)| *n)
-    }
-
-    /// The most scratch slots any of the tapes needs.
-    pub fn max_slots(&self) -> usize {
-        self.tapes.iter().map(|(_, t)| t.slots()).max().unwrap_or(0)
-    }
-}
-
 #[cfg(test)]
 mod tests {
-    use super::*;
-    use crate::test_rng::uniform;
+    use std::path::Path;
 
-    /// Every tape against the program it was compiled from, run by the lowering's own
-    /// interpreter ([`Program::run`], one value per instruction, nothing reused): slot reuse must
-    /// not change a single value.
+    use kinegen_codegen::build::Builder;
+    use kinegen_codegen::internals::generate::functions;
+
+    use super::*;
+
+    /// A uniform value in [-500, 500) from a SplitMix64 state.
+    fn uniform(state: &mut u64) -> f64 {
+        *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = *state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64 * 1000.0 - 500.0
+    }
+
     #[test]
     fn tapes_reproduce_their_programs_with_fewer_slots() {
         let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/fixtures/toml");
@@ -420,44 +295,34 @@ mod tests {
         let _ = std::fs::remove_file(&path);
     }
 
+    /// Every method's tape against its program's own interpreter (`Program::run`), bit for bit.
     fn check(path: &Path) {
-        let robot = super::super::Builder::new().load_valid(path).expect("a valid robot");
-        let mut k = Kinematics::build(&robot);
-        let interpreted = Interpreted::load(path).expect("a literal robot");
+        let robot = Builder::new().load(path).expect("a valid robot");
         let mut state = 7;
-        for method in METHODS {
-            let program = program(&mut k, method);
-            let tape = interpreted.tape(method.name).expect("a tape per method");
+        for f in functions(&robot) {
+            let (name, program) = (f.method.name, &f.program);
+            let tape = Tape::compile(program, &f.inputs);
             let unshared = tape.inputs() + program.instrs.len();
-            assert!(tape.slots() <= unshared, "{}", method.name);
+            assert!(tape.slots() <= unshared, "{name}");
             if program.instrs.len() > 20 {
-                assert!(tape.slots() < unshared / 2, "{}: {} slots", method.name, tape.slots());
+                assert!(tape.slots() < unshared / 2, "{name}: {} slots", tape.slots());
             }
+            let symbols = f.inputs.iter().map(|s| s.index() + 1).max().unwrap_or(0);
+            let symbols =
+                symbols.max(program.symbols.iter().map(|s| s.index() + 1).max().unwrap_or(0));
             for _ in 0..20 {
                 let inputs: Vec<f64> = (0..tape.inputs()).map(|_| uniform(&mut state)).collect();
                 // Any inputs do: the comparison is exact, NaN for NaN, reachable or not.
-                let mut values = vec![0.0; k.pool.symbol_count()];
-                let order = match method.args {
-                    Args::Pose => [&k.input[..]].concat(),
-                    Args::Torques => [&k.input[..], &k.torques].concat(),
-                    Args::TorquesAndStiffnesses => {
-                        [&k.input[..], &k.torques, &k.stiffnesses].concat()
-                    }
-                    Args::AnglesThenPose => [&k.angles[..], &k.input].concat(),
-                    Args::PoseVelocity => [&k.input[..], &k.velocities].concat(),
-                    Args::PoseVelocityAcceleration => {
-                        [&k.input[..], &k.velocities, &k.accelerations].concat()
-                    }
-                };
-                for (id, v) in order.iter().zip(&inputs) {
-                    values[k.pool.as_symbol(*id).expect("a symbol").index()] = *v;
+                let mut values = vec![0.0; symbols];
+                for (s, v) in f.inputs.iter().zip(&inputs) {
+                    values[s.index()] = *v;
                 }
                 let want = program.run(&values);
                 let mut scratch = vec![f64::NAN; tape.slots()];
                 let mut got = vec![0.0; tape.outputs()];
                 tape.eval::<F64>(&inputs, &mut scratch, &mut got);
                 for (g, w) in got.iter().zip(&want) {
-                    assert!(g == w || (g.is_nan() && w.is_nan()), "{}: {g} vs {w}", method.name);
+                    assert!(g == w || (g.is_nan() && w.is_nan()), "{name}: {g} vs {w}");
                 }
             }
         }

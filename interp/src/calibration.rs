@@ -1,19 +1,20 @@
 //! A TOML robot's literal geometry as parameters, evaluated without compiling the robot: the
 //! actuator angles `θ(x; p)` and their parameter Jacobian `∂θ/∂p`, for calibrating a robot the
-//! command line knows only from its file (docs/model.md §13).
+//! tool knows only from its file (docs/model.md §13). [`TomlModel`] is that model as a
+//! `kinegen::calibrate::Model`, for `kinegen::calibrate::fit_model`.
 
 use std::ops::Range;
 use std::path::Path;
 
-use quote::quote;
+use kinegen::calibrate::Model;
+use kinegen::nalgebra::{DMatrix, DVector, SVector};
+use kinegen_codegen::internals::description::{self, diagnostic};
+use kinegen_codegen::internals::front::{self, Item, RawValue};
+use kinegen_codegen::internals::kinematics::Kinematics;
+use kinegen_codegen::internals::lower::lower;
+use kinegen_codegen::Error;
 
-use super::description::{self, diagnostic};
-use super::interpreted::{Tape, F64};
-use crate::error::Error;
-use crate::front::{self, Item, RawValue};
-use crate::kinematics::Kinematics;
-use crate::lower::lower;
-use crate::model::{RuntimeExpr, ValidRobot, Value};
+use crate::tape::{Tape, F64};
 
 /// Every geometric number of a TOML description (bases, link lengths, platform attachments) as a
 /// parameter, with the compiled-to-program `θ(x; p)` and `∂θ/∂p` that depend on them.
@@ -24,6 +25,7 @@ use crate::model::{RuntimeExpr, ValidRobot, Value};
 /// `f64`.
 #[derive(Clone, Debug)]
 pub struct GeometryModel {
+    name: String,
     source: String,
     chains: usize,
     dimension: usize,
@@ -40,7 +42,7 @@ impl GeometryModel {
     /// Reads and validates `source` (`path` is for messages) and prepares its programs.
     ///
     /// # Errors
-    /// [`Error::Description`] for the mistakes [`Builder::load`](super::Builder::load) reports,
+    /// [`Error::Description`] for the mistakes the description's reader reports,
     /// and for a geometric value written as a `self.` expression: those live in a struct only
     /// compiled code has (calibrate such a robot with `kinegen::calibrate::fit`).
     pub fn from_toml(source: &str, path: &Path) -> Result<Self, Error> {
@@ -98,7 +100,7 @@ impl GeometryModel {
                 problems: problems.into_iter().map(|p| diagnostic(source, p)).collect(),
             });
         }
-        let robot = promoted(&robot);
+        let robot = robot.every_geometric_literal_as_parameter();
         let k = Kinematics::build(&robot);
         let angles_out: Vec<_> = k.chains.iter().map(|c| c.theta).collect();
         let jacobian_out: Vec<_> = k.ik_parameter_jacobian.iter().flatten().copied().collect();
@@ -113,6 +115,7 @@ impl GeometryModel {
             .collect();
         debug_assert_eq!(inputs.len(), k.input.len() + nominal.len());
         Ok(GeometryModel {
+            name: robot.name.to_string(),
             source: source.to_string(),
             chains: robot.chains.len(),
             dimension: robot.task.dimension(),
@@ -122,6 +125,11 @@ impl GeometryModel {
             angles: Tape::compile(&angles, &inputs),
             jacobian: Tape::compile(&jacobian, &inputs),
         })
+    }
+
+    /// The type name the description declares.
+    pub fn name(&self) -> &str {
+        &self.name
     }
 
     /// `N`, the number of chains (actuators).
@@ -192,25 +200,43 @@ impl GeometryModel {
     }
 }
 
-/// `robot` with every geometric literal turned into a runtime value of its own, in the order of
-/// the parameter list (the kinematics numbers runtime values by first use).
-fn promoted(robot: &ValidRobot) -> ValidRobot {
-    let mut r = (**robot).clone();
-    let mut next = 0usize;
-    let mut promote = |v: &mut Value| {
-        if let Value::Literal(_) = v {
-            let i = proc_macro2::Literal::usize_unsuffixed(next);
-            *v = Value::Runtime(RuntimeExpr::new(quote!(self.__p[#i])));
-            next += 1;
-        }
-    };
-    for c in &mut r.chains {
-        c.base.iter_mut().for_each(&mut promote);
-        promote(&mut c.proximal);
-        promote(&mut c.distal);
-        if let Some(p) = &mut c.platform {
-            p.iter_mut().for_each(&mut promote);
-        }
+/// A [`GeometryModel`] with its sizes as constants and its current parameter values: a
+/// [`kinegen::calibrate::Model`] for [`fit_model`](kinegen::calibrate::fit_model).
+#[derive(Clone, Debug)]
+pub struct TomlModel<'a, const N: usize, const M: usize> {
+    model: &'a GeometryModel,
+    p: DVector<f64>,
+}
+
+impl<'a, const N: usize, const M: usize> TomlModel<'a, N, M> {
+    /// `model` at its nominal values, or `None` when it does not have `N` chains and task
+    /// dimension `M`.
+    pub fn new(model: &'a GeometryModel) -> Option<Self> {
+        (model.chains() == N && model.dimension() == M)
+            .then(|| TomlModel { model, p: DVector::from_column_slice(model.nominal()) })
     }
-    ValidRobot::new_unchecked(r)
+
+    /// The geometry it describes.
+    pub fn geometry(&self) -> &GeometryModel {
+        self.model
+    }
+}
+
+impl<const N: usize, const M: usize> Model<N, M> for TomlModel<'_, N, M> {
+    fn names(&self) -> Vec<String> {
+        self.model.names().to_vec()
+    }
+    fn values(&self) -> DVector<f64> {
+        self.p.clone()
+    }
+    fn set_values(&mut self, p: &DVector<f64>) {
+        self.p.copy_from(p);
+    }
+    fn angles(&self, x: &SVector<f64, M>) -> SVector<f64, N> {
+        SVector::from_column_slice(&self.model.angles(self.p.as_slice(), x.as_slice()))
+    }
+    fn angle_jacobian(&self, x: &SVector<f64, M>) -> DMatrix<f64> {
+        let d = self.model.angle_jacobian(self.p.as_slice(), x.as_slice());
+        DMatrix::from_row_slice(N, self.p.len(), &d)
+    }
 }

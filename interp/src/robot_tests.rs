@@ -10,8 +10,25 @@ use kinegen::nalgebra::{SMatrix, SVector};
 use kinegen::reference::{LoadedR0, R0, R1, R2};
 use kinegen::ParallelRobot;
 
-use super::{load, RuntimeRobot, MAX_SLOTS};
-use crate::paper::search::SplitMix;
+use super::{Description, RuntimeRobot, CHAINS, MAX_SLOTS};
+use crate::Error;
+
+/// SplitMix64, for random test poses.
+struct SplitMix(u64);
+
+impl SplitMix {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in `[lo, hi)`.
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
 
 /// The same geometry as `examples/robots/four_chain.toml`, compiled by the derive.
 #[derive(kinegen::Robot)]
@@ -103,9 +120,9 @@ fn repo(path: &str) -> PathBuf {
 }
 
 fn runtime<const N: usize, const M: usize>(path: &Path) -> RuntimeRobot<N, M> {
-    let robot = load(path).unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
+    let robot = Description::load(path).unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
     assert!(robot.max_slots() <= MAX_SLOTS, "{} needs {} slots", robot.name(), robot.max_slots());
-    RuntimeRobot::new(&robot).expect("sizes")
+    robot.robot().expect("sizes")
 }
 
 /// A vector of uniform entries in `[lo, hi)`.
@@ -234,7 +251,7 @@ fn interpreted_matches_generated_code() {
 #[test]
 fn runtime_values_are_refused() {
     let path = repo("tests/fixtures/toml/platform_param.toml");
-    let e = load(&path).expect_err("reads `self`").to_string();
+    let e = Description::load(&path).expect_err("reads `self`").to_string();
     assert!(e.contains("platform_param.toml:") && e.contains("is read from `self`"), "{e}");
 }
 
@@ -243,11 +260,11 @@ fn runtime_values_are_refused() {
 /// against their programs in kinegen-codegen).
 #[test]
 fn the_largest_tapes_fit_the_stack_buffers() {
-    use kinegen_codegen::build::F64;
+    use crate::F64;
     let dir = tempfile::tempdir().expect("temp dir");
     let path = dir.path().join("six.toml");
     std::fs::write(&path, SIX_TOML).expect("write six.toml");
-    let robot = load(&path).expect("six.toml");
+    let robot = Description::load(&path).expect("six.toml");
     assert!(robot.max_slots() > 256, "not the largest tier: {}", robot.max_slots());
     let six: RuntimeRobot<6, 3> = runtime(&path);
     let direct = |name: &str, inputs: &[f64]| -> Vec<f64> {
@@ -274,4 +291,62 @@ fn the_largest_tapes_fit_the_stack_buffers() {
             &direct("jacobian", x.as_slice()),
         );
     }
+}
+
+/// A point robot of `n` chains (`m = 2`) or a pose robot (`m = 3`) on a circle of bases.
+fn ring(n: usize, m: usize) -> String {
+    let mut t =
+        format!("name = \"Ring{n}x{m}\"\ntask = \"{}\"\n", if m == 2 { "point" } else { "pose" });
+    for i in 0..n {
+        let a = std::f64::consts::TAU * i as f64 / n as f64;
+        t += &format!(
+            "[[chain]]\nbase = [{:.3}, {:.3}]\nproximal = 200.0\ndistal = 200.0\nelbow = \"left\"\n",
+            250.0 * a.cos(),
+            250.0 * a.sin()
+        );
+        if m == 3 {
+            t += &format!("platform = [{:.3}, {:.3}]\n", 40.0 * a.cos(), 40.0 * a.sin());
+        }
+    }
+    t
+}
+
+/// `with_robot!` dispatches every size of `CHAINS` to a robot of exactly that size, and refuses
+/// the sizes next to the range with `Unsupported`.
+#[test]
+fn with_robot_covers_every_supported_size() {
+    fn sizes(d: &Description) -> Result<(usize, usize, usize), Error> {
+        crate::with_robot!(d, |r| {
+            let x = SVector::<f64, _>::zeros();
+            let j = r.jacobian(&x);
+            // The rated robot keeps its ratings through the dispatch.
+            Ok((j.nrows(), j.ncols(), r.ratings().map_or(0, |t| t.len())))
+        })
+    }
+    let mut seen = 0;
+    for n in CHAINS {
+        for m in [2, 3] {
+            if n < m {
+                continue;
+            }
+            let d = Description::from_toml(&ring(n, m), "ring.toml").expect("a valid ring");
+            assert_eq!(sizes(&d).expect("a supported size"), (n, m, 0), "{n} chains, M = {m}");
+            seen += 1;
+        }
+    }
+    assert_eq!(seen, 2 * CHAINS.count() - 1);
+    let below = Description::from_toml(&ring(CHAINS.end() + 1, 2), "ring.toml");
+    assert!(matches!(below, Err(Error::Unsupported { chains: 9, .. })), "{below:?}");
+    let rated = ring(3, 2).replace("elbow = \"left\"\n", "elbow = \"left\"\nrating = 100.0\n");
+    let d = Description::from_toml(&rated, "rated.toml").expect("a rated ring");
+    assert_eq!(sizes(&d).expect("3 chains"), (3, 2, 3));
+    assert_eq!(d.ratings(), Some(&[100.0; 3][..]));
+}
+
+#[test]
+fn a_robot_of_other_sizes_is_refused() {
+    let d = Description::from_toml(&ring(3, 2), "ring.toml").expect("a valid ring");
+    let e = d.robot::<4, 2>().expect_err("3 chains, not 4").to_string();
+    assert_eq!(e, "Ring3x2 has 3 chains and 2 task coordinates, not 4 and 2");
+    assert!(d.robot::<3, 2>().is_ok());
 }

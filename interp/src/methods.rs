@@ -1,0 +1,387 @@
+//! The generated methods of `ParallelRobot`, written once for every implementation that is not
+//! generated code: [`parallel_robot_methods!`](crate::parallel_robot_methods) expands to their
+//! signatures with one-line bodies `$call!(self, name, shape, arguments…)`, and the caller's
+//! `$call` macro says what a body does (run a tape, forward to another robot). The method table
+//! of the generator (`kinegen_codegen`'s `METHODS`) is the authority: [`index`] finds a method in
+//! it at compile time, and the tests check that this list, the table and the trait agree.
+
+use kinegen_codegen::internals::generate::METHODS;
+
+/// The position of the method `name` in the generator's method table. Evaluated in a `const`,
+/// so a name the table lacks is a compile error.
+pub const fn index(name: &str) -> usize {
+    let mut i = 0;
+    while i < METHODS.len() {
+        if same(METHODS[i].name.as_bytes(), name.as_bytes()) {
+            return i;
+        }
+        i += 1;
+    }
+    panic!("not a generated method")
+}
+
+const fn same(a: &[u8], b: &[u8]) -> bool {
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
+/// A method's flat outputs (in the table's order: vectors element by element, matrices
+/// row-major, slices one after another) as its return value, one function per return shape of
+/// the table, named after it in snake case.
+pub mod decode {
+    use kinegen::nalgebra::{SMatrix, SVector};
+    use kinegen::Real;
+
+    /// `SVector<T, K>` from `K` outputs.
+    pub fn vector<T: Real, const K: usize>(out: &[T]) -> SVector<T, K> {
+        SVector::from_column_slice(&out[..K])
+    }
+
+    /// A pose or a wrench, `SVector<T, M>`.
+    pub fn pose<T: Real, const K: usize>(out: &[T]) -> SVector<T, K> {
+        vector(out)
+    }
+
+    /// `[SVector<T, D>; K]` from `D` outputs per chain.
+    pub fn points<T: Real, const K: usize, const D: usize>(out: &[T]) -> [SVector<T, D>; K] {
+        std::array::from_fn(|i| SVector::from_column_slice(&out[i * D..(i + 1) * D]))
+    }
+
+    /// Each distal line's three Plücker coordinates, `[SVector<T, 3>; N]`.
+    pub fn lines<T: Real, const K: usize>(out: &[T]) -> [SVector<T, 3>; K] {
+        points(out)
+    }
+
+    /// An `R×C` matrix from row-major outputs.
+    pub fn matrix<T: Real, const R: usize, const C: usize>(out: &[T]) -> SMatrix<T, R, C> {
+        SMatrix::from_fn(|r, c| out[r * C + c])
+    }
+
+    /// The `M×M` matrix of the stiffness and the mass matrix, row-major.
+    pub fn square<T: Real, const R: usize, const C: usize>(out: &[T]) -> SMatrix<T, R, C> {
+        matrix(out)
+    }
+
+    /// `S` matrices one after another, each row-major.
+    pub fn slices<T: Real, const R: usize, const C: usize, const S: usize>(
+        out: &[T],
+    ) -> [SMatrix<T, R, C>; S] {
+        std::array::from_fn(|s| matrix(&out[s * R * C..]))
+    }
+
+    /// A matrix, then its slices.
+    #[allow(clippy::type_complexity)]
+    pub fn matrix_and_slices<T: Real, const R: usize, const C: usize, const S: usize>(
+        out: &[T],
+    ) -> (SMatrix<T, R, C>, [SMatrix<T, R, C>; S]) {
+        (matrix(out), slices(&out[R * C..]))
+    }
+
+    /// One number.
+    pub fn scalar<T: Real>(out: &[T]) -> T {
+        out[0]
+    }
+}
+
+/// The generated methods of `kinegen::ParallelRobot<N, M>`, for an `impl` block of an
+/// implementation that is not generated code: each body is `$call!(self, name, shape,
+/// arguments…)`, with `shape` the return shape in the generator's table (snake case) and the
+/// arguments in order. The signatures name the sizes `N` and `M`, so the `impl` must be generic
+/// over `const N: usize, const M: usize`. Write `chains` (and `ratings`, if declared) beside it.
+///
+/// ```
+/// use kinegen::nalgebra::Vector2;
+/// use kinegen::reference::R0;
+/// use kinegen::{ChainGeometry, ParallelRobot};
+///
+/// /// A robot seen through another type.
+/// struct Wrapped<R>(R);
+///
+/// macro_rules! forward {
+///     ($self:ident, $name:ident, $shape:ident, $($arg:ident),+) => { $self.0.$name($($arg),+) };
+/// }
+///
+/// impl<R: ParallelRobot<N, M>, const N: usize, const M: usize> ParallelRobot<N, M> for Wrapped<R> {
+///     fn chains(&self) -> [ChainGeometry; N] {
+///         self.0.chains()
+///     }
+///     kinegen_interp::parallel_robot_methods!(forward);
+/// }
+///
+/// let x = Vector2::new(200.0, 115.0);
+/// assert_eq!(Wrapped(R0).jacobian(&x), R0.jacobian(&x));
+/// ```
+#[macro_export]
+macro_rules! parallel_robot_methods {
+    ($call:ident) => {
+        fn inverse_kinematics<T: $crate::__rt::Real>(
+            &self,
+            x: &$crate::__rt::SVector<T, M>,
+        ) -> $crate::__rt::SVector<T, N> {
+            $call!(self, inverse_kinematics, vector, x)
+        }
+
+        fn attachment_points<T: $crate::__rt::Real>(
+            &self,
+            x: &$crate::__rt::SVector<T, M>,
+        ) -> [$crate::__rt::SVector<T, 2>; N] {
+            $call!(self, attachment_points, points, x)
+        }
+
+        fn passive_joints<T: $crate::__rt::Real>(
+            &self,
+            x: &$crate::__rt::SVector<T, M>,
+        ) -> [$crate::__rt::SVector<T, 2>; N] {
+            $call!(self, passive_joints, points, x)
+        }
+
+        fn distal_directions<T: $crate::__rt::Real>(
+            &self,
+            x: &$crate::__rt::SVector<T, M>,
+        ) -> [$crate::__rt::SVector<T, 2>; N] {
+            $call!(self, distal_directions, points, x)
+        }
+
+        fn moment_arms<T: $crate::__rt::Real>(
+            &self,
+            x: &$crate::__rt::SVector<T, M>,
+        ) -> $crate::__rt::SVector<T, N> {
+            $call!(self, moment_arms, vector, x)
+        }
+
+        fn deviation_angles<T: $crate::__rt::Real>(
+            &self,
+            x: &$crate::__rt::SVector<T, M>,
+        ) -> $crate::__rt::SVector<T, N> {
+            $call!(self, deviation_angles, vector, x)
+        }
+
+        fn link_angles<T: $crate::__rt::Real>(
+            &self,
+            x: &$crate::__rt::SVector<T, M>,
+        ) -> $crate::__rt::SVector<T, N> {
+            $call!(self, link_angles, vector, x)
+        }
+
+        fn jacobian<T: $crate::__rt::Real>(
+            &self,
+            x: &$crate::__rt::SVector<T, M>,
+        ) -> $crate::__rt::SMatrix<T, N, M> {
+            $call!(self, jacobian, matrix, x)
+        }
+
+        fn hessian<T: $crate::__rt::Real>(
+            &self,
+            x: &$crate::__rt::SVector<T, M>,
+        ) -> [$crate::__rt::SMatrix<T, N, M>; M] {
+            $call!(self, hessian, slices, x)
+        }
+
+        fn jacobian_and_hessian<T: $crate::__rt::Real>(
+            &self,
+            x: &$crate::__rt::SVector<T, M>,
+        ) -> ($crate::__rt::SMatrix<T, N, M>, [$crate::__rt::SMatrix<T, N, M>; M]) {
+            $call!(self, jacobian_and_hessian, matrix_and_slices, x)
+        }
+
+        fn distal_lines<T: $crate::__rt::Real>(
+            &self,
+            x: &$crate::__rt::SVector<T, M>,
+        ) -> [$crate::__rt::SVector<T, 3>; N] {
+            $call!(self, distal_lines, lines, x)
+        }
+
+        fn line_forces<T: $crate::__rt::Real>(
+            &self,
+            x: &$crate::__rt::SVector<T, M>,
+            tau: &$crate::__rt::SVector<T, N>,
+        ) -> $crate::__rt::SVector<T, N> {
+            $call!(self, line_forces, vector, x, tau)
+        }
+
+        fn stiffness<T: $crate::__rt::Real>(
+            &self,
+            x: &$crate::__rt::SVector<T, M>,
+            tau: &$crate::__rt::SVector<T, N>,
+            k: &$crate::__rt::SVector<T, N>,
+        ) -> $crate::__rt::SMatrix<T, M, M> {
+            $call!(self, stiffness, square, x, tau, k)
+        }
+
+        fn screw_stiffness<T: $crate::__rt::Real>(
+            &self,
+            x: &$crate::__rt::SVector<T, M>,
+            tau: &$crate::__rt::SVector<T, N>,
+            k: &$crate::__rt::SVector<T, N>,
+        ) -> $crate::__rt::SMatrix<T, M, M> {
+            $call!(self, screw_stiffness, square, x, tau, k)
+        }
+
+        fn forward_step<T: $crate::__rt::Real>(
+            &self,
+            theta: &$crate::__rt::SVector<T, N>,
+            x: &$crate::__rt::SVector<T, M>,
+        ) -> $crate::__rt::SVector<T, M> {
+            $call!(self, forward_step, pose, theta, x)
+        }
+
+        fn mass_matrix<T: $crate::__rt::Real>(
+            &self,
+            x: &$crate::__rt::SVector<T, M>,
+        ) -> $crate::__rt::SMatrix<T, M, M> {
+            $call!(self, mass_matrix, square, x)
+        }
+
+        fn inverse_dynamics<T: $crate::__rt::Real>(
+            &self,
+            x: &$crate::__rt::SVector<T, M>,
+            xd: &$crate::__rt::SVector<T, M>,
+            xdd: &$crate::__rt::SVector<T, M>,
+        ) -> $crate::__rt::SVector<T, M> {
+            $call!(self, inverse_dynamics, pose, x, xd, xdd)
+        }
+
+        fn kinetic_energy<T: $crate::__rt::Real>(
+            &self,
+            x: &$crate::__rt::SVector<T, M>,
+            xd: &$crate::__rt::SVector<T, M>,
+        ) -> T {
+            $call!(self, kinetic_energy, scalar, x, xd)
+        }
+
+        fn potential_energy<T: $crate::__rt::Real>(&self, x: &$crate::__rt::SVector<T, M>) -> T {
+            $call!(self, potential_energy, scalar, x)
+        }
+    };
+}
+
+#[cfg(test)]
+mod tests {
+    use std::collections::BTreeMap;
+
+    use kinegen_codegen::internals::generate::{Shape, METHODS};
+    use syn::visit_mut::VisitMut;
+
+    /// Shortens every path to its last segment and every argument pattern to `_`.
+    struct Normalize;
+
+    impl VisitMut for Normalize {
+        fn visit_path_mut(&mut self, path: &mut syn::Path) {
+            syn::visit_mut::visit_path_mut(self, path);
+            let last = path.segments.pop().expect("a path has a segment");
+            path.leading_colon = None;
+            path.segments.clear();
+            path.segments.push(last);
+        }
+        fn visit_pat_mut(&mut self, pat: &mut syn::Pat) {
+            *pat = syn::parse_quote!(_);
+        }
+    }
+
+    fn normalized(sig: &syn::Signature) -> String {
+        let mut sig = sig.clone();
+        Normalize.visit_signature_mut(&mut sig);
+        sig.inputs.pop_punct();
+        quote::ToTokens::to_token_stream(&sig).to_string()
+    }
+
+    /// The methods of the macro's body, as an `impl` block with `$call` read as `call` and
+    /// `$crate::__rt::` dropped.
+    fn macro_methods() -> Vec<syn::ImplItemFn> {
+        let text = include_str!("methods.rs");
+        let start = text.find("($call:ident) => {").expect("the macro's arm");
+        let body = &text[start + "($call:ident) => {".len()..];
+        let end = body.find("\n    };\n}").expect("the arm's end");
+        let body = body[..end].replace("$crate::__rt::", "").replace("$call", "call");
+        let block: syn::ItemImpl =
+            syn::parse_str(&format!("impl X {{ {body} }}")).expect("the methods parse");
+        block
+            .items
+            .into_iter()
+            .map(|i| match i {
+                syn::ImplItem::Fn(f) => f,
+                other => panic!("not a method: {}", quote::ToTokens::to_token_stream(&other)),
+            })
+            .collect()
+    }
+
+    fn shape_name(s: Shape) -> &'static str {
+        match s {
+            Shape::Vector => "vector",
+            Shape::Points => "points",
+            Shape::Matrix => "matrix",
+            Shape::Square => "square",
+            Shape::Lines => "lines",
+            Shape::Slices => "slices",
+            Shape::MatrixAndSlices => "matrix_and_slices",
+            Shape::Pose => "pose",
+            Shape::Scalar => "scalar",
+        }
+    }
+
+    /// The macro lists the table's methods in its order, each with the trait's signature, and
+    /// each body is `call!(self, <its name>, <its shape>, <its arguments in order>)`.
+    #[test]
+    fn the_macro_the_table_and_the_trait_agree() {
+        let methods = macro_methods();
+        let names: Vec<String> = methods.iter().map(|f| f.sig.ident.to_string()).collect();
+        let table: Vec<&str> = METHODS.iter().map(|m| m.name).collect();
+        assert_eq!(names, table);
+
+        let file = syn::parse_file(include_str!("../../runtime/src/robot.rs")).expect("robot.rs");
+        let trait_ = file
+            .items
+            .iter()
+            .find_map(|i| match i {
+                syn::Item::Trait(t) if t.ident == "ParallelRobot" => Some(t),
+                _ => None,
+            })
+            .expect("the trait");
+        let required: BTreeMap<String, String> = trait_
+            .items
+            .iter()
+            .filter_map(|i| match i {
+                syn::TraitItem::Fn(f) if f.default.is_none() => {
+                    Some((f.sig.ident.to_string(), normalized(&f.sig)))
+                }
+                _ => None,
+            })
+            .collect();
+        // `chains` is every implementation's own; everything else the trait requires is here.
+        let mut expected = required.clone();
+        expected.remove("chains");
+        let listed: BTreeMap<String, String> =
+            methods.iter().map(|f| (f.sig.ident.to_string(), normalized(&f.sig))).collect();
+        assert_eq!(listed, expected);
+
+        for (f, method) in methods.iter().zip(METHODS) {
+            let body = quote::ToTokens::to_token_stream(&f.block).to_string();
+            let args: Vec<&str> = method.args.params().iter().map(|(a, _)| *a).collect();
+            let want = format!(
+                "{{ call ! (self , {} , {} , {}) }}",
+                method.name,
+                shape_name(method.shape),
+                args.join(" , ")
+            );
+            assert_eq!(body, want, "{}", method.name);
+        }
+    }
+
+    #[test]
+    fn index_finds_every_method_in_the_table() {
+        for (i, m) in METHODS.iter().enumerate() {
+            assert_eq!(super::index(m.name), i);
+        }
+        const J: usize = super::index("jacobian");
+        assert_eq!(METHODS[J].name, "jacobian");
+    }
+}
