@@ -14,7 +14,7 @@
 
 use std::hint::black_box;
 
-use kinegen::distribution::min_max;
+use kinegen::distribution::kernel::min_max;
 use kinegen::forward::assembly_modes;
 use kinegen::nalgebra::{Matrix3x2, Vector2, Vector3};
 use kinegen::simba::simd::{SimdValue, WideF64x4};

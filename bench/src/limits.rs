@@ -27,12 +27,14 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, ZeroConeT,
 };
-use kinegen::distribution::{
-    internal_force_signs, null_space_projector, preloaded, rated_min_max, stiffest,
-    wrench_inradius, wrench_inradius_at_moment, wrench_polygon, wrench_polygon_at_moment, Limits,
-    StiffnessTarget, TaskDim,
+use kinegen::distribution::__at_jacobian::preload as preloaded;
+use kinegen::distribution::kernel::{
+    internal_force_signs, null_space_projector, rated_min_max, wrench_inradius,
+    wrench_inradius_at_moment, wrench_polygon, wrench_polygon_at_moment,
 };
+use kinegen::distribution::{Distributor, Limits, StiffnessTarget};
 use kinegen::nalgebra::{Const, SMatrix, SVector, Vector2, Vector3};
+use kinegen::task::TaskDim;
 use kinegen::ParallelRobot;
 use microlp::{ComparisonOp, OptimizationDirection, Problem, Variable};
 use serde::Serialize;
@@ -606,18 +608,18 @@ limit_sweeps! {
     /// P5's `preloaded` at the light load (microlp on the null-space coordinates).
     preloaded_light_p5: p5_light => |s| preloaded(&s.j, &s.w, &s.limits);
     /// R0's `stiffest` for `λ_min(K)`.
-    stiffest_min_r0: r0 => |s| stiffest(&Reference, &s.x, &s.w, &s.k, &s.ratings, StiffnessTarget::MinEigenvalue).ok();
+    stiffest_min_r0: r0 => |s| Distributor::new(&Reference).with_limits(s.ratings).stiffen(&s.x, &s.w, &s.k, StiffnessTarget::MinEigenvalue).ok();
     /// R2's `stiffest` for `λ_min(K)`.
-    stiffest_min_r2: r2 => |s| stiffest(&R2, &s.x, &s.w, &s.k, &s.ratings, StiffnessTarget::MinEigenvalue).ok();
+    stiffest_min_r2: r2 => |s| Distributor::new(&R2).with_limits(s.ratings).stiffen(&s.x, &s.w, &s.k, StiffnessTarget::MinEigenvalue).ok();
     /// P5's `stiffest` for `λ_min(K)`.
     /// One call per sweep: Kelley's cutting planes, a linear programme per cut.
-    stiffest_min_p5: p5 * SLOW_CALLS => |s| stiffest(&P5, &s.x, &s.w, &s.k, &s.ratings, StiffnessTarget::MinEigenvalue).ok();
+    stiffest_min_p5: p5 * SLOW_CALLS => |s| Distributor::new(&P5).with_limits(s.ratings).stiffen(&s.x, &s.w, &s.k, StiffnessTarget::MinEigenvalue).ok();
     /// R0's `stiffest` along x.
-    stiffest_dir_r0: r0 => |s| stiffest(&Reference, &s.x, &s.w, &s.k, &s.ratings, StiffnessTarget::Direction(s.direction)).ok();
+    stiffest_dir_r0: r0 => |s| Distributor::new(&Reference).with_limits(s.ratings).stiffen(&s.x, &s.w, &s.k, StiffnessTarget::Direction(s.direction)).ok();
     /// R2's `stiffest` along x.
-    stiffest_dir_r2: r2 => |s| stiffest(&R2, &s.x, &s.w, &s.k, &s.ratings, StiffnessTarget::Direction(s.direction)).ok();
+    stiffest_dir_r2: r2 => |s| Distributor::new(&R2).with_limits(s.ratings).stiffen(&s.x, &s.w, &s.k, StiffnessTarget::Direction(s.direction)).ok();
     /// P5's `stiffest` along x.
-    stiffest_dir_p5: p5 => |s| stiffest(&P5, &s.x, &s.w, &s.k, &s.ratings, StiffnessTarget::Direction(s.direction)).ok();
+    stiffest_dir_p5: p5 => |s| Distributor::new(&P5).with_limits(s.ratings).stiffen(&s.x, &s.w, &s.k, StiffnessTarget::Direction(s.direction)).ok();
     /// R0's preload problem (light load) by microlp directly.
     microlp_r0: r0_light => |s| microlp_direct(s);
     /// P5's preload problem by microlp directly.
@@ -649,7 +651,11 @@ pub fn cell_error(function: LimitsFunction, robot: Bench, inputs: &LimitsInputs)
     where
         Const<M>: TaskDim,
     {
-        stiffest(robot, &s.x, &s.w, &s.k, &s.ratings, target).err().map(|e| e.to_string())
+        Distributor::new(robot)
+            .with_limits(s.ratings)
+            .stiffen(&s.x, &s.w, &s.k, target)
+            .err()
+            .map(|e| e.to_string())
     }
     let i = inputs;
     match (function, robot) {

@@ -4,7 +4,7 @@
 //! wrenfold's generated `J`, `J+H` and `K` are checked against kinegen and against num-dual over
 //! the hand-written trig inverse kinematics (an oracle independent of both generators).
 
-use kinegen::distribution::min_max;
+use kinegen::distribution::kernel::min_max;
 use kinegen::nalgebra::{Matrix3, Matrix3x2, SMatrix, Vector2, Vector3};
 use kinegen::{Elbow, ParallelRobot};
 use kinegen_bench::cases::{self, lane, Inputs};

@@ -2,9 +2,9 @@
 //! conditioned at its centre, the preload signs, which loads are feasible), every sweep runs,
 //! and the solvers of the comparison agree with kinegen's `preloaded` to their accuracy.
 
-use kinegen::distribution::{
-    internal_force_signs, null_space_projector, preloaded, DistributionError, Limits,
-};
+use kinegen::distribution::__at_jacobian::preload as preloaded;
+use kinegen::distribution::kernel::{internal_force_signs, null_space_projector};
+use kinegen::distribution::{DistributionError, Limits};
 use kinegen::nalgebra::{SVector, Vector2, Vector3};
 use kinegen::ParallelRobot;
 use kinegen_bench::cases::Inputs;
@@ -46,7 +46,7 @@ fn with_signs<const N: usize, const M: usize>(
     signs: SVector<f64, N>,
 ) -> Result<f64, DistributionError>
 where
-    kinegen::nalgebra::Const<M>: kinegen::distribution::TaskDim,
+    kinegen::nalgebra::Const<M>: kinegen::task::TaskDim,
 {
     let limits =
         Limits::new(s.limits.tau_max).with_preload(signs, SVector::repeat(limits::PRELOAD));

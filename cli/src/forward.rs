@@ -8,9 +8,9 @@
 use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
-use kinegen::distribution::TaskDim;
 use kinegen::forward::{assembly_modes, AssemblyMode};
 use kinegen::nalgebra::{Const, SVector, Vector2};
+use kinegen::task::TaskDim;
 use kinegen::{Elbow, ParallelRobot};
 use plotters::prelude::*;
 

@@ -23,11 +23,14 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{bail, Result};
-use kinegen::distribution::{
-    distribute, internal_force_signs, max_abs, min_max, preloaded, rated_min_max, wrench_inradius,
-    wrench_inradius_at_moment, DistributionError, Infeasibility, Method, TaskDim,
+use kinegen::distribution::__at_jacobian::preload as preloaded;
+use kinegen::distribution::kernel::{
+    internal_force_signs, max_abs, min_max, rated_min_max, wrench_inradius,
+    wrench_inradius_at_moment,
 };
+use kinegen::distribution::{distribute, DistributionError, Infeasibility, Method};
 use kinegen::nalgebra::{Const, DMatrix, SMatrix, SVector, Vector2};
+use kinegen::task::TaskDim;
 use kinegen::{KinematicsError, ParallelRobot};
 use plotters::style::RGBColor;
 
@@ -70,10 +73,11 @@ pub struct Args {
     /// The rating τmax of every actuator (N·mm): |τ_i| ≤ τmax. Maps the inradius ρ (N) of the
     /// wrench capability {Jᵀτ : |τ_i| ≤ τmax}, the largest force held in every direction (for a
     /// pose robot together with M_z = 0), and the exact worst-case torque |F|·τmax/ρ beside the
-    /// sampled one (docs/model.md §11).
-    #[arg(long, value_name = "V", default_value_t = 300.0, value_parser = ratings::parse_tau_max,
+    /// sampled one (docs/model.md §11). [default: the robot's declared `rating` (equal on every
+    /// chain), or 300 for a robot that declares none]
+    #[arg(long, value_name = "V", value_parser = ratings::parse_tau_max,
           allow_negative_numbers = true)]
-    pub tau_max: f64,
+    pub tau_max: Option<f64>,
     /// A load FX,FY (N; a pose robot also takes FX,FY,MZ, MZ in N·mm about the platform point
     /// C): maps where the rated min-max torques hold it, max_i |τ_i|/τmax ≤ 1 (docs/model.md
     /// §11).
@@ -232,7 +236,7 @@ where
 {
     let (directions, unit) = (&layers.directions, layers.unit);
     // The checked call classifies the pose (reach, singular chain, rank of Jᵀ) once.
-    match distribute(robot, x, &directions[0], Method::MinMax) {
+    match distribute(robot, x, &directions[0], Method::MinMax).map(|d| d.tau) {
         Ok(_) => {}
         Err(DistributionError::Kinematics(KinematicsError::Unreachable { .. })) => {
             return Point::Unreachable
@@ -299,6 +303,7 @@ pub(super) fn layers<R, const N: usize, const M: usize>(
     robot: &R,
     gamma: f64,
     args: &Args,
+    tau_max: f64,
 ) -> Layers<M>
 where
     R: ParallelRobot<N, M>,
@@ -307,7 +312,7 @@ where
         directions: loads(args).into_iter().map(wrench).collect(),
         force: args.force,
         unit: disks(robot, gamma).1,
-        tau_max: args.tau_max,
+        tau_max,
         load: args.load.map(|l| l.wrench()),
         preload: args.preload.map(|p| (p, usize::from(args.preload_signs))),
     }
@@ -347,8 +352,9 @@ where
              has {N} actuators for {M} coordinates, no internal force to preload with"
         );
     }
+    let tau_max = ratings::resolve(robot, args.tau_max, label)?;
     let gamma = args.gamma.to_radians();
-    let layers = layers(robot, gamma, args);
+    let layers = layers(robot, gamma, args, tau_max);
     let grid = evaluate_grid(robot, gamma, args.resolution as usize, &layers)?;
     let evaluated = start.elapsed();
     let name = if M == 3 { format!("{label} at γ = {}°", args.gamma) } else { label.to_string() };
@@ -381,7 +387,6 @@ where
             categories: categories.iter().map(|(s, c)| (s.to_string(), *c)).collect(),
         })
     };
-    let tau_max = args.tau_max;
     let mut files = vec![
         File::text("map.csv", report::csv(&grid)),
         File::text(
@@ -481,7 +486,7 @@ where
     }
     let written = output::write_all(&args.out, &files)?;
 
-    crate::say!("{}", report::summary(robot, &grid, args, &name));
+    crate::say!("{}", report::summary(robot, &grid, args, tau_max, &name));
     crate::say!("wrote {} files to {}:\n", written.len(), args.out.display());
     for p in &written {
         crate::say!("  {}\n", p.display());

@@ -13,7 +13,8 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use kinegen::distribution::{distribute, max_abs, Method};
+use kinegen::distribution::kernel::max_abs;
+use kinegen::distribution::{distribute, Method};
 use kinegen::nalgebra::{Matrix2, Vector2, Vector3};
 use kinegen::ParallelRobot;
 
@@ -252,6 +253,7 @@ pub fn solve(path: &PathDef) -> Result<Solved> {
         let mut row = [Vector3::zeros(); 4];
         for (slot, (method, _)) in row.iter_mut().zip(METHODS) {
             *slot = distribute(&Reference, &sample.x, &sample.f, method)
+                .map(|d| d.tau)
                 .map_err(|e| anyhow::anyhow!(output::distribution_message(&e)))
                 .with_context(|| {
                     format!(

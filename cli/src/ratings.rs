@@ -3,15 +3,48 @@
 //! searches the library does not offer as one call: the largest preload and the largest load
 //! scale that [`preloaded`] still accepts.
 
-use kinegen::distribution::TaskDim;
-use kinegen::distribution::{preloaded, DistributionError, Limits};
+use kinegen::distribution::__at_jacobian::preload as preloaded;
+use kinegen::distribution::{DistributionError, Limits};
 use kinegen::nalgebra::{Const, SMatrix, SVector};
+use kinegen::task::TaskDim;
+use kinegen::ParallelRobot;
 
 /// `--tau-max`: a finite rating `> 0` (N·mm).
 pub fn parse_tau_max(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
         Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
         _ => Err(format!("the rating must be a finite positive torque in N·mm, got `{s}`")),
+    }
+}
+
+/// The rating every actuator gets when neither `--tau-max` nor the robot gives one (N·mm).
+pub const DEFAULT_TAU_MAX: f64 = 300.0;
+
+/// The equal rating (N·mm) a command uses on every actuator of `robot`: `given` (`--tau-max`)
+/// if any, else the robot's declared ratings, else [`DEFAULT_TAU_MAX`].
+///
+/// # Errors
+/// Declared ratings that differ between chains, which the equal-rating maps and tables cannot
+/// draw: the message asks for `--tau-max`.
+pub fn resolve<R, const N: usize, const M: usize>(
+    robot: &R,
+    given: Option<f64>,
+    label: &str,
+) -> anyhow::Result<f64>
+where
+    R: ParallelRobot<N, M> + ?Sized,
+{
+    if let Some(t) = given {
+        return Ok(t);
+    }
+    match robot.ratings() {
+        None => Ok(DEFAULT_TAU_MAX),
+        Some(r) if r.iter().all(|v| *v == r[0]) => Ok(r[0]),
+        Some(r) => anyhow::bail!(
+            "{label} declares different ratings ({} N·mm); these results assume one rating on \
+             every actuator: give it with --tau-max",
+            r.iter().map(|v| v.to_string()).collect::<Vec<_>>().join(", ")
+        ),
     }
 }
 
@@ -130,7 +163,7 @@ where
     if !ok(0.0) {
         return None;
     }
-    let margin = kinegen::distribution::rated_min_max(j, w, &limits.tau_max).margin();
+    let margin = kinegen::distribution::kernel::rated_min_max(j, w, &limits.tau_max).margin();
     if !margin.is_finite() {
         return Some(f64::INFINITY);
     }

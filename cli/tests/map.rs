@@ -3,10 +3,11 @@
 
 use std::process::Command;
 
-use kinegen::distribution::{
-    distribute, internal_force_signs, max_abs, preloaded, rated_min_max, wrench_inradius,
-    DistributionError, Limits, Method,
+use kinegen::distribution::__at_jacobian::preload as preloaded;
+use kinegen::distribution::kernel::{
+    internal_force_signs, max_abs, rated_min_max, wrench_inradius,
 };
+use kinegen::distribution::{distribute, DistributionError, Limits, Method};
 use kinegen::nalgebra::{Vector2, Vector3};
 use kinegen::{ParallelRobot, Robot};
 
@@ -71,7 +72,7 @@ fn map_at_low_resolution_writes_its_files() {
             .map(|k| {
                 let t = (5.0 * k as f64).to_radians();
                 let f = Vector2::new(2.0 * t.cos(), 2.0 * t.sin());
-                max_abs(&distribute(&R0, &x, &f, Method::MinMax).unwrap())
+                max_abs(&distribute(&R0, &x, &f, Method::MinMax).unwrap().tau)
             })
             .fold(0.0, f64::max);
         let printed: f64 = r[7].parse().unwrap();
@@ -196,4 +197,45 @@ fn docs_map_figures_are_current() {
         let old = std::fs::read(docs.join(name)).unwrap();
         assert!(new == old, "docs/{name} is stale");
     }
+}
+
+/// A TOML robot's declared ratings are the map's ratings; `--tau-max` overrides them; ratings
+/// that differ between chains are refused with a hint, since the map draws one rating.
+#[test]
+fn map_uses_the_declared_ratings_unless_told_otherwise() {
+    let dir = tempfile::tempdir().unwrap();
+    let four = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/robots/four_chain.toml"),
+    )
+    .unwrap();
+    let rated = four.replace("elbow = \"left\"\n", "elbow = \"left\"\nrating = 100.0\n");
+    let rated = rated.replace("elbow = \"right\"\n", "elbow = \"right\"\nrating = 100.0\n");
+    assert_eq!(rated.matches("rating = 100.0").count(), 4);
+    let path = dir.path().join("rated.toml");
+    std::fs::write(&path, &rated).unwrap();
+    let run = |extra: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_kinegen"))
+            .args(["map", "--resolution", "12", "--out"])
+            .arg(dir.path().join("out"))
+            .arg(&path)
+            .args(extra)
+            .output()
+            .unwrap();
+        (
+            out.status.success(),
+            String::from_utf8_lossy(&out.stdout).into_owned()
+                + &String::from_utf8_lossy(&out.stderr),
+        )
+    };
+    let (ok, text) = run(&[]);
+    assert!(ok && text.contains("with τmax = 100 N·mm on every actuator"), "{text}");
+    let (ok, text) = run(&["--tau-max", "250"]);
+    assert!(ok && text.contains("with τmax = 250 N·mm on every actuator"), "{text}");
+    let mixed = rated.replacen("rating = 100.0", "rating = 150.0", 1);
+    std::fs::write(&path, mixed).unwrap();
+    let (ok, text) = run(&[]);
+    assert!(!ok && text.contains("declares different ratings (150, 100, 100, 100 N·mm)"), "{text}");
+    assert!(text.contains("--tau-max"), "{text}");
+    let (ok, text) = run(&["--tau-max", "120"]);
+    assert!(ok && text.contains("with τmax = 120 N·mm on every actuator"), "{text}");
 }

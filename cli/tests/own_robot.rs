@@ -5,7 +5,8 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use kinegen::distribution::{distribute, max_abs, Method};
+use kinegen::distribution::kernel::max_abs;
+use kinegen::distribution::{distribute, Method};
 use kinegen::nalgebra::Vector2;
 use kinegen::{ParallelRobot, Robot};
 
@@ -102,7 +103,7 @@ fn paper_on_a_toml_robot_uses_the_documented_scaling() {
             .map(|i| {
                 let t = std::f64::consts::TAU * i as f64 / 36.0;
                 let x = c + 50.0 * s * Vector2::new(t.cos(), t.sin());
-                max_abs(&distribute(&FourChain, &x, &Vector2::new(1.0, 1.0), *method).unwrap())
+                max_abs(&distribute(&FourChain, &x, &Vector2::new(1.0, 1.0), *method).unwrap().tau)
             })
             .fold(0.0, f64::max);
         let row = stdout
@@ -150,7 +151,10 @@ fn descriptions_the_commands_cannot_evaluate_are_refused_once() {
     }
     let path = dir.path().join("nine.toml");
     std::fs::write(&path, nine).unwrap();
-    fails(&["map".as_ref(), path.as_os_str()], "9 chains for 2 task coordinates cannot be evaluated");
+    fails(
+        &["map".as_ref(), path.as_os_str()],
+        "9 chains for 2 task coordinates cannot be evaluated",
+    );
     fails(&["paper".as_ref(), "--robot".as_ref(), path.as_os_str()], "9 chains for 2 task");
     fails(&["paper".as_ref(), "--robot".as_ref(), "r9".as_ref()], "neither r0, r1, r2");
     let robot = four_chain();

@@ -3,10 +3,8 @@
 
 use std::process::Command;
 
-use kinegen::distribution::{
-    distribute, internal_force_signs, max_abs, min_max, stiffest, wrench_inradius, Limits, Method,
-    StiffnessTarget,
-};
+use kinegen::distribution::kernel::{internal_force_signs, max_abs, min_max, wrench_inradius};
+use kinegen::distribution::{distribute, Distributor, Method, StiffnessTarget};
 use kinegen::nalgebra::{Vector2, Vector3};
 use kinegen::{ParallelRobot, Robot};
 
@@ -58,7 +56,7 @@ fn torques() -> Vec<(&'static str, Vec<[Vector3<f64>; 4]>)> {
             let tau = samples
                 .iter()
                 .map(|(x, f)| {
-                    METHODS.map(|m| distribute(&R0, x, f, m).expect("R0's paths are regular"))
+                    METHODS.map(|m| distribute(&R0, x, f, m).expect("R0's paths are regular").tau)
                 })
                 .collect();
             (name, tau)
@@ -239,6 +237,7 @@ fn speed_runs_the_circle_in_motion() {
                     &Vector2::new(1.0, 1.0),
                     *method,
                 )
+                .map(|d| d.tau)
                 .expect("distributes");
                 peak[m] = peak[m].max(max_abs(&tau));
             }
@@ -259,7 +258,9 @@ fn speed_runs_the_circle_in_motion() {
                         .map(|k| {
                             let a = std::f64::consts::TAU * k as f64 / 72.0;
                             let x = c + 50.0 * Vector2::new(a.cos(), a.sin());
-                            max_abs(&distribute(&R0, &x, &Vector2::new(1.0, 1.0), method).unwrap())
+                            max_abs(
+                                &distribute(&R0, &x, &Vector2::new(1.0, 1.0), method).unwrap().tau,
+                            )
                         })
                         .fold(0.0, f64::max)
                 })
@@ -336,7 +337,7 @@ fn tau_max_prints_the_rated_table_and_the_centroid_block() {
     for (m, method) in METHODS.iter().enumerate() {
         let peak = circle
             .iter()
-            .map(|x| max_abs(&distribute(&R0, x, &Vector2::new(1.0, 1.0), *method).unwrap()))
+            .map(|x| max_abs(&distribute(&R0, x, &Vector2::new(1.0, 1.0), *method).unwrap().tau))
             .fold(0.0, f64::max);
         let r = row("circle", method.name());
         let (u, scale): (f64, f64) = (r[0].parse().unwrap(), r[1].parse().unwrap());
@@ -374,15 +375,12 @@ fn tau_max_prints_the_rated_table_and_the_centroid_block() {
     assert_eq!((s0, s1), (Vector3::repeat(1.0), Vector3::repeat(-1.0)));
     let k = Vector3::repeat(1e3);
     let f = Vector2::new(1.0, 1.0);
-    let best = stiffest(
-        &R0,
-        &c,
-        &f,
-        &k,
-        &Limits::new(Vector3::repeat(300.0)),
-        StiffnessTarget::MinEigenvalue,
-    )
-    .unwrap();
+    let best = Distributor::new(&R0)
+        .with_ratings(Vector3::repeat(300.0))
+        .stiffen(&c, &f, &k, StiffnessTarget::MinEigenvalue)
+        .unwrap()
+        .stiffness
+        .unwrap();
     assert!(text.contains(&format!("no preload): λ_min(K) = {:.6} N/mm", best.value)), "{text}");
     let at_min_max = R0.stiffness(&c, &min_max(&j, &f), &k).symmetric_eigenvalues().min();
     assert!(text.contains(&format!("at the min-max torques: {at_min_max:.6} N/mm")), "{text}");

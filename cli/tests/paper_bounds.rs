@@ -3,7 +3,7 @@
 
 use std::process::Command;
 
-use kinegen::distribution::{min_max, min_norm, null_vector, paper_weighted};
+use kinegen::distribution::kernel::{min_max, min_norm, null_vector, paper_weighted};
 use kinegen::nalgebra::{Matrix2, Vector2, Vector3};
 use kinegen::ParallelRobot;
 

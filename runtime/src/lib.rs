@@ -98,6 +98,7 @@ mod parameters;
 #[cfg(feature = "derive")]
 pub mod reference;
 mod robot;
+pub mod task;
 pub mod testing;
 
 #[doc(hidden)]

@@ -13,14 +13,15 @@
 //! let f = Vector2::new(1.0, 1.0); // N
 //! let tau = distribute_in_motion(&LoadedR0, &x, &xd, &xdd, &f, Method::MinMax)?;
 //! let at_rest = distribute_in_motion(&LoadedR0, &x, &Vector2::zeros(), &Vector2::zeros(), &f, Method::MinMax)?;
-//! assert!(tau.amax() > at_rest.amax()); // accelerating the masses costs torque
+//! assert!(tau.peak() > at_rest.peak()); // accelerating the masses costs torque
 //! # Ok::<(), kinegen::distribution::DistributionError>(())
 //! ```
 
 use nalgebra::{Const, SVector};
 
 use crate::checked::{self, KinematicsError};
-use crate::distribution::{distribute, DistributionError, Method, TaskDim};
+use crate::distribution::{Distribution, DistributionError, Distributor, Method};
+use crate::task::TaskDim;
 use crate::ParallelRobot;
 
 /// `W_dyn + F` at pose `x` with velocity `xd` and acceleration `xdd` (units of
@@ -47,10 +48,12 @@ where
 }
 
 /// The actuator torques (N·mm) that carry the robot through `x` with velocity `xd` and
-/// acceleration `xdd` while it exerts `f`: [`distribute`] on [`motion_load`].
+/// acceleration `xdd` while it exerts `f`: [`Distributor::distribute`] (the robot's declared
+/// ratings giving the utilisation) on [`motion_load`].
 ///
 /// # Errors
-/// As [`motion_load`] (as [`DistributionError::Kinematics`]) and as [`distribute`].
+/// As [`motion_load`] (as [`DistributionError::Kinematics`]) and as
+/// [`Distributor::distribute`].
 pub fn distribute_in_motion<R, const N: usize, const M: usize>(
     robot: &R,
     x: &SVector<f64, M>,
@@ -58,11 +61,11 @@ pub fn distribute_in_motion<R, const N: usize, const M: usize>(
     xdd: &SVector<f64, M>,
     f: &SVector<f64, M>,
     method: Method,
-) -> Result<SVector<f64, N>, DistributionError>
+) -> Result<Distribution<N, M>, DistributionError>
 where
     R: ParallelRobot<N, M> + ?Sized,
     Const<M>: TaskDim,
 {
     let w = motion_load(robot, x, xd, xdd, f).map_err(DistributionError::Kinematics)?;
-    distribute(robot, x, &w, method)
+    Distributor::new(robot).distribute(x, &w, method)
 }

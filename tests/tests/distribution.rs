@@ -12,10 +12,12 @@
 //! optimality and homogeneity below are not blurred by conditioning; the balance of `Jᵀτ = F`
 //! itself is tested up to the rank threshold in `equilibrium.rs` and `distribution_oracles.rs`.
 
+use kinegen::distribution::kernel::{
+    geometric, geometric_reading, max_abs, min_max, min_max_value, min_norm, null_space_basis,
+    null_space_projector, null_vector, paper_weighted, weighted_pseudo_inverse, GeometricReading,
+};
 use kinegen::distribution::{
-    distribute, distribute_weighted, geometric, geometric_reading, max_abs, min_max, min_max_value,
-    min_norm, null_space_basis, null_space_projector, null_vector, paper_weighted,
-    weighted_pseudo_inverse, DistributionError, GeometricReading, Method, BALANCE_TOLERANCE,
+    distribute, DistributionError, Distributor, Method, BALANCE_TOLERANCE,
 };
 use kinegen::nalgebra::{Matrix2, SMatrix, SVector, Vector2};
 use kinegen::{KinematicsError, ParallelRobot};
@@ -324,7 +326,7 @@ proptest! {
         prop_assert!(close(peak, line, 1e-9), "min-max {peak} vs null-line scan {line}");
         // The checked entry point returns exactly what the functions compute.
         for (m, tau) in Method::ALL.iter().zip(c.all()) {
-            prop_assert_eq!(distribute(&robot, &x, &f, *m), Ok(tau));
+            prop_assert_eq!(distribute(&robot, &x, &f, *m).map(|d| d.tau), Ok(tau));
         }
     }
 
@@ -334,7 +336,7 @@ proptest! {
         check_case(&c)?;
         check_basis::<4, 2>(&c)?;
         for (m, tau) in Method::ALL.iter().zip(c.all()) {
-            prop_assert_eq!(distribute(&robot, &x, &f, *m), Ok(tau));
+            prop_assert_eq!(distribute(&robot, &x, &f, *m).map(|d| d.tau), Ok(tau));
         }
     }
 
@@ -387,7 +389,7 @@ proptest! {
         let x = Vector2::new(x.0, x.1);
         let f = if zero { Vector2::zeros() } else { f };
         for m in Method::ALL {
-            if let Ok(tau) = distribute(&robot, &x, &f, m) {
+            if let Ok(tau) = distribute(&robot, &x, &f, m).map(|d| d.tau) {
                 prop_assert!(tau.iter().all(|v| v.is_finite()), "{m} at {x}: {tau}");
                 // The certified balance (docs/model.md §5), read through one f64 evaluation of
                 // the residual, which may add the rounding of Jᵀτ itself, γ₄ Σ|J||τ| + |F|.
@@ -446,7 +448,7 @@ fn reference_acceptance_numbers() {
     let f = Vector2::new(1.0, 1.0);
     let expected = [175.218, 153.580, 175.218, 144.431];
     for (m, want) in Method::ALL.into_iter().zip(expected) {
-        let tau = distribute(&Reference, &centroid(), &f, m).unwrap();
+        let tau = distribute(&Reference, &centroid(), &f, m).unwrap().tau;
         let got = max_abs(&tau);
         eprintln!("R0 centroid, {m}: max|τ| = {got:.6} N·mm, τ = {:?}", tau.as_slice());
         assert!((got - want).abs() <= 0.01, "{m}: max|τ| = {got}, want {want}");
@@ -465,7 +467,7 @@ fn geometric_is_min_norm_where_all_psi_are_equal() {
 #[test]
 fn zero_load_gives_zero_torques() {
     for m in Method::ALL {
-        let tau = distribute(&Reference, &centroid(), &Vector2::zeros(), m).unwrap();
+        let tau = distribute(&Reference, &centroid(), &Vector2::zeros(), m).unwrap().tau;
         assert_eq!(tau, SVector::<f64, 3>::zeros(), "{m}");
     }
 }
@@ -476,9 +478,12 @@ fn non_finite_input_is_an_error() {
     for m in Method::ALL {
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             let x = Vector2::new(bad, 100.0);
-            assert_eq!(distribute(&Reference, &x, &f, m), Err(DistributionError::NonFiniteInput));
+            assert_eq!(
+                distribute(&Reference, &x, &f, m).map(|d| d.tau),
+                Err(DistributionError::NonFiniteInput)
+            );
             let load = Vector2::new(1.0, bad);
-            let got = distribute(&Reference, &centroid(), &load, m);
+            let got = distribute(&Reference, &centroid(), &load, m).map(|d| d.tau);
             assert_eq!(got, Err(DistributionError::NonFiniteInput), "{m}");
         }
     }
@@ -487,7 +492,8 @@ fn non_finite_input_is_an_error() {
 #[test]
 fn unreachable_pose_is_an_error() {
     let got =
-        distribute(&Reference, &Vector2::new(900.0, 0.0), &Vector2::new(1.0, 1.0), Method::MinMax);
+        distribute(&Reference, &Vector2::new(900.0, 0.0), &Vector2::new(1.0, 1.0), Method::MinMax)
+            .map(|d| d.tau);
     assert!(
         matches!(got, Err(DistributionError::Kinematics(KinematicsError::Unreachable { .. }))),
         "{got:?}"
@@ -502,7 +508,7 @@ fn unreachable_pose_is_an_error() {
 fn chain_singular_pose_is_an_error() {
     let x = Vector2::new(30f64.to_radians().cos(), 30f64.to_radians().sin()) * 400.0;
     for m in Method::ALL {
-        let got = distribute(&Reference, &x, &Vector2::new(1.0, 1.0), m);
+        let got = distribute(&Reference, &x, &Vector2::new(1.0, 1.0), m).map(|d| d.tau);
         assert!(matches!(got, Err(DistributionError::Kinematics(_))), "{m}: {got:?}");
     }
 }
@@ -530,13 +536,15 @@ fn parallel_distal_lines_are_rank_deficient() {
     let s = robot.distal_directions(&c);
     assert!(s.iter().all(|s| s.y.abs() < 1e-12), "{s:?}");
     for m in Method::ALL {
-        let got = distribute(&robot, &c, &Vector2::new(1.0, 1.0), m);
+        let got = distribute(&robot, &c, &Vector2::new(1.0, 1.0), m).map(|d| d.tau);
         assert!(
             matches!(got, Err(DistributionError::RankDeficient { measure }) if measure < 1e-20),
             "{m}: {got:?}"
         );
     }
-    let got = distribute_weighted(&robot, &c, &Vector2::new(1.0, 0.0), &SVector::repeat(1.0));
+    let got = Distributor::new(&robot)
+        .distribute_weighted(&c, &Vector2::new(1.0, 0.0), &SVector::repeat(1.0))
+        .map(|d| d.tau);
     assert!(matches!(got, Err(DistributionError::RankDeficient { .. })), "{got:?}");
 }
 
@@ -546,7 +554,8 @@ fn bad_weights_are_an_error() {
     for (i, bad) in [0.0, -1.0, f64::NAN].into_iter().enumerate() {
         let mut w = SVector::<f64, 3>::repeat(1.0);
         w[i] = bad;
-        let got = distribute_weighted(&Reference, &centroid(), &f, &w);
+        let got =
+            Distributor::new(&Reference).distribute_weighted(&centroid(), &f, &w).map(|d| d.tau);
         assert_eq!(got, Err(DistributionError::InvalidWeight { chain: i }));
     }
 }
@@ -555,7 +564,7 @@ fn bad_weights_are_an_error() {
 fn peaks(samples: &[(Vector2<f64>, Vector2<f64>)]) -> [f64; 4] {
     Method::ALL.map(|m| {
         samples.iter().fold(0.0f64, |peak, (x, f)| {
-            peak.max(max_abs(&distribute(&Reference, x, f, m).unwrap()))
+            peak.max(max_abs(&distribute(&Reference, x, f, m).unwrap().tau))
         })
     })
 }

@@ -5,11 +5,12 @@
 //! callers mask lanes by non-finiteness, so a finite number from a bad lane (the `[1, 1, 1]` and
 //! `−1` that min-max once returned for an all-NaN `J`) would be taken for a result.
 
-use kinegen::distribution::{
+use kinegen::distribution::kernel::{
     geometric, max_abs, min_max, min_max_value, min_norm, null_space_basis, null_space_projector,
-    null_vector, paper_weighted, weighted_pseudo_inverse, TaskDim,
+    null_vector, paper_weighted, weighted_pseudo_inverse,
 };
 use kinegen::nalgebra::{Const, SMatrix, SVector, Vector2};
+use kinegen::task::TaskDim;
 use kinegen::ParallelRobot;
 use kinegen_tests::robots::Reference;
 use proptest::prelude::*;

@@ -14,13 +14,14 @@
 mod distribution_support;
 
 use distribution_support::{dd_solve, exact_residual, Dd};
-use kinegen::distribution::{
-    geometric, max_abs, min_max, min_max_value, min_norm, paper_weighted, TaskDim,
-    BALANCE_TOLERANCE,
+use kinegen::distribution::kernel::{
+    geometric, max_abs, min_max, min_max_value, min_norm, paper_weighted,
 };
+use kinegen::distribution::BALANCE_TOLERANCE;
 use kinegen::nalgebra::{
     Const, DMatrix, DVector, Matrix2, Matrix3, SMatrix, SVector, Vector2, Vector3,
 };
+use kinegen::task::TaskDim;
 use kinegen::ParallelRobot;
 use kinegen_tests::sample::{self, ChainSeed};
 use proptest::prelude::*;

@@ -15,10 +15,12 @@
 //! Jacobian row for some chain); degenerate ones put a group of 3 to N − 1 rows in one plane
 //! `y⊥` (some of them parallel copies) and build `W` from torques certified optimal by `y`.
 
+use kinegen::distribution::kernel::{
+    max_abs, min_max, min_max_value, min_norm, null_space_basis, null_space_projector,
+    paper_weighted, weighted_pseudo_inverse,
+};
 use kinegen::distribution::{
-    distribute, distribute_weighted, max_abs, min_max, min_max_value, min_norm, null_space_basis,
-    null_space_projector, paper_weighted, weighted_pseudo_inverse, DistributionError, Method,
-    BALANCE_TOLERANCE,
+    distribute, DistributionError, Distributor, Method, BALANCE_TOLERANCE,
 };
 use kinegen::nalgebra::{Matrix3, SMatrix, SVector, Vector2, Vector3};
 use kinegen::{KinematicsError, ParallelRobot};
@@ -200,9 +202,9 @@ fn check_robot<R: ParallelRobot<N, 3>, const N: usize>(
     let j = robot.jacobian(x);
     check_matrix(&j, w)?;
     for (m, tau) in METHODS.iter().zip(all(&j, w)) {
-        prop_assert_eq!(distribute(robot, x, w, *m), Ok(tau));
+        prop_assert_eq!(distribute(robot, x, w, *m).map(|d| d.tau), Ok(tau));
     }
-    let err = distribute(robot, x, w, Method::Geometric);
+    let err = distribute(robot, x, w, Method::Geometric).map(|d| d.tau);
     prop_assert_eq!(
         err,
         Err(DistributionError::Unsupported { method: Method::Geometric, task_dim: 3 })
@@ -382,7 +384,7 @@ proptest! {
         let x = Vector3::new(x.0, x.1, x.2);
         let w = if zero { Vector3::zeros() } else { w };
         for m in Method::ALL {
-            if let Ok(tau) = distribute(&robot, &x, &w, m) {
+            if let Ok(tau) = distribute(&robot, &x, &w, m).map(|d| d.tau) {
                 prop_assert!(tau.iter().all(|v| v.is_finite()), "{m} at {x}: {tau}");
                 let res = (robot.jacobian(&x).transpose() * tau - w).norm();
                 // The certified balance (docs/model.md §5), read through one f64 evaluation.
@@ -443,14 +445,14 @@ fn reference_acceptance_numbers() {
     let (x, w) = (Vector3::zeros(), Vector3::new(1.0, 1.0, 10.0));
     let unique = R1.jacobian(&x).transpose().try_inverse().unwrap() * w;
     for m in METHODS {
-        let tau = distribute(&R1, &x, &w, m).unwrap();
+        let tau = distribute(&R1, &x, &w, m).unwrap().tau;
         let got = max_abs(&tau);
         eprintln!("R1, {m}: max|τ| = {got:.6} N·mm, τ = {:?}", tau.as_slice());
         assert!((got - 165.8667).abs() <= 1e-3, "R1 {m}: {got}");
         assert!((tau - unique).norm() <= 1e-12 * unique.norm(), "R1 {m}: {tau} vs {unique}");
     }
     for (m, want) in METHODS.into_iter().zip([236.5525, 230.0504, 224.0525]) {
-        let tau = distribute(&R2, &x, &w, m).unwrap();
+        let tau = distribute(&R2, &x, &w, m).unwrap().tau;
         let got = max_abs(&tau);
         eprintln!("R2, {m}: max|τ| = {got:.6} N·mm, τ = {:?}", tau.as_slice());
         assert!((got - want).abs() <= 1e-3, "R2 {m}: {got}, want {want}");
@@ -462,18 +464,18 @@ fn reference_acceptance_numbers() {
 fn geometric_is_unsupported_for_the_pose_task() {
     let (x, w) = (Vector3::zeros(), Vector3::new(1.0, 1.0, 10.0));
     let want = DistributionError::Unsupported { method: Method::Geometric, task_dim: 3 };
-    assert_eq!(distribute(&R1, &x, &w, Method::Geometric), Err(want));
-    assert_eq!(distribute(&R2, &x, &w, Method::Geometric), Err(want));
+    assert_eq!(distribute(&R1, &x, &w, Method::Geometric).map(|d| d.tau), Err(want));
+    assert_eq!(distribute(&R2, &x, &w, Method::Geometric).map(|d| d.tau), Err(want));
     assert!(want.to_string().contains("geometric"), "{want}");
     // Even where the pose is unreachable: the method is checked first.
     let far = Vector3::new(1e4, 0.0, 0.0);
-    assert_eq!(distribute(&R2, &far, &w, Method::Geometric), Err(want));
+    assert_eq!(distribute(&R2, &far, &w, Method::Geometric).map(|d| d.tau), Err(want));
 }
 
 #[test]
 fn zero_wrench_gives_zero_torques() {
     for m in METHODS {
-        let tau = distribute(&R2, &Vector3::zeros(), &Vector3::zeros(), m).unwrap();
+        let tau = distribute(&R2, &Vector3::zeros(), &Vector3::zeros(), m).unwrap().tau;
         assert_eq!(tau, SVector::<f64, 4>::zeros(), "{m}");
     }
 }
@@ -486,16 +488,20 @@ fn non_finite_input_is_an_error() {
             for k in 0..3 {
                 let mut x = Vector3::zeros();
                 x[k] = bad;
-                assert_eq!(distribute(&R2, &x, &w, m), Err(DistributionError::NonFiniteInput));
+                assert_eq!(
+                    distribute(&R2, &x, &w, m).map(|d| d.tau),
+                    Err(DistributionError::NonFiniteInput)
+                );
                 let mut load = w;
                 load[k] = bad;
-                let got = distribute(&R2, &Vector3::zeros(), &load, m);
+                let got = distribute(&R2, &Vector3::zeros(), &load, m).map(|d| d.tau);
                 assert_eq!(got, Err(DistributionError::NonFiniteInput), "{m}");
             }
         }
     }
-    let got =
-        distribute_weighted(&R2, &Vector3::new(f64::NAN, 0.0, 0.0), &w, &SVector::repeat(1.0));
+    let got = Distributor::new(&R2)
+        .distribute_weighted(&Vector3::new(f64::NAN, 0.0, 0.0), &w, &SVector::repeat(1.0))
+        .map(|d| d.tau);
     assert_eq!(got, Err(DistributionError::NonFiniteInput));
 }
 
@@ -504,7 +510,7 @@ fn unreachable_pose_is_an_error() {
     let w = Vector3::new(1.0, 1.0, 10.0);
     for m in METHODS {
         for x in [Vector3::new(600.0, 0.0, 0.0), Vector3::new(0.0, 0.0, 3.0)] {
-            let got = distribute(&R2, &x, &w, m);
+            let got = distribute(&R2, &x, &w, m).map(|d| d.tau);
             assert!(
                 matches!(
                     got,
@@ -522,11 +528,12 @@ fn bad_weights_are_an_error() {
     for (i, bad) in [0.0, -1.0, f64::NAN, f64::INFINITY].into_iter().enumerate() {
         let mut weights = SVector::<f64, 4>::repeat(1.0);
         weights[i] = bad;
-        let got = distribute_weighted(&R2, &x, &w, &weights);
+        let got = Distributor::new(&R2).distribute_weighted(&x, &w, &weights).map(|d| d.tau);
         assert_eq!(got, Err(DistributionError::InvalidWeight { chain: i }));
     }
-    let equal = distribute_weighted(&R2, &x, &w, &SVector::repeat(3.0)).unwrap();
-    let tau_m = distribute(&R2, &x, &w, Method::MinNorm).unwrap();
+    let equal =
+        Distributor::new(&R2).distribute_weighted(&x, &w, &SVector::repeat(3.0)).unwrap().tau;
+    let tau_m = distribute(&R2, &x, &w, Method::MinNorm).unwrap().tau;
     assert!((equal - tau_m).norm() <= 1e-12 * tau_m.norm());
 }
 
@@ -568,14 +575,16 @@ fn concurrent_distal_lines_are_rank_deficient() {
         // combination of columns 0 and 1.
         assert!(cond(&j) > 1e12, "cond {}", cond(&j));
         for m in METHODS {
-            let got = distribute(&robot, &x, &w, m);
+            let got = distribute(&robot, &x, &w, m).map(|d| d.tau);
             let tiny = |k: f64| k.is_nan() || k <= 1e-12;
             assert!(
                 matches!(got, Err(DistributionError::RankDeficient { measure }) if tiny(measure)),
                 "{m} with the lines through {q}: {got:?}"
             );
         }
-        let got = distribute_weighted(&robot, &x, &w, &SVector::repeat(1.0));
+        let got = Distributor::new(&robot)
+            .distribute_weighted(&x, &w, &SVector::repeat(1.0))
+            .map(|d| d.tau);
         assert!(matches!(got, Err(DistributionError::RankDeficient { .. })), "{got:?}");
     }
 }

@@ -17,11 +17,12 @@ mod distribution_support;
 use std::collections::BTreeMap;
 
 use distribution_support::{amplitude, dd_solve, exact_residual, Dd, FiveBar, Rng};
+use kinegen::distribution::kernel::{max_abs, min_max_value};
 use kinegen::distribution::{
-    distribute, distribute_weighted, max_abs, min_max_value, DistributionError, Method, TaskDim,
-    BALANCE_TOLERANCE, RANK_TOLERANCE,
+    distribute, DistributionError, Distributor, Method, BALANCE_TOLERANCE,
 };
 use kinegen::nalgebra::{Const, DMatrix, SMatrix, SVector, Vector2, Vector3};
+use kinegen::task::{TaskDim, RANK_TOLERANCE};
 use kinegen::{KinematicsError, ParallelRobot};
 use kinegen_tests::robots::{Reference, R1, R2};
 
@@ -207,10 +208,7 @@ fn check<const N: usize, const M: usize>(
                     assert!(cancellation.is_nan() || *cancellation >= 1.0 - 1e-12, "{e:?}");
                 }
                 DistributionError::RankDeficient { measure } => {
-                    assert!(
-                        measure.is_nan() || *measure <= kinegen::distribution::RANK_TOLERANCE,
-                        "{e:?}"
-                    )
+                    assert!(measure.is_nan() || *measure <= kinegen::task::RANK_TOLERANCE, "{e:?}")
                 }
                 _ => {}
             }
@@ -254,7 +252,7 @@ fn soak<const N: usize, const M: usize, R: ParallelRobot<N, M>>(
         let kappa = robot.check_pose(&x).is_ok().then(|| rank_measure(robot, &x, &j));
         let mut oks = Vec::new();
         for m in Method::ALL {
-            let got = distribute(robot, &x, &w, m);
+            let got = distribute(robot, &x, &w, m).map(|d| d.tau);
             // The rank check against κ of the scaled J from its singular values (docs/model.md
             // §4, §9), away from the threshold by more than the rounding of either evaluation.
             if let (Some(kappa), false) = (kappa, M == 3 && m == Method::Geometric) {
@@ -272,7 +270,7 @@ fn soak<const N: usize, const M: usize, R: ParallelRobot<N, M>>(
                 oks.push((m, tau));
             }
         }
-        let got = distribute_weighted(robot, &x, &w, &weights);
+        let got = Distributor::new(robot).distribute_weighted(&x, &w, &weights).map(|d| d.tau);
         check("explicit weights", got, &j, &w, &mut counts, &context);
         // Exact min-max is the optimum among the methods that succeeded, and equals z*.
         if let Some(&(_, best)) = oks.iter().find(|(m, _)| *m == Method::MinMax) {
@@ -360,7 +358,7 @@ fn r2_every_ok_balances_the_load() {
 /// residual of the unchecked result is then above the tolerance too, and below it for every `Ok`).
 #[test]
 fn torques_that_cancel_are_ill_conditioned_not_ok() {
-    use kinegen::distribution::weighted_pseudo_inverse;
+    use kinegen::distribution::kernel::weighted_pseudo_inverse;
     use kinegen_tests::sample::param3;
     let c = Vector2::new(10.0, -20.0);
     let (mut ill, mut ok) = (0, 0);
@@ -378,7 +376,7 @@ fn torques_that_cancel_are_ill_conditioned_not_ok() {
             let w = SVector::<f64, 3>::new(1.0, w0, 1.0);
             let unchecked = weighted_pseudo_inverse(&j, &f, &w);
             let exact = exact_residual(&j, &unchecked, &f) / f.norm();
-            match distribute_weighted(&robot, &c, &f, &w) {
+            match Distributor::new(&robot).distribute_weighted(&c, &f, &w).map(|d| d.tau) {
                 Ok(tau) => {
                     assert!(exact_residual(&j, &tau, &f) <= BALANCE_TOLERANCE * f.norm());
                     ok += 1;

@@ -125,7 +125,7 @@ fn round_trip<R: ParallelRobot<N, M>, const N: usize, const M: usize>(
     x: SVector<f64, M>,
 ) -> Result<Vec<AssemblyMode<N, M>>, TestCaseError>
 where
-    kinegen::nalgebra::Const<M>: kinegen::distribution::TaskDim,
+    kinegen::nalgebra::Const<M>: kinegen::task::TaskDim,
 {
     let theta = robot.inverse_kinematics(&x);
     prop_assume!(theta.iter().all(|t| t.is_finite()));
@@ -542,7 +542,7 @@ fn bad_encoder<R: ParallelRobot<N, M>, const N: usize, const M: usize>(
     x: SVector<f64, M>,
     encoder: usize,
 ) where
-    kinegen::nalgebra::Const<M>: kinegen::distribution::TaskDim,
+    kinegen::nalgebra::Const<M>: kinegen::task::TaskDim,
 {
     let mut theta = robot.inverse_kinematics(&x);
     theta[encoder] += 1e-3;

@@ -21,17 +21,21 @@
 
 mod limits_support;
 
+use kinegen::distribution::__at_jacobian::preload as preloaded;
+use kinegen::distribution::kernel::{
+    rated_min_max, utilisation, wrench_inradius, wrench_inradius_at_moment, wrench_polygon,
+    wrench_polygon_at_moment,
+};
 use kinegen::distribution::{
-    preloaded, rated_min_max, stiffest, utilisation, wrench_inradius, wrench_inradius_at_moment,
-    wrench_polygon, wrench_polygon_at_moment, DistributionError, Infeasibility, Limits,
-    StiffnessTarget, TaskDim, WrenchPolygon,
+    DistributionError, Infeasibility, Limits, StiffnessTarget, WrenchPolygon,
 };
 use kinegen::nalgebra::{Const, Matrix2, Matrix3, SMatrix, SVector, Vector2, Vector3};
 use kinegen::reference::{R0, R1, R2};
+use kinegen::task::TaskDim;
 use kinegen::ParallelRobot;
 use kinegen_tests::robots::{Param4, PoseParam4, PoseParam5};
 use kinegen_tests::sample::{self, PoseChainSeed, SplitMix};
-use limits_support::{balanced, case, cases, oracle, util, within, Affine, Case, Spec};
+use limits_support::{balanced, case, cases, oracle, stiffest, util, within, Affine, Case, Spec};
 use simba::simd::{SimdValue, WideF64x4};
 
 /// The oracle's verdict on a case, where it is clear.
@@ -1722,7 +1726,7 @@ fn non_finite_input_reaches_every_output() {
         assert!(wrench_polygon(&jb, &m).is_empty() && wrench_polygon(&j, &mb).is_empty());
         assert!(utilisation(&SVector::<f64, 3>::new(1.0, bad, 0.0), &m).is_nan());
         assert!(utilisation(&w.push(0.0), &mb).is_nan());
-        assert_eq!(kinegen::distribution::internal_force_signs(&jb), None);
+        assert_eq!(kinegen::distribution::kernel::internal_force_signs(&jb), None);
         let mut j3b = j3;
         j3b[(0, 2)] = bad;
         assert!(wrench_inradius_at_moment(&j3b, &m4, 1.0).is_nan());
@@ -1786,7 +1790,7 @@ where
     let ctx = format!("J = {:?}, W = {:?}, τmax = {:?}", j.as_slice(), w.as_slice(), m.as_slice());
     let r = rated_min_max(&j, &w, &m);
     assert!((r.tau - unique).norm() <= 1e-9 * unique.norm(), "{ctx}: {} vs {unique}", r.tau);
-    assert_eq!(kinegen::distribution::internal_force_signs(&j), None);
+    assert_eq!(kinegen::distribution::kernel::internal_force_signs(&j), None);
     let u = util(&unique, &m);
     match preloaded(&j, &w, &Limits::new(m)) {
         Ok(p) => {
@@ -1847,7 +1851,7 @@ fn internal_force_signs_are_the_null_vector_signs() {
     {
         let j = limits_support::random_j::<N, M>(rng);
         let n = Affine::new(&j, &SVector::zeros()).unwrap().null_vector();
-        let [s, minus] = kinegen::distribution::internal_force_signs(&j).unwrap();
+        let [s, minus] = kinegen::distribution::kernel::internal_force_signs(&j).unwrap();
         assert_eq!(minus, -s);
         assert_eq!(s[0], 1.0);
         let flip = n[0].signum();
@@ -1865,24 +1869,24 @@ fn internal_force_signs_are_the_null_vector_signs() {
     // A zero entry (a chain the null space cannot reach) gets +1 in the first pattern: rows 1 and
     // 2 parallel, so n = (0, 1, −1)·c.
     let j = SMatrix::<f64, 3, 2>::new(1.0, 0.0, 0.0, 1.0, 0.0, 2.0);
-    let [s, _] = kinegen::distribution::internal_force_signs(&j).unwrap();
+    let [s, _] = kinegen::distribution::kernel::internal_force_signs(&j).unwrap();
     assert_eq!(s[0], 1.0);
     assert_eq!(s[1] * s[2], -1.0);
     // Not one-dimensional: none.
     assert_eq!(
-        kinegen::distribution::internal_force_signs(&SMatrix::<f64, 4, 2>::new(
+        kinegen::distribution::kernel::internal_force_signs(&SMatrix::<f64, 4, 2>::new(
             1.0, 0.0, 0.0, 1.0, 1.0, 1.0, -1.0, 2.0
         )),
         None
     );
     assert_eq!(
-        kinegen::distribution::internal_force_signs(&SMatrix::<f64, 3, 2>::new(
+        kinegen::distribution::kernel::internal_force_signs(&SMatrix::<f64, 3, 2>::new(
             1.0, 0.0, 2.0, 0.0, -1.0, 0.0
         )),
         None
     );
     assert_eq!(
-        kinegen::distribution::internal_force_signs(&SMatrix::<f64, 3, 3>::identity()),
+        kinegen::distribution::kernel::internal_force_signs(&SMatrix::<f64, 3, 3>::identity()),
         None
     );
 }

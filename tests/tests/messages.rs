@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use kinegen::distribution::{distribute_weighted, DistributionError, Method};
+use kinegen::distribution::{DistributionError, Distributor, Method};
 use kinegen::forward::ForwardError;
 use kinegen::nalgebra::{Vector2, Vector3};
 use kinegen::reference::R0;
@@ -87,7 +87,9 @@ fn runtime_messages_number_chains_from_one() {
     }
     // Through a real call: the third weight of R0 is bad; the message names chain 3.
     let x = Vector2::new(200.0, 115.47005383792515);
-    let e = distribute_weighted(&R0, &x, &Vector2::new(1.0, 0.0), &Vector3::new(1.0, 1.0, -1.0))
+    let e = Distributor::new(&R0)
+        .distribute_weighted(&x, &Vector2::new(1.0, 0.0), &Vector3::new(1.0, 1.0, -1.0))
+        .map(|d| d.tau)
         .expect_err("negative weight");
     assert_eq!(e, DistributionError::InvalidWeight { chain: 2 });
     assert!(e.to_string().contains("chain 3 "), "{e}");

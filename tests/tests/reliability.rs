@@ -195,7 +195,7 @@ fn soak<R: ParallelRobot<N, 2>, const N: usize>(robot: &R, seed: u64) -> usize {
         for method in
             [Method::MinNorm, Method::WeightedPseudoInverse, Method::Geometric, Method::MinMax]
         {
-            if let Ok(t) = distribute(robot, &x, &Vector2::new(1.0, -2.0), method) {
+            if let Ok(t) = distribute(robot, &x, &Vector2::new(1.0, -2.0), method).map(|d| d.tau) {
                 assert!(finite(t.as_slice()), "{x:?} {method:?}");
             }
         }
@@ -255,7 +255,9 @@ fn soak_pose<R: ParallelRobot<N, 3>, const N: usize>(robot: &R, seed: u64) -> us
             assert!(finite(m.as_slice()), "{x:?}");
         }
         for method in [Method::MinNorm, Method::WeightedPseudoInverse, Method::MinMax] {
-            if let Ok(t) = distribute(robot, &x, &Vector3::new(1.0, -2.0, 5.0), method) {
+            if let Ok(t) =
+                distribute(robot, &x, &Vector3::new(1.0, -2.0, 5.0), method).map(|d| d.tau)
+            {
                 assert!(finite(t.as_slice()), "{x:?} {method:?}");
             }
         }

@@ -8,8 +8,8 @@ use std::time::{Duration, Instant};
 use anyhow::{bail, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use kinegen::batch::Batch;
-use kinegen::distribution::TaskDim;
 use kinegen::nalgebra::{Const, SMatrix, SVector, Vector2};
+use kinegen::task::TaskDim;
 use kinegen::ParallelRobot;
 use rayon::prelude::*;
 

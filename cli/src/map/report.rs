@@ -1,7 +1,8 @@
 //! What `kinegen map` prints and writes besides its figures: the summary and the CSV.
 
-use kinegen::distribution::{Infeasibility, TaskDim};
+use kinegen::distribution::Infeasibility;
 use kinegen::nalgebra::Const;
+use kinegen::task::TaskDim;
 use kinegen::ParallelRobot;
 
 use super::{evaluate, layers, pose, Args, Grid, Metrics, Point, PreloadCell};
@@ -28,6 +29,7 @@ pub(super) fn summary<R, const N: usize, const M: usize>(
     robot: &R,
     grid: &Grid,
     args: &Args,
+    tau_max: f64,
     name: &str,
 ) -> String
 where
@@ -82,7 +84,7 @@ where
              exact worst-case torque |F|·τmax/ρ {e0:.2} .. {e1:.3e} N·mm\n\
              sampled ({} directions) vs exact worst case: largest relative difference \
              (exact − sampled)/exact = {:.4} % at ({:.2}, {:.2}) mm, smallest {:.2e} %\n",
-            args.tau_max,
+            tau_max,
             args.directions,
             100.0 * worst_gap,
             p.x,
@@ -124,7 +126,7 @@ where
     let (c, place) = (base_centroid(robot), "the base centroid");
     let gamma = args.gamma.to_radians();
     let x = pose::<M>(c, gamma);
-    if let Point::Regular(m) = evaluate(robot, &x, &layers(robot, gamma, args)) {
+    if let Point::Regular(m) = evaluate(robot, &x, &layers(robot, gamma, args, tau_max)) {
         s += &format!(
             "at {place} C = ({:.2}, {:.2}) mm: cond(J) {:.4}, min |r_i| {:.2} mm, \
              worst-case min-max torque {:.2} N·mm (exact {:.2}), ρ {:.4} N\n",

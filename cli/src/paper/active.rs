@@ -3,7 +3,7 @@
 //! (torque-dependent) part, and how far the paper's internal torque is from the null space.
 
 use anyhow::{Context, Result};
-use kinegen::distribution::{null_space_projector, null_vector};
+use kinegen::distribution::kernel::{null_space_projector, null_vector};
 use kinegen::nalgebra::{Matrix2, Vector3};
 use kinegen::ParallelRobot;
 

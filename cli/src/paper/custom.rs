@@ -13,8 +13,10 @@ use std::fmt::Write as _;
 use std::time::Instant;
 
 use anyhow::{anyhow, bail, Context, Result};
-use kinegen::distribution::{distribute, max_abs, Method, TaskDim};
+use kinegen::distribution::kernel::max_abs;
+use kinegen::distribution::{distribute, Method};
 use kinegen::nalgebra::{Const, SVector, Vector2};
+use kinegen::task::TaskDim;
 use kinegen::ParallelRobot;
 
 use super::{circle_at, figures, gain, repeated_line_at, Args, PathDef, METHODS};
@@ -197,6 +199,7 @@ where
                 .map(|&m| {
                     let method = METHODS[m].0;
                     distribute(robot, &x, &w, method)
+                        .map(|d| d.tau)
                         .map_err(|e| anyhow!(output::distribution_message(&e)))
                         .with_context(|| {
                             format!(

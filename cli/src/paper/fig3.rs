@@ -3,7 +3,7 @@
 //! selects, which is where the jumps of its torques in Fig. 5(c) come from (docs/model.md §5).
 
 use anyhow::Result;
-use kinegen::distribution::geometric_selection;
+use kinegen::distribution::kernel::geometric_selection;
 use kinegen::nalgebra::Vector2;
 use kinegen::ParallelRobot;
 use plotters::prelude::*;

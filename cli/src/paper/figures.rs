@@ -166,7 +166,7 @@ pub(super) fn stiffness(path: &PathDef, stiff: &[Stiffness]) -> Result<String> {
 /// overlap because the passive part they share dominates; here the paper's model is seen to
 /// differ (docs/model.md §3).
 pub(super) fn active_stiffness(path: &PathDef, solved: &Solved) -> Result<String> {
-    use kinegen::distribution::null_vector;
+    use kinegen::distribution::kernel::null_vector;
     use kinegen::nalgebra::Vector3;
 
     let along: Vec<f64> = path.samples.iter().map(|s| s.along).collect();

@@ -10,9 +10,12 @@
 use std::fmt::Write as _;
 
 use anyhow::{bail, Context, Result};
+use kinegen::distribution::__at_jacobian::preload as preloaded;
+use kinegen::distribution::kernel::{
+    internal_force_signs, max_abs, min_max, null_vector, rated_min_max, wrench_inradius,
+};
 use kinegen::distribution::{
-    internal_force_signs, max_abs, min_max, null_vector, preloaded, rated_min_max, stiffest,
-    wrench_inradius, DistributionError, Infeasibility, Limits, StiffnessTarget,
+    DistributionError, Distributor, Infeasibility, Limits, StiffnessTarget,
 };
 use kinegen::nalgebra::{Matrix3x2, Vector2, Vector3};
 use kinegen::ParallelRobot;
@@ -478,15 +481,17 @@ pub fn centroid_block(st: &Settings) -> Result<String> {
         let _ = writeln!(t, "  the load exceeds the ratings here: no preload, no stiffest torques");
         return Ok(t);
     }
-    let free =
-        stiffest(&Reference, &c, &f, &kv, &Limits::new(ratings), StiffnessTarget::MinEigenvalue)
-            .context("stiffest at c within the ratings")?;
+    let free = Distributor::new(&Reference)
+        .with_ratings(ratings)
+        .stiffen(&c, &f, &kv, StiffnessTarget::MinEigenvalue)
+        .context("stiffest at c within the ratings")?;
+    let free_value = free.stiffness.expect("stiffen reports K").value;
     let _ = writeln!(
         t,
         "  stiffest within the ratings (no preload): λ_min(K) = {:.6} N/mm ({:+.2} %) at \
          τ = ({:.2}, {:.2}, {:.2}) N·mm",
-        free.value,
-        gain_pct(base, free.value),
+        free_value,
+        gain_pct(base, free_value),
         free.tau[0],
         free.tau[1],
         free.tau[2]
@@ -510,12 +515,14 @@ pub fn centroid_block(st: &Settings) -> Result<String> {
         for p in ps {
             let limits = ratings::limits(v, *s, p);
             parts.push(
-                match stiffest(&Reference, &c, &f, &kv, &limits, StiffnessTarget::MinEigenvalue) {
-                    Ok(r) => format!(
-                        "P = {p:.4}: {:.6} N/mm ({:+.2} %)",
-                        r.value,
-                        gain_pct(base, r.value)
-                    ),
+                match Distributor::new(&Reference)
+                    .with_limits(limits)
+                    .stiffen(&c, &f, &kv, StiffnessTarget::MinEigenvalue)
+                    .map(|r| r.stiffness.expect("stiffen reports K").value)
+                {
+                    Ok(value) => {
+                        format!("P = {p:.4}: {:.6} N/mm ({:+.2} %)", value, gain_pct(base, value))
+                    }
                     Err(e) => format!("P = {p:.4}: {e}"),
                 },
             );

@@ -5,7 +5,8 @@
 use std::fmt::Write as _;
 
 use anyhow::{ensure, Context, Result};
-use kinegen::distribution::{geometric_reading, max_abs, GeometricReading, BALANCE_TOLERANCE};
+use kinegen::distribution::kernel::{geometric_reading, max_abs, GeometricReading};
+use kinegen::distribution::BALANCE_TOLERANCE;
 use kinegen::nalgebra::{Matrix3x2, Vector2, Vector3};
 use kinegen::ParallelRobot;
 

@@ -18,7 +18,7 @@ use std::io::IsTerminal as _;
 
 use anyhow::{bail, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use kinegen::distribution::{max_abs, min_max, min_norm, paper_weighted};
+use kinegen::distribution::kernel::{max_abs, min_max, min_norm, paper_weighted};
 use kinegen::nalgebra::{Matrix3x2, Vector2};
 use kinegen::{ParallelRobot, Robot};
 use rayon::prelude::*;

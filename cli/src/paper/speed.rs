@@ -6,7 +6,7 @@
 use std::fmt::Write as _;
 
 use anyhow::{Context, Result};
-use kinegen::distribution::max_abs;
+use kinegen::distribution::kernel::max_abs;
 use kinegen::motion::distribute_in_motion;
 use kinegen::nalgebra::{Vector2, Vector3};
 use kinegen::reference::LoadedR0;
@@ -57,6 +57,7 @@ pub fn lap(path: &PathDef, period: f64) -> Result<Lap> {
         let mut row = [Vector3::zeros(); 4];
         for (slot, (method, _)) in row.iter_mut().zip(METHODS) {
             *slot = distribute_in_motion(&LoadedR0, &sample.x, &xd, &xdd, &sample.f, method)
+                .map(|d| d.tau)
                 .with_context(|| format!("circle at period {period} s, sample {k}, {method}"))?;
         }
         tau.push(row);

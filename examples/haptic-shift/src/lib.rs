@@ -15,7 +15,7 @@ pub fn holding_torques(
     x: Vector2<f64>,
     f: Vector2<f64>,
 ) -> Result<SVector<f64, 3>, kinegen::distribution::DistributionError> {
-    distribute(&HapticShift, &x, &f, Method::MinMax)
+    Ok(distribute(&HapticShift, &x, &f, Method::MinMax)?.tau)
 }
 
 #[cfg(test)]
@@ -34,7 +34,7 @@ mod tests {
         // The torques balance the load, F = Jᵀτ.
         assert!((j.transpose() * tau - f).amax() < 1e-9);
         // And min-max beats min-norm on the peak torque (or ties).
-        let tau_m = distribute(&HapticShift, &x, &f, Method::MinNorm).expect("reachable");
+        let tau_m = distribute(&HapticShift, &x, &f, Method::MinNorm).expect("reachable").tau;
         assert!(tau.amax() <= tau_m.amax() + 1e-9);
     }
 

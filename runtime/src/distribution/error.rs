@@ -5,28 +5,11 @@ use core::fmt;
 use nalgebra::{ComplexField, SMatrix, SVector};
 
 use super::{Infeasibility, Method};
+use crate::task::{rank_measure, RANK_TOLERANCE};
 use crate::KinematicsError;
 
-/// `Jᵀ` counts as rank-deficient when the relative Gram determinant `κ ≤ RANK_TOLERANCE`.
-///
-/// Point task (`M = 2`): `κ = 4 det(G) / tr(G)²` with `G = JᵀJ`. `κ` is scale-free and lies in
-/// `[0, 1]`: it is 1 for an isotropic `J` and `4 c² / (1 + c²)² ≈ 4 / c²` for `c = cond(J)`, so
-/// the threshold rejects `cond(J) ≳ 2·10⁴`. That is where all distal links are within about
-/// `1e-4` rad of parallel (or one moment arm is 10⁴ times the others) and the closed-form solves,
-/// which form `JᵀJ`, lose more than `ε · c² ≈ 1e-7` of relative accuracy in `Jᵀτ = F`.
-///
-/// Pose task (`M = 3`): the columns of `J` have different units (1/mm, 1/mm, 1), so the measure
-/// is taken on the scaled Jacobian `J' = J · diag(1, 1, 1/L)` of docs/model.md §9, with
-/// `L = rms_i |P_i − C|` (the attachment radius, mm): `κ = 27 det(G') / tr(G')³` with
-/// `G' = J'ᵀJ'`, in `[0, 1]`, independent of the length unit and of the frame's orientation, 1
-/// for an isotropic `J'` and about `3.4 / c'²` for `c' = cond(J')`, so the same threshold
-/// rejects `c' ≳ 2·10⁴`. It vanishes where the distal lines all meet in one point (no moment
-/// about it can be balanced) or are all parallel, and it is NaN (rejected too) when every
-/// `P_i = C`.
-pub const RANK_TOLERANCE: f64 = 1e-8;
-
 /// Every `Ok` of [`distribute`](super::distribute) and
-/// [`distribute_weighted`](super::distribute_weighted) balances the load to this relative
+/// [`Distributor::distribute_weighted`](super::Distributor::distribute_weighted) balances the load to this relative
 /// tolerance: `‖Jᵀτ − F‖₂ ≤ BALANCE_TOLERANCE · ‖F‖₂`, with `J` the robot's
 /// [`jacobian`](crate::ParallelRobot::jacobian) at the pose and `Jᵀτ − F` evaluated **exactly**
 /// (docs/model.md §5). For the pose task the norm is taken on `W = (F_x, F_y, M_z)` as given (N,
@@ -64,7 +47,7 @@ pub enum DistributionError {
         /// `κ = 4 det(JᵀJ) / tr(JᵀJ)²` there (at most [`RANK_TOLERANCE`]).
         measure: f64,
     },
-    /// A weight given to [`distribute_weighted`](super::distribute_weighted) is not a finite
+    /// A weight given to [`Distributor::distribute_weighted`](super::Distributor::distribute_weighted) is not a finite
     /// positive number.
     InvalidWeight {
         /// The chain's 0-based index (messages number chains from 1, as figures label `A1`, `A2`, …).
@@ -98,7 +81,7 @@ pub enum DistributionError {
         /// The chain's 0-based index (messages number chains from 1, as figures label `A1`, `A2`, …).
         chain: usize,
     },
-    /// An actuator stiffness given to [`stiffest`](super::stiffest) is negative or not finite.
+    /// An actuator stiffness given to [`Distributor::stiffen`](super::Distributor::stiffen) is negative or not finite.
     InvalidStiffness {
         /// The chain's 0-based index (messages number chains from 1, as figures label `A1`, `A2`, …).
         chain: usize,
@@ -218,30 +201,6 @@ pub(super) fn check_rank<const N: usize, const M: usize>(
         return Err(DistributionError::RankDeficient { measure });
     }
     Ok(())
-}
-
-/// The relative Gram determinant `κ` of `J` that [`RANK_TOLERANCE`] bounds: `4 det G / tr² G`
-/// for the point task, `27 det G / tr³ G` of `G = (J D)ᵀ(J D)`, `D = diag(1, 1, 1/L)`, for the
-/// pose task (`length` is `L`, mm; docs/model.md §9). 1 for a perfectly conditioned `J`.
-pub(crate) fn rank_measure<const N: usize, const M: usize>(
-    j: &SMatrix<f64, N, M>,
-    length: f64,
-) -> f64 {
-    let g = j.transpose() * j;
-    if M == 2 {
-        let trace = g[(0, 0)] + g[(1, 1)];
-        let det = g[(0, 0)] * g[(1, 1)] - g[(0, 1)] * g[(1, 0)];
-        4.0 * det / (trace * trace)
-    } else {
-        // G' = D G D with D = diag(1, 1, 1/L).
-        let d = [1.0, 1.0, 1.0 / length];
-        let m = |r: usize, k: usize| g[(r, k)] * d[r] * d[k];
-        let det = m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1))
-            - m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0))
-            + m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
-        let trace = m(0, 0) + m(1, 1) + m(2, 2);
-        27.0 * det / (trace * trace * trace)
-    }
 }
 
 /// `Err(NonFiniteInput)` unless every coordinate of the pose `x` and the load `f` is finite: the

@@ -30,7 +30,7 @@ use super::task::poison;
 ///
 /// On the reference robot R0 (docs/model.md §6) it is not better than minimum norm: on both of
 /// the paper's paths its peak `max|τ_i|` is above that of minimum norm, and further above those
-/// of [`paper_weighted`](super::paper_weighted) and the exact [`min_max`](super::min_max) (the
+/// of [`paper_weighted`](super::kernel::paper_weighted) and the exact [`min_max`](super::kernel::min_max) (the
 /// README's table gives the numbers). The paper reports the opposite ordering for its own
 /// geometry; its virtual geometry is not fully specified, and this is the project's reading of
 /// it, kept for comparison.

@@ -11,10 +11,11 @@
 
 use nalgebra::{Const, SMatrix, SVector};
 
-use super::error::{rank_measure, DistributionError};
+use super::error::DistributionError;
 use super::linear::null_space_projector;
 use super::rated::{rated_min_max, utilisation, Rated};
-use super::task::TaskDim;
+use crate::task::rank_measure;
+use crate::task::TaskDim;
 
 /// Ratings and, optionally, an anti-backlash preload for `N` actuators.
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -113,7 +114,7 @@ impl core::fmt::Display for Infeasibility {
 ///
 /// # Example
 /// ```
-/// use kinegen::distribution::internal_force_signs;
+/// use kinegen::distribution::kernel::internal_force_signs;
 /// use kinegen::nalgebra::{Matrix3x2, Vector3};
 ///
 /// let j = Matrix3x2::<f64>::new(1.0, 0.0, 0.0, 1.0, 1.0, 1.0);
@@ -272,7 +273,7 @@ pub(super) fn largest_scale(bounds: &[Bound]) -> Option<f64> {
 /// The preloaded distribution: among the torques with `Jᵀτ = W`, `|τ_i| ≤ τmax_i` and (if
 /// `limits` has one) the preload `s_i τ_i ≥ τpre_i`, the ones of least utilisation
 /// `u = max_i |τ_i| / τmax_i` (docs/model.md §11). For either task (the units of
-/// [`min_max`](super::min_max)); `f64` only.
+/// [`min_max`](super::kernel::min_max)); `f64` only.
 ///
 /// Without a preload it is [`rated_min_max`] with the ratings enforced. With one, `τ` is the
 /// rated min-max torque moved along the null space just far enough to meet the preload: for
@@ -294,7 +295,9 @@ pub(super) fn largest_scale(bounds: &[Bound]) -> Option<f64> {
 ///
 /// # Example
 /// ```
-/// use kinegen::distribution::{internal_force_signs, preloaded, Limits};
+/// use kinegen::distribution::__at_jacobian::preload as preloaded;
+/// use kinegen::distribution::Limits;
+/// use kinegen::distribution::kernel::internal_force_signs;
 /// use kinegen::nalgebra::{Matrix3x2, Vector2, Vector3};
 ///
 /// let j = Matrix3x2::<f64>::new(1.0, 0.0, 0.0, 1.0, 1.0, 1.0);

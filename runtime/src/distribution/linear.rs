@@ -11,8 +11,9 @@
 
 use nalgebra::{Const, SMatrix, SVector};
 
-use super::task::{poison, TaskDim};
+use super::task::poison;
 use crate::__private::c;
+use crate::task::TaskDim;
 use crate::Real;
 
 /// The minimum-norm torques `τ_m = J (JᵀJ)⁻¹ F = (Jᵀ)⁺ F`: the first term of the paper's Eq. (10).
@@ -40,7 +41,7 @@ use crate::Real;
 ///
 /// # Example
 /// ```
-/// use kinegen::distribution::min_norm;
+/// use kinegen::distribution::kernel::min_norm;
 /// use kinegen::nalgebra::{Matrix3x2, Vector2};
 ///
 /// let j = Matrix3x2::<f64>::new(1.0, 0.0, 0.0, 1.0, 1.0, 1.0);
@@ -91,7 +92,7 @@ where
 ///
 /// # Example
 /// ```
-/// use kinegen::distribution::{min_norm, weighted_pseudo_inverse};
+/// use kinegen::distribution::kernel::{min_norm, weighted_pseudo_inverse};
 /// use kinegen::nalgebra::{Matrix3x2, Vector2, Vector3};
 ///
 /// let j = Matrix3x2::<f64>::new(1.0, 0.0, 0.0, 1.0, 1.0, 1.0);
@@ -169,7 +170,7 @@ pub(super) const PAPER_WEIGHT_FLOOR: f64 = 1e-12;
 /// Branch-free and allocation-free; evaluated and refined like [`weighted_pseudo_inverse`], on
 /// one QR factorisation of `J`.
 ///
-/// [`min_max`]: super::min_max
+/// [`min_max`]: super::kernel::min_max
 ///
 /// # Panics
 /// Never; non-finite at a singular pose, NaN everywhere for a NaN or infinite input.
@@ -258,7 +259,7 @@ pub fn null_vector<T: Real>(j: &SMatrix<T, 3, 2>) -> SVector<T, 3> {
 ///
 /// # Example
 /// ```
-/// use kinegen::distribution::null_space_basis;
+/// use kinegen::distribution::kernel::null_space_basis;
 /// use kinegen::nalgebra::{SMatrix, Vector2};
 ///
 /// let j = SMatrix::<f64, 4, 2>::new(1.0, 0.0, 0.0, 1.0, 1.0, 1.0, -1.0, 2.0);
@@ -274,7 +275,7 @@ pub fn null_vector<T: Real>(j: &SMatrix<T, 3, 2>) -> SVector<T, 3> {
 ///
 /// A `K` other than `N − 2` does not compile:
 /// ```compile_fail
-/// use kinegen::distribution::null_space_basis;
+/// use kinegen::distribution::kernel::null_space_basis;
 /// use kinegen::nalgebra::SMatrix;
 ///
 /// let j = SMatrix::<f64, 4, 2>::zeros();

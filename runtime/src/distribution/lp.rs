@@ -14,8 +14,8 @@ use nalgebra::{Const, SMatrix, SVector};
 
 use super::limits::Admissible;
 use super::stiffest::StiffnessTarget;
-use super::task::TaskDim;
 use super::DistributionError;
+use crate::task::TaskDim;
 
 /// `K(τ) = k0 + Σ_i τ_i a_i`: the stiffness as an affine function of the torques.
 #[cfg_attr(not(feature = "lp"), allow(dead_code))]
@@ -59,7 +59,7 @@ mod solver {
     };
 
     use super::*;
-    use crate::distribution::min_norm;
+    use crate::distribution::kernel::min_norm;
     use crate::distribution::stiffest::min_eigenpair;
 
     /// Absolute feasibility tolerance of the simplex on the scaled torques (so `1e-10 · τmax_i`

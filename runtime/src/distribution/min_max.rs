@@ -5,8 +5,9 @@
 use nalgebra::{Const, SMatrix, SVector};
 
 use super::min_max3;
-use super::task::{poison, retype, TaskDim};
+use super::task::{poison, retype};
 use crate::__private::c;
+use crate::task::TaskDim;
 use crate::Real;
 
 /// Two rows count as parallel when the sine of the angle between them is at most
@@ -30,7 +31,7 @@ fn cross<T: Real>(ax: T, ay: T, bx: T, by: T) -> T {
 ///
 /// # Example
 /// ```
-/// use kinegen::distribution::{max_abs, min_max, min_max_value};
+/// use kinegen::distribution::kernel::{max_abs, min_max, min_max_value};
 /// use kinegen::nalgebra::{Matrix4x3, Vector3};
 ///
 /// let j = Matrix4x3::<f64>::new(1.0, 0.0, 2.0, 0.0, 1.0, -1.0, 1.0, 1.0, 0.5, -1.0, 2.0, 3.0);
@@ -177,7 +178,7 @@ fn select_duals<T: Real, const N: usize>(
 ///
 /// # Example
 /// ```
-/// use kinegen::distribution::{max_abs, min_max, min_norm};
+/// use kinegen::distribution::kernel::{max_abs, min_max, min_norm};
 /// use kinegen::nalgebra::{Matrix3x2, Matrix4x3, Vector2, Vector3};
 ///
 /// let j = Matrix3x2::<f64>::new(1.0, 0.0, 0.0, 1.0, 1.0, 1.0);
@@ -236,7 +237,7 @@ pub(super) fn min_max2<T: Real, const N: usize>(
     SVector::<T, N>::from_fn(|k, _| b[k].select(take_b, a[k]))
 }
 
-/// `max_i |τ_i|` without the NaN poisoning of [`max_abs`](super::max_abs) (a NaN entry makes it
+/// `max_i |τ_i|` without the NaN poisoning of [`max_abs`](super::kernel::max_abs) (a NaN entry makes it
 /// NaN through the comparison of [`min_max2`], which then keeps the other candidate).
 #[inline(always)]
 pub(super) fn abs_max<T: Real, const N: usize>(tau: &SVector<T, N>) -> T {

@@ -141,7 +141,7 @@ fn select_duals<T: Real, const N: usize>(
     (accurate(d), accurate(second))
 }
 
-/// [`min_max`](super::min_max) for `M = 3`; the algorithm and its degenerate case are documented
+/// [`min_max`](super::kernel::min_max) for `M = 3`; the algorithm and its degenerate case are documented
 /// there. Straight-line: the free set `P` (the rows of `S*` and every row coplanar with them) is
 /// a lane mask, and the 2-D solve on the projections runs for every input, with the rows outside
 /// `P` zeroed (which [`min_max2`] ignores).
@@ -162,7 +162,7 @@ pub(super) fn min_max3<T: Real, const N: usize>(
     SVector::<T, N>::from_fn(|k, _| b[k].select(take_b, a[k]))
 }
 
-/// The torques of the 3-D closed form for the dual vertex `d` (see [`min_max`](super::min_max)).
+/// The torques of the 3-D closed form for the dual vertex `d` (see [`min_max`](super::kernel::min_max)).
 #[inline(always)]
 fn primal3<T: Real, const N: usize>(
     j: &SMatrix<T, N, 3>,

@@ -144,8 +144,8 @@ fn start_at_smallest_angle(vertices: &mut [Vector2<f64>]) {
 /// `> 0`). A centrally symmetric polygon (a zonotope with generators `τmax_i J_i`) with at most
 /// `2N` vertices, counter-clockwise from the smallest polar angle `≥ 0` (docs/model.md §11).
 ///
-/// Its inradius is [`wrench_inradius`](super::wrench_inradius); a force can be held iff the
-/// polygon contains it, iff [`rated_min_max`](super::rated_min_max) has `u* ≤ 1`. Built from
+/// Its inradius is [`wrench_inradius`](super::kernel::wrench_inradius); a force can be held iff the
+/// polygon contains it, iff [`rated_min_max`](super::kernel::rated_min_max) has `u* ≤ 1`. Built from
 /// the generators: with each `g_i = τmax_i J_i` turned into the upper half-plane and sorted by
 /// angle, vertex `k` is `Σ_{i<k} g_i − Σ_{i≥k} g_i` (and its mirror image), exact to the
 /// rounding of one sum however nearly parallel two rows are; a vertex between exactly parallel
@@ -153,7 +153,7 @@ fn start_at_smallest_angle(vertices: &mut [Vector2<f64>]) {
 ///
 /// # Example
 /// ```
-/// use kinegen::distribution::{wrench_inradius, wrench_polygon};
+/// use kinegen::distribution::kernel::{wrench_inradius, wrench_polygon};
 /// use kinegen::nalgebra::{Matrix3x2, Vector2, Vector3};
 ///
 /// let j = Matrix3x2::<f64>::new(1.0, 0.0, 0.0, 1.0, 1.0, 1.0);
@@ -221,11 +221,11 @@ pub fn wrench_polygon<const N: usize>(
 /// The 3-D zonotope `{Jᵀτ : |τ_i| ≤ τmax_i}` is the intersection of the slabs
 /// `|y · W| ≤ Σ_k |g_k · y|` over the facet normals `y = g_a × g_b` of the generator pairs
 /// (`g_i = τmax_i J_i`); at `M_z = mz` each slab is a strip of forces. The inradius about the
-/// origin is [`wrench_inradius_at_moment`](super::wrench_inradius_at_moment) (branch-free).
+/// origin is [`wrench_inradius_at_moment`](super::kernel::wrench_inradius_at_moment) (branch-free).
 ///
 /// # Example
 /// ```
-/// use kinegen::distribution::{rated_min_max, wrench_polygon_at_moment};
+/// use kinegen::distribution::kernel::{rated_min_max, wrench_polygon_at_moment};
 /// use kinegen::nalgebra::{Matrix4x3, Vector3};
 ///
 /// let j = Matrix4x3::<f64>::new(1.0, 0.0, 1.0, 0.0, 1.0, -1.0, -1.0, 0.0, 1.0, 0.0, -1.0, -1.0);
@@ -305,7 +305,7 @@ fn on_an_edge<const N: usize>(
     bound: f64,
 ) -> Option<Vector2<f64>> {
     let w = SVector::<f64, 3>::new(v.x, v.y, mz);
-    let unit = super::rated_min_max(j, &w, tau_max).tau.component_div(tau_max);
+    let unit = super::rated::rated_min_max(j, &w, tau_max).tau.component_div(tau_max);
     (0..N)
         .filter_map(|a| {
             let fixed = (0..N)

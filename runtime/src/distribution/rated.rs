@@ -6,8 +6,9 @@ use nalgebra::{Const, SMatrix, SVector};
 
 use super::min_max::min_max;
 use super::min_max3::cross_accurate;
-use super::task::{poison, TaskDim};
+use super::task::poison;
 use crate::__private::c;
+use crate::task::TaskDim;
 use crate::Real;
 
 /// Torques together with how hard they drive the actuators.
@@ -41,11 +42,11 @@ pub fn utilisation<T: Real, const N: usize>(tau: &SVector<T, N>, tau_max: &SVect
 
 /// The rated min-max distribution: among the torques with `Jᵀτ = W`, the ones with the smallest
 /// utilisation `u = max_i |τ_i| / τmax_i`, for either task (the units of
-/// [`min_max`](super::min_max); ratings `tau_max` in N·mm, each `> 0`).
+/// [`min_max`](super::kernel::min_max); ratings `tau_max` in N·mm, each `> 0`).
 ///
 /// With `τ = diag(τmax) τ′` the problem is the exact min-max of `τ′` on the scaled rows
 /// `τmax_i J_i` (docs/model.md §11), so the optimum `u*` is exact and closed-form, and the
-/// result inherits every property of [`min_max`](super::min_max): branch-free,
+/// result inherits every property of [`min_max`](super::kernel::min_max): branch-free,
 /// allocation-free, generic over [`Real`], a valid optimum in the degenerate (parallel or
 /// coplanar rows) case, NaN in NaN out. The optimum is returned also when `u* > 1`: the margin
 /// `1/u* < 1` then says by how much the load must shrink; it is not an error. With equal
@@ -53,7 +54,7 @@ pub fn utilisation<T: Real, const N: usize>(tau: &SVector<T, N>, tau_max: &SVect
 ///
 /// # Example
 /// ```
-/// use kinegen::distribution::{min_max, rated_min_max};
+/// use kinegen::distribution::kernel::{min_max, rated_min_max};
 /// use kinegen::nalgebra::{Matrix3x2, Vector2, Vector3};
 ///
 /// let j = Matrix3x2::<f64>::new(1.0, 0.0, 0.0, 1.0, 1.0, 1.0);
@@ -99,7 +100,7 @@ where
 ///
 /// # Example
 /// ```
-/// use kinegen::distribution::{rated_min_max, wrench_inradius};
+/// use kinegen::distribution::kernel::{rated_min_max, wrench_inradius};
 /// use kinegen::nalgebra::{Matrix3x2, Vector2, Vector3};
 ///
 /// let j = Matrix3x2::<f64>::new(1.0, 0.0, 0.0, 1.0, 1.0, 1.0);
@@ -141,7 +142,7 @@ pub fn wrench_inradius<T: Real, const N: usize>(
 /// `mz` alone) are handled without a branch. `O(N³)`; generic over [`Real`]; NaN for a NaN
 /// entry.
 ///
-/// See [`wrench_polygon_at_moment`](super::wrench_polygon_at_moment) for the slice itself.
+/// See [`wrench_polygon_at_moment`](super::kernel::wrench_polygon_at_moment) for the slice itself.
 pub fn wrench_inradius_at_moment<T: Real, const N: usize>(
     j: &SMatrix<T, N, 3>,
     tau_max: &SVector<T, N>,

@@ -5,11 +5,13 @@ use nalgebra::{ComplexField, Const, Matrix2, Matrix3, SMatrix, SVector, Symmetri
 
 use super::limits::{Admissible, Coords, Limits};
 use super::lp::TorqueFamily;
-use super::task::TaskDim;
-use super::{checked_jacobian, length_scale, DistributionError};
+use super::{checked_jacobian, DistributionError};
+use crate::task::length_scale;
+use crate::task::TaskDim;
 use crate::ParallelRobot;
 
-/// What [`stiffest`] maximises over the admissible torques.
+/// What [`Distributor::stiffen`](super::Distributor::stiffen) maximises over the admissible
+/// torques.
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub enum StiffnessTarget<const M: usize> {
     /// `λ_min(K)`, the stiffness in the most compliant direction, of `K` as it is (N/mm for the
@@ -25,9 +27,9 @@ pub enum StiffnessTarget<const M: usize> {
     Direction(SVector<f64, M>),
 }
 
-/// The result of [`stiffest`].
+/// The result of [`stiffest`], which `Distributor::stiffen` turns into a `Distribution`.
 #[derive(Copy, Clone, Debug, PartialEq)]
-pub struct Stiffest<const N: usize, const M: usize> {
+pub(super) struct Stiffest<const N: usize, const M: usize> {
     /// The actuator torques (N·mm): `Jᵀτ = W`, within the ratings and the preload.
     pub tau: SVector<f64, N>,
     /// Their utilisation `max_i |τ_i| / τmax_i`.
@@ -42,61 +44,9 @@ pub struct Stiffest<const N: usize, const M: usize> {
 /// Relative width to which the one-dimensional search of the pose task narrows the optimum.
 const SEARCH_TOLERANCE: f64 = 1e-13;
 
-/// The stiffest admissible torques: among the `τ` with `Jᵀτ = W` (`w`, in the units of
-/// [`distribute`](super::distribute)) that meet `limits` (ratings, and the preload if given),
-/// the ones maximising `target` of the exact stiffness
-/// `K = Jᵀ diag(k) J + Σ_i τ_i ∂(J_iᵀ)/∂x` of the robot's generated
-/// [`stiffness`](crate::ParallelRobot::stiffness), with actuator stiffnesses `k` (N·mm/rad).
-///
-/// `K` is affine in the torques, so in the null-space coordinates `t` of
-/// [`preloaded`](super::preloaded) it is `K(t) = K(τ_r) + Σ_j t_j (K(τ_r + b_j) − K(τ_r))`,
-/// each term from the generated function. `λ_min(K(t))` is concave and `vᵀK(t)v` linear, so
-/// the problem is convex (docs/model.md §11):
-/// - one-dimensional null space, point task: `λ_min` of the 2×2 family is
-///   `α(t) − |d(t)|` with `α` and the vector `d` affine in `t`; its maximiser is closed-form
-///   (the root of a quadratic), clamped to the admissible interval;
-/// - one-dimensional null space, pose task: a golden-section search of the concave `λ_min` of
-///   the 3×3 family over the interval, to a relative `1e-13` of its width;
-/// - the direction target: the end of the interval that the slope points to;
-/// - larger null spaces (feature `lp`): with `K(τ) = K(0) + Σ_i τ_i (K(e_i) − K(0))` in the
-///   torques, a linear programme for the direction target and a cutting-plane method over
-///   linear programmes (Kelley's) for `λ_min`, to `1e-9` of the size of `K` over the
-///   admissible set. That costs tens of milliseconds for five chains (the bench measures it):
-///   plan with it, do not call it per control tick.
-///
-/// Where the objective is flat along the admissible set (the direction target when `vᵀKv` does
-/// not depend on the null space) the least-utilisation torques of
-/// [`preloaded`](super::preloaded) are kept.
-///
-/// # Errors
-/// Those of [`distribute`](super::distribute) for the pose and of
-/// [`preloaded`](super::preloaded) for the limits, and [`DistributionError::InvalidStiffness`]
-/// for an actuator stiffness that is negative or not finite.
-///
-/// # Example
-/// ```
-/// use kinegen::distribution::{
-///     internal_force_signs, preloaded, stiffest, Limits, StiffnessTarget,
-/// };
-/// use kinegen::nalgebra::{Vector2, Vector3};
-/// use kinegen::reference::R0;
-/// use kinegen::ParallelRobot;
-///
-/// let x = Vector2::new(200.0, 115.47005383792515); // mm
-/// let f = Vector2::new(1.0, 1.0); // N
-/// let k = Vector3::repeat(1e3); // N·mm/rad
-/// let [_, s] = internal_force_signs(&R0.jacobian(&x)).unwrap();
-/// // Ratings of 300 N·mm and a preload of 5 N·mm that keeps every torque negative.
-/// let limits = Limits::new(Vector3::repeat(300.0)).with_preload(s, Vector3::repeat(5.0));
-/// let best = stiffest(&R0, &x, &f, &k, &limits, StiffnessTarget::MinEigenvalue)?;
-/// let least = preloaded(&R0.jacobian(&x), &f, &limits)?; // least utilisation instead
-/// let lambda = |tau| R0.stiffness(&x, tau, &k).symmetric_eigenvalues().min();
-/// assert!(best.value > lambda(&least.tau)); // N/mm: stiffer, same load, same limits
-/// assert!((best.value - lambda(&best.tau)).abs() < 1e-12);
-/// assert!((R0.jacobian(&x).transpose() * best.tau - f).norm() < 1e-9);
-/// # Ok::<(), kinegen::distribution::DistributionError>(())
-/// ```
-pub fn stiffest<R, const N: usize, const M: usize>(
+/// The stiffest admissible torques of [`Distributor::stiffen`](super::Distributor::stiffen)
+/// (which documents the method), with the limits given.
+pub(super) fn stiffest<R, const N: usize, const M: usize>(
     robot: &R,
     x: &SVector<f64, M>,
     w: &SVector<f64, M>,

@@ -1,33 +1,8 @@
-//! The task dimensions the solvers support, and the small helpers the solvers share.
+//! Small helpers the solvers share.
 
-use nalgebra::{Const, SMatrix};
+use nalgebra::SMatrix;
 
 use crate::Real;
-
-mod sealed {
-    pub trait Sealed {}
-    impl Sealed for nalgebra::Const<2> {}
-    impl Sealed for nalgebra::Const<3> {}
-}
-
-/// The task dimensions `M` that [`distribution`](super) supports: `Const<2>` (the point task,
-/// `F = (F_x, F_y)` in N) and `Const<3>` (the pose task, `W = (F_x, F_y, M_z)` in N, N, N·mm
-/// with the moment about the moving point `C`).
-///
-/// Every solver is generic over `const M: usize` with the bound `Const<M>: TaskDim`; the bound
-/// holds for exactly these two dimensions (the trait is sealed), so another `M` is a type error
-/// at the call site rather than a panic:
-/// ```compile_fail
-/// use kinegen::distribution::min_norm;
-/// use kinegen::nalgebra::{SMatrix, SVector};
-///
-/// let j = SMatrix::<f64, 5, 4>::zeros();
-/// let tau = min_norm(&j, &SVector::<f64, 4>::zeros());
-/// ```
-pub trait TaskDim: sealed::Sealed {}
-
-impl TaskDim for Const<2> {}
-impl TaskDim for Const<3> {}
 
 /// `m` with its dimensions restated as `R2×C2`; only called where they equal `R×C` (a
 /// compile-time condition: `M == 2` in the branch for the point task), so it is a plain copy the

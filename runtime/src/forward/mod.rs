@@ -46,7 +46,7 @@ use core::fmt;
 
 use nalgebra::{ComplexField, Const, SVector};
 
-use crate::distribution::{TaskDim, RANK_TOLERANCE};
+use crate::task::{TaskDim, RANK_TOLERANCE};
 use crate::{Elbow, KinematicsError, ParallelRobot};
 
 #[cfg(feature = "alloc")]
@@ -362,8 +362,5 @@ fn rank_measure<R, const N: usize, const M: usize>(robot: &R, x: &SVector<f64, M
 where
     R: ParallelRobot<N, M> + ?Sized,
 {
-    crate::distribution::rank_measure(
-        &robot.jacobian(x),
-        crate::distribution::length_scale(robot, x),
-    )
+    crate::task::rank_measure(&robot.jacobian(x), crate::task::length_scale(robot, x))
 }

@@ -10,7 +10,7 @@ use super::{
     wrap_angle, AssemblyMode, ForwardError, CLOSURE_TOLERANCE, ORIENTATION_TOLERANCE,
     POSITION_TOLERANCE,
 };
-use crate::distribution::TaskDim;
+use crate::task::TaskDim;
 use crate::{ChainGeometry, Elbow, ParallelRobot};
 
 /// A triple whose eliminant is this close to identically zero (relative, see

@@ -213,3 +213,38 @@ pub fn within<const N: usize>(tau: &SVector<f64, N>, spec: &Spec<N>) -> Result<(
 pub fn util<const N: usize>(tau: &SVector<f64, N>, m: &SVector<f64, N>) -> f64 {
     (0..N).map(|i| tau[i].abs() / m[i]).fold(0.0, f64::max)
 }
+
+/// `Distributor::stiffen` read into the fields these tests check: the torques, their
+/// utilisation, `K` at them and the target's value.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Stiffest<const N: usize, const M: usize> {
+    pub tau: SVector<f64, N>,
+    pub utilisation: f64,
+    pub stiffness: SMatrix<f64, M, M>,
+    pub value: f64,
+}
+
+/// The stiffest admissible torques within `limits`, through the robot-level verb.
+pub fn stiffest<R, const N: usize, const M: usize>(
+    robot: &R,
+    x: &SVector<f64, M>,
+    w: &SVector<f64, M>,
+    k: &SVector<f64, N>,
+    limits: &Limits<N>,
+    target: kinegen::distribution::StiffnessTarget<M>,
+) -> Result<Stiffest<N, M>, kinegen::distribution::DistributionError>
+where
+    R: kinegen::ParallelRobot<N, M> + ?Sized,
+    kinegen::nalgebra::Const<M>: kinegen::task::TaskDim,
+{
+    let d = kinegen::distribution::Distributor::new(robot)
+        .with_limits(*limits)
+        .stiffen(x, w, k, target)?;
+    let s = d.stiffness.expect("stiffen reports the stiffness");
+    Ok(Stiffest {
+        tau: d.tau,
+        utilisation: d.utilisation.expect("stiffen reports the utilisation"),
+        stiffness: s.matrix,
+        value: s.value,
+    })
+}

@@ -14,7 +14,7 @@
 //! Run with `cargo run --release -p calibration --bin design`.
 
 use calibration::{Arm, CENTROID};
-use kinegen::distribution::min_max;
+use kinegen::distribution::kernel::min_max;
 use kinegen::nalgebra::{SVector, Vector2};
 use kinegen::{ParallelRobot, Parameterized};
 
