@@ -120,8 +120,8 @@ pub enum Method {
     /// the widest path detected at run time (AVX2 on this machine, without `RUSTFLAGS`), into a
     /// preallocated slice; timed per pose.
     Batch,
-    /// [`Method::Batch`] with the results stored by entry (`Batch::jacobians_by_entry` and its
-    /// siblings: entry `e` of pose `p` at `e · poses + p`), so that the lanes are stored as they
+    /// [`Method::Batch`] with the results stored by entry (`Batch::run` into a `ByEntry`
+    /// output: entry `e` of pose `p` at `e · poses + p`), so that the lanes are stored as they
     /// are, without moving each pose's entries into its own matrices; timed per pose.
     BatchByEntry,
     /// A plain `for` loop over the poses calling the generated `f64` method and writing each

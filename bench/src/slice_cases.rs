@@ -11,7 +11,8 @@
 use std::cell::RefCell;
 use std::hint::black_box;
 
-use kinegen::batch::Batch;
+use kinegen::batch::kernel::{InverseKinematics, Jacobian, JacobianAndHessian, Stiffness};
+use kinegen::batch::{Batch, ByEntry};
 use kinegen::nalgebra::{Matrix2, Matrix3x2, Vector3};
 
 use crate::cases::Inputs;
@@ -66,8 +67,8 @@ fn with_batch_out(n: usize, f: impl FnOnce(&mut BatchOut)) {
 #[inline(never)]
 pub fn ik_batch(inp: &Inputs) {
     with_batch_out(inp.poses.len(), |o| {
-        black_box(Batch::new().inverse_kinematics(&Reference, black_box(&inp.poses), &mut o.theta))
-            .ok();
+        let poses = black_box(&inp.poses);
+        black_box(Batch::new().run(&Reference, InverseKinematics, poses, &mut o.theta)).ok();
         black_box(&o.theta);
     });
 }
@@ -76,7 +77,7 @@ pub fn ik_batch(inp: &Inputs) {
 #[inline(never)]
 pub fn j_batch(inp: &Inputs) {
     with_batch_out(inp.poses.len(), |o| {
-        black_box(Batch::new().jacobians(&Reference, black_box(&inp.poses), &mut o.j)).ok();
+        black_box(Batch::new().run(&Reference, Jacobian, black_box(&inp.poses), &mut o.j)).ok();
         black_box(&o.j);
     });
 }
@@ -86,7 +87,7 @@ pub fn j_batch(inp: &Inputs) {
 pub fn jh_batch(inp: &Inputs) {
     with_batch_out(inp.poses.len(), |o| {
         let poses = black_box(&inp.poses);
-        black_box(Batch::new().jacobians_and_hessians(&Reference, poses, &mut o.jh)).ok();
+        black_box(Batch::new().run(&Reference, JacobianAndHessian, poses, &mut o.jh)).ok();
         black_box(&o.jh);
     });
 }
@@ -96,7 +97,8 @@ pub fn jh_batch(inp: &Inputs) {
 pub fn k_batch(inp: &Inputs) {
     with_batch_out(inp.poses.len(), |o| {
         let (poses, taus, k) = (black_box(&inp.poses), black_box(&inp.taus), black_box(&inp.k));
-        black_box(Batch::new().stiffnesses(&Reference, poses, taus, k, &mut o.k)).ok();
+        let inputs = (&poses[..], &taus[..], k);
+        black_box(Batch::new().run(&Reference, Stiffness, inputs, &mut o.k)).ok();
         black_box(&o.k);
     });
 }
@@ -119,15 +121,15 @@ macro_rules! by_entry {
 
 by_entry! {
     /// `θ` of every pose by [`Batch::new`], by entry.
-    ik_entries: 3 => |poses, out, inp| Batch::new().inverse_kinematics_by_entry(&Reference, poses, out);
+    ik_entries: 3 => |poses, out, inp| Batch::new().run(&Reference, InverseKinematics, poses, ByEntry(out));
     /// `J` of every pose by [`Batch::new`], by entry.
-    j_entries: 6 => |poses, out, inp| Batch::new().jacobians_by_entry(&Reference, poses, out);
+    j_entries: 6 => |poses, out, inp| Batch::new().run(&Reference, Jacobian, poses, ByEntry(out));
     /// `J` and `H` of every pose by [`Batch::new`], by entry.
-    jh_entries: 18 => |poses, out, inp| Batch::new().jacobians_and_hessians_by_entry(&Reference, poses, out);
+    jh_entries: 18 => |poses, out, inp| Batch::new().run(&Reference, JacobianAndHessian, poses, ByEntry(out));
     /// `K` of every pose by [`Batch::new`], by entry, each pose with the same `τ`.
     k_entries: 4 => |poses, out, inp| {
         let (taus, k) = (black_box(&inp.taus), black_box(&inp.k));
-        Batch::new().stiffnesses_by_entry(&Reference, poses, taus, k, out)
+        Batch::new().run(&Reference, Stiffness, (&poses[..], &taus[..], k), ByEntry(out))
     };
 }
 

@@ -4,7 +4,10 @@
 //! Lengths that are not a multiple of four or eight exercise the tails; poses outside the
 //! workspace must come out non-finite exactly where the scalar ones do.
 
-use kinegen::batch::{Batch, LengthMismatch, Simd};
+use kinegen::batch::kernel::{
+    InverseKinematics, Jacobian, JacobianAndHessian, MomentArms, Stiffness,
+};
+use kinegen::batch::{Batch, ByEntry, LengthMismatch, Simd};
 use kinegen::nalgebra::{Matrix2, Matrix3x2, SMatrix, SVector, Vector2, Vector3};
 use kinegen::reference::{R0, R1};
 use kinegen::{ParallelRobot, Real};
@@ -73,20 +76,20 @@ fn batches_match<R: ParallelRobot<N, M>, const N: usize, const M: usize>(
         let mut j = vec![SMatrix::zeros(); n];
         let mut jh = vec![(SMatrix::zeros(), [SMatrix::zeros(); M]); n];
         let mut ks = vec![SMatrix::zeros(); n];
-        batch.inverse_kinematics(robot, poses, &mut theta).unwrap();
-        batch.moment_arms(robot, poses, &mut r).unwrap();
-        counted(&mut || batch.jacobians(robot, poses, &mut j).unwrap(), &path);
-        batch.jacobians_and_hessians(robot, poses, &mut jh).unwrap();
-        batch.stiffnesses(robot, poses, &taus, &k, &mut ks).unwrap();
+        batch.run(robot, InverseKinematics, poses, &mut theta).unwrap();
+        batch.run(robot, MomentArms, poses, &mut r).unwrap();
+        counted(&mut || batch.run(robot, Jacobian, poses, &mut j).unwrap(), &path);
+        batch.run(robot, JacobianAndHessian, poses, &mut jh).unwrap();
+        batch.run(robot, Stiffness, (poses, &taus, &k), &mut ks).unwrap();
         // By entry.
         let (mut theta_e, mut r_e) = (vec![f64::NAN; N * n], vec![f64::NAN; N * n]);
         let (mut j_e, mut jh_e) = (vec![f64::NAN; N * M * n], vec![f64::NAN; N * M * (M + 1) * n]);
         let mut ks_e = vec![f64::NAN; M * M * n];
-        batch.inverse_kinematics_by_entry(robot, poses, &mut theta_e).unwrap();
-        batch.moment_arms_by_entry(robot, poses, &mut r_e).unwrap();
-        counted(&mut || batch.jacobians_by_entry(robot, poses, &mut j_e).unwrap(), &path);
-        batch.jacobians_and_hessians_by_entry(robot, poses, &mut jh_e).unwrap();
-        batch.stiffnesses_by_entry(robot, poses, &taus, &k, &mut ks_e).unwrap();
+        batch.run(robot, InverseKinematics, poses, ByEntry(&mut theta_e)).unwrap();
+        batch.run(robot, MomentArms, poses, ByEntry(&mut r_e)).unwrap();
+        counted(&mut || batch.run(robot, Jacobian, poses, ByEntry(&mut j_e)).unwrap(), &path);
+        batch.run(robot, JacobianAndHessian, poses, ByEntry(&mut jh_e)).unwrap();
+        batch.run(robot, Stiffness, (poses, &taus, &k), ByEntry(&mut ks_e)).unwrap();
         for (p, x) in poses.iter().enumerate() {
             let what = |e: &str| format!("{e} at pose {p} of {n}, {x:?} ({path})");
             let (st, sr) = (robot.inverse_kinematics(x), robot.moment_arms(x));
@@ -145,23 +148,24 @@ fn pose_robot_batches_are_bit_for_bit_the_scalar_code() {
 fn mismatched_slices_are_an_error_and_write_nothing() {
     let poses = r0_poses(5);
     let mut j = vec![Matrix3x2::repeat(7.0); 4];
-    let err = Batch::new().jacobians(&R0, &poses, &mut j).unwrap_err();
+    let err = Batch::new().run(&R0, Jacobian, &poses, &mut j).unwrap_err();
     assert_eq!(err, LengthMismatch { poses: 5, expected: 5, other: 4 });
     assert!(j.iter().all(|m| m == &Matrix3x2::repeat(7.0)));
     let mut ks = vec![Matrix2::zeros(); 5];
     let taus = vec![Vector3::zeros(); 6];
-    let err = Batch::new().stiffnesses(&R0, &poses, &taus, &Vector3::zeros(), &mut ks);
+    let err = Batch::new().run(&R0, Stiffness, (&poses, &taus, &Vector3::zeros()), &mut ks);
     assert_eq!(err, Err(LengthMismatch { poses: 5, expected: 5, other: 6 }));
     // By entry: `J` of R0 has six entries per pose, so five poses need thirty.
     let mut flat = vec![7.0; 29];
-    let err = Batch::new().jacobians_by_entry(&R0, &poses, &mut flat);
+    let err = Batch::new().run(&R0, Jacobian, &poses, ByEntry(&mut flat));
     assert_eq!(err, Err(LengthMismatch { poses: 5, expected: 30, other: 29 }));
     assert!(flat.iter().all(|&v| v == 7.0));
     let mut flat = vec![7.0; 5 * 18 + 1];
-    let err = Batch::new().jacobians_and_hessians_by_entry(&R0, &poses, &mut flat);
+    let err = Batch::new().run(&R0, JacobianAndHessian, &poses, ByEntry(&mut flat));
     assert_eq!(err, Err(LengthMismatch { poses: 5, expected: 90, other: 91 }));
     let mut flat = vec![7.0; 20];
-    let err = Batch::new().stiffnesses_by_entry(&R0, &poses, &taus, &Vector3::zeros(), &mut flat);
+    let err =
+        Batch::new().run(&R0, Stiffness, (&poses, &taus, &Vector3::zeros()), ByEntry(&mut flat));
     assert_eq!(err, Err(LengthMismatch { poses: 5, expected: 5, other: 6 }), "τ checked too");
     assert!(flat.iter().all(|&v| v == 7.0));
 }

@@ -7,6 +7,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{bail, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use kinegen::batch::kernel::{Jacobian, MomentArms};
 use kinegen::batch::Batch;
 use kinegen::distribution::TaskDim;
 use kinegen::nalgebra::{Const, SMatrix, SVector, Vector2};
@@ -127,8 +128,8 @@ where
             let batch = Batch::new();
             // The only error is a length mismatch, which these slices cannot have.
             let filled = batch
-                .jacobians(robot, &poses, &mut j)
-                .and(batch.moment_arms(robot, &poses, &mut arms));
+                .run(robot, Jacobian, &poses, &mut j)
+                .and(batch.run(robot, MomentArms, &poses, &mut arms));
             filled.expect("one output per pose");
             let row = (0..nx)
                 .map(|ix| evaluate_with(robot, &poses[ix], &j[ix], &arms[ix], layers))

@@ -21,7 +21,7 @@ use core::ops::{Add, Div, Mul, Neg, Sub};
 
 use nalgebra::SVector;
 
-use super::{scalar, Kernel, Sink};
+use super::loops::{scalar, Eval, Sink};
 use crate::__private::{Arith, Lanes};
 
 /// The four arithmetic operators of a lane type, each one intrinsic.
@@ -373,7 +373,7 @@ impl Transpose<F64x8> for Eight {
 /// # Safety
 /// The CPU must have what `V`'s operations and `S` need (the caller's target features).
 #[inline(always)]
-unsafe fn lanes<V: Lanes, const M: usize, const E: usize, K: Kernel<M, E>, S: Transpose<V>>(
+unsafe fn lanes<V: Lanes, const M: usize, const E: usize, K: Eval<M, E>, S: Transpose<V>>(
     poses: &[SVector<f64, M>],
     extra: &[SVector<f64, E>],
     sink: &mut impl Sink<K::One>,
@@ -399,7 +399,7 @@ unsafe fn lanes<V: Lanes, const M: usize, const E: usize, K: Kernel<M, E>, S: Tr
 /// # Safety
 /// The CPU must have AVX2 and FMA ([`Simd::Avx2`](super::Simd::Avx2)`.is_available()`).
 #[target_feature(enable = "avx2,fma")]
-pub(super) unsafe fn lanes_avx2<const M: usize, const E: usize, K: Kernel<M, E>>(
+pub(super) unsafe fn lanes_avx2<const M: usize, const E: usize, K: Eval<M, E>>(
     poses: &[SVector<f64, M>],
     extra: &[SVector<f64, E>],
     sink: &mut impl Sink<K::One>,
@@ -414,7 +414,7 @@ pub(super) unsafe fn lanes_avx2<const M: usize, const E: usize, K: Kernel<M, E>>
 /// # Safety
 /// The CPU must have AVX-512 F, VL and DQ, AVX2 and FMA ([`Simd::Avx512`](super::Simd::Avx512)`.is_available()`).
 #[target_feature(enable = "avx512f,avx512vl,avx512dq,avx2,fma")]
-pub(super) unsafe fn lanes_avx512<const M: usize, const E: usize, K: Kernel<M, E>>(
+pub(super) unsafe fn lanes_avx512<const M: usize, const E: usize, K: Eval<M, E>>(
     poses: &[SVector<f64, M>],
     extra: &[SVector<f64, E>],
     sink: &mut impl Sink<K::One>,
