@@ -250,6 +250,16 @@ impl Batch {
     /// Batch::new().run(&kinegen::reference::R0, Jacobian, &poses, &mut flat)?;
     /// # Ok::<(), kinegen::batch::LengthMismatch>(())
     /// ```
+    ///
+    /// nor is an output passed by value, whose results would be dropped with it:
+    /// ```compile_fail
+    /// # use kinegen::batch::{kernel::Jacobian, Batch};
+    /// # use kinegen::nalgebra::{Matrix3x2, Vector2};
+    /// let poses = [Vector2::new(180.0, 110.0)];
+    /// let j = vec![Matrix3x2::zeros(); 1];
+    /// Batch::new().run(&kinegen::reference::R0, Jacobian, &poses, j)?;
+    /// # Ok::<(), kinegen::batch::LengthMismatch>(())
+    /// ```
     #[inline(always)]
     pub fn run<K, R, const N: usize, const M: usize>(
         &self,
@@ -268,10 +278,9 @@ impl Batch {
     }
 }
 
-/// Where [`Batch::run`] puts its results: one per pose in a slice of [`Kernel::Output`]s
-/// (anything that is one, such as `&mut [T]`, `&mut Vec<T>` or `&mut [T; n]`: result `p` in
-/// element `p`), or entry by entry in a slice of `f64`s ([`ByEntry`]). Sealed: these are the two
-/// layouts the loops know.
+/// Where [`Batch::run`] puts its results: one per pose, in a mutable borrow of [`Kernel::Output`]s
+/// (`&mut [T]`, `&mut Vec<T>`, `&mut [T; n]`: result `p` in element `p`), or entry by entry in a
+/// slice of `f64`s ([`ByEntry`]). Sealed: these are the two layouts the loops know.
 pub trait Layout<T> {
     /// Runs `kernel` over `poses` and the per-pose `extra` into `self` on `batch`'s path.
     #[doc(hidden)]
@@ -285,10 +294,11 @@ pub trait Layout<T> {
 }
 
 /// One result per pose: result `p` in element `p`, the lanes moved into each pose's matrices.
-impl<T: Segments<f64>, S: AsMut<[T]>> Layout<T> for S {
+/// (A mutable borrow only: a `Vec` or an array passed by value would take the results with it.)
+impl<T: Segments<f64>, S: AsMut<[T]> + ?Sized> Layout<T> for &mut S {
     #[inline(always)]
     fn __run<const M: usize, const E: usize, K: Eval<M, E, One = T>>(
-        mut self,
+        self,
         batch: &Batch,
         poses: &[SVector<f64, M>],
         extra: &[SVector<f64, E>],
