@@ -281,6 +281,11 @@ impl Batch {
 /// Where [`Batch::run`] puts its results: one per pose, in a mutable borrow of [`Kernel::Output`]s
 /// (`&mut [T]`, `&mut Vec<T>`, `&mut [T; n]`: result `p` in element `p`), or entry by entry in a
 /// slice of `f64`s ([`ByEntry`]). Sealed: these are the two layouts the loops know.
+#[diagnostic::on_unimplemented(
+    message = "`{Self}` is not an output of `Batch::run` for results of type `{T}`",
+    label = "not an output for these results",
+    note = "pass `&mut` a slice, `Vec` or array of the results per pose, or `ByEntry(&mut f64s)`"
+)]
 pub trait Layout<T> {
     /// Runs `kernel` over `poses` and the per-pose `extra` into `self` on `batch`'s path.
     #[doc(hidden)]
