@@ -47,7 +47,8 @@ fn same<const R: usize, const C: usize>(a: &SMatrix<f64, R, C>, b: &SMatrix<f64,
     a.iter().zip(b.iter()).all(|(x, y)| same_entry(*x, *y))
 }
 
-/// Every batched function of `robot` at `poses`, on every path and in both layouts, against its
+/// Every kernel of `kinegen::batch::kernel` for `robot` at `poses`, on every path and in both
+/// layouts, against its
 /// own scalar methods bit for bit: per pose, and by entry at the index the batch's
 /// documentation gives (the formulas below are the documented ones, not the implementation's).
 /// With `j_calls`, also that each `J` batch evaluated the robot's `jacobian` once per pose
@@ -205,4 +206,59 @@ fn a_hand_written_robot_batches_through_its_own_methods() {
     let calls = std::cell::Cell::new(0);
     let robot = Forwarding { robot: R1, edits: NegatedArmsCountingJ(&calls) };
     batches_match(&robot, &r1_poses(19), Some(&calls));
+}
+
+/// The lanes twins of `ParallelRobot` (`__<name>_lanes`) and the markers of `batch::kernel`, from
+/// their sources: a marker is a `pub struct` or a `Name: method, __method_lanes` line of
+/// `pose_kernels!`.
+fn twins_and_markers() -> (Vec<String>, Vec<(String, String)>) {
+    let robot = include_str!("../../runtime/src/robot.rs");
+    let kernel = include_str!("../../runtime/src/batch/kernel.rs");
+    let twins = robot
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("fn __")?.split_once("_lanes"))
+        .map(|(name, _)| format!("__{name}_lanes"))
+        .collect();
+    // The first identifier `__…_lanes` in `text`.
+    let first_twin = |text: &str| {
+        let mut words = text.split(|c: char| !(c.is_alphanumeric() || c == '_'));
+        words.find(|w| w.starts_with("__") && w.ends_with("_lanes")).map(str::to_string)
+    };
+    let mut markers = Vec::new();
+    for l in kernel.lines().map(str::trim) {
+        let marker = |name: &str| !name.is_empty() && name.chars().all(char::is_alphanumeric);
+        if let Some(name) = l.strip_prefix("pub struct ").and_then(|r| r.strip_suffix(';')) {
+            if marker(name) {
+                let after = &kernel[kernel.find(l).unwrap()..];
+                markers.push((name.to_string(), first_twin(after).unwrap_or_default()));
+            }
+        } else if let Some((name, rest)) = l.split_once(": ") {
+            let twin = rest.split(", ").nth(1).and_then(first_twin);
+            if let (true, Some(twin)) = (marker(name), twin) {
+                markers.push((name.to_string(), twin));
+            }
+        }
+    }
+    (twins, markers)
+}
+
+/// Every lanes twin of the trait has a marker, and [`batches_match`] runs every marker in both
+/// layouts: a batched method cannot be added without its checker.
+#[test]
+fn the_checker_runs_every_kernel_in_both_layouts() {
+    let (mut twins, markers) = twins_and_markers();
+    let mut covered: Vec<String> = markers.iter().map(|(_, twin)| twin.clone()).collect();
+    twins.sort();
+    covered.sort();
+    assert!(twins.len() >= 5, "the trait's twins: {twins:?}");
+    assert_eq!(covered, twins, "a marker per twin: {markers:?}");
+    let this = include_str!("batch.rs");
+    let checker = this.split("fn batches_match").nth(1).unwrap().split("\n}\n").next().unwrap();
+    for (name, _) in &markers {
+        let runs: Vec<&str> =
+            checker.split(&format!("batch.run(robot, {name}, ")).skip(1).collect();
+        let by_entry =
+            runs.iter().filter(|r| r.lines().next().unwrap().contains("ByEntry(")).count();
+        assert!(runs.len() == 2 && by_entry == 1, "{name}: per pose and by entry in the checker");
+    }
 }
