@@ -178,6 +178,7 @@ impl fmt::Display for LengthMismatch {
 
 #[cfg(feature = "std")]
 impl std::error::Error for LengthMismatch {}
+
 /// Evaluates generated functions over slices of poses in one [`Simd`] path.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub struct Batch {
@@ -207,7 +208,6 @@ impl Batch {
         self.simd
     }
 
-    /// Runs `kernel` over `poses` and the per-pose `extra` (empty for none) into `sink`, after
     /// Evaluates the method `kernel` over `inputs` (the poses and whatever else the kernel reads:
     /// [`Kernel::Inputs`]) into `out`, one [`Kernel::Output`] per pose in order, or by entry
     /// ([`Layout`]). Checks every length before it writes; does not allocate.
