@@ -12,6 +12,30 @@
 #[doc = include_str!("../../README.md")]
 pub struct Readme;
 
+/// Each chapter of `docs/guide/` as doctests, like the README; `tests/readme.rs` fails when a
+/// chapter is missing here, so a new one cannot go untested.
+#[cfg(doctest)]
+pub mod guide {
+    #[doc = include_str!("../../docs/guide/README.md")]
+    pub struct Index;
+    #[doc = include_str!("../../docs/guide/declaring.md")]
+    pub struct Declaring;
+    #[doc = include_str!("../../docs/guide/build-script.md")]
+    pub struct BuildScript;
+    #[doc = include_str!("../../docs/guide/forward.md")]
+    pub struct Forward;
+    #[doc = include_str!("../../docs/guide/statics.md")]
+    pub struct Statics;
+    #[doc = include_str!("../../docs/guide/dynamics.md")]
+    pub struct Dynamics;
+    #[doc = include_str!("../../docs/guide/calibration.md")]
+    pub struct Calibration;
+    #[doc = include_str!("../../docs/guide/reliability.md")]
+    pub struct Reliability;
+    #[doc = include_str!("../../docs/guide/cli.md")]
+    pub struct Cli;
+}
+
 pub mod expansion;
 pub mod forward;
 pub mod robots;
