@@ -15,9 +15,9 @@ use kinegen::{Elbow, ParallelRobot};
 use plotters::prelude::*;
 
 use crate::output::{self, File};
-use crate::plot::{self, draw_base, draw_error, PALETTE};
 use crate::robots::RobotName;
 use crate::robots::{Reference, R1, R2};
+use kinegen_plot::{self as plot, draw_base, draw_error, PALETTE};
 
 /// Arguments of `kinegen forward`.
 #[derive(clap::Args, Debug)]

@@ -11,7 +11,7 @@ use kinegen::reference::{LoadedR0, R0, R1, R2};
 use kinegen::ParallelRobot;
 
 use super::{load, RuntimeRobot, MAX_SLOTS};
-use crate::paper::search::SplitMix;
+use kinegen_paper::search::SplitMix;
 
 /// The same geometry as `examples/robots/four_chain.toml`, compiled by the derive.
 #[derive(kinegen::Robot)]

@@ -4,7 +4,8 @@
 //!   (docs/model.md §6) with the four torque-distribution methods, and writes a CSV and SVG
 //!   figures; `--tau-max` adds the same paths under actuator ratings (docs/model.md §11).
 //!   `--robot ROBOT.toml` runs the two paths, scaled to that robot's workspace, on a robot of the
-//!   user's own.
+//!   user's own. The reproduction is the library `kinegen-paper`; this binary parses its options
+//!   and writes its files.
 //! - `kinegen map [ROBOT.toml]` maps a robot's workspace (R0 by default): reachability, cond(J),
 //!   min |r_i| and the worst-case min-max torque over load directions, as SVG heatmaps and a
 //!   CSV; with actuator ratings also the exact wrench-capability inradius and where a load, with
@@ -17,7 +18,8 @@
 //!   fails on a stale copy, `--stats` prints operation counts).
 //!
 //! A robot from a TOML file is evaluated without compiling it: the generator's straight-line
-//! programs run as tapes (`interpreted`), with the same values as the generated code.
+//! programs run as tapes (`interpreted`), with the same values as the generated code. The
+//! figures are drawn by `kinegen-plot`.
 //!
 //! Every command computes everything first and writes its files last, each through a temporary
 //! file; any failure is printed once, with the path involved, and exits with status 1. Output to
@@ -34,13 +36,11 @@ use clap::{Parser, Subcommand};
 mod calibrate;
 mod forward;
 mod generate;
-mod heatmap;
 mod interpreted;
 mod map;
 mod output;
-mod paper;
-mod plot;
 mod ratings;
+mod reproduction;
 mod robots;
 
 /// Closed-form kinematics and torque distribution for planar RRR parallel robots.
@@ -55,7 +55,7 @@ struct Cli {
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Reproduce the paper's Table I and Figs. 5-6 on R0, or its two paths on another robot.
-    Paper(paper::Args),
+    Paper(reproduction::Args),
     /// Map a robot's workspace: reachability, cond(J), min |r_i|, worst-case torque, capability.
     Map(map::Args),
     /// List (and draw) every assembly mode of a reference robot at measured actuator angles.
@@ -69,7 +69,7 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
-        Command::Paper(args) => paper::run(args),
+        Command::Paper(args) => reproduction::run(args),
         Command::Map(args) => map::run(args),
         Command::Generate(args) => generate::run(args),
         Command::Forward(args) => forward::run(args),

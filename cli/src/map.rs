@@ -31,11 +31,11 @@ use kinegen::nalgebra::{Const, DMatrix, SMatrix, SVector, Vector2};
 use kinegen::{KinematicsError, ParallelRobot};
 use plotters::style::RGBColor;
 
-use crate::heatmap::{self, Heatmap, Scale, Value};
 use crate::interpreted;
 use crate::output::{self, File};
 use crate::ratings::{self, Load};
 use crate::robots::{parse_robot, Reference, RobotChoice, RobotName, R1, R2};
+use kinegen_plot::heatmap::{self, Heatmap, Scale, Value};
 
 mod grid;
 mod report;

@@ -99,27 +99,3 @@ pub fn message(e: &anyhow::Error) -> String {
     }
     out
 }
-
-/// `e` as the CLI words it: a chain numbered from 1 with its base joint's name (`chain 2 (A2)`),
-/// as the figures label the joints; other errors as the library words them.
-pub fn distribution_message(e: &kinegen::distribution::DistributionError) -> String {
-    use kinegen::distribution::DistributionError;
-    use kinegen::KinematicsError;
-    let chain = |i: usize| format!("chain {} (A{})", i + 1, i + 1);
-    match e {
-        DistributionError::Kinematics(KinematicsError::Unreachable { chain: i, by }) => {
-            format!(
-                "{} cannot reach the pose: it is {} mm outside its workspace",
-                chain(*i),
-                crate::plot::number_with(*by, 3)
-            )
-        }
-        DistributionError::Kinematics(KinematicsError::Singular { chain: i, moment_arm }) => {
-            format!("{} is singular at the pose (moment arm {moment_arm:.3e} mm)", chain(*i))
-        }
-        DistributionError::Kinematics(KinematicsError::InvalidGeometry { chain: i }) => {
-            format!("{} has a length or base that is not a finite positive number", chain(*i))
-        }
-        other => other.to_string(),
-    }
-}

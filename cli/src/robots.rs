@@ -4,14 +4,9 @@
 
 use std::path::PathBuf;
 
-use kinegen::nalgebra::Vector2;
 pub use kinegen::reference::{R0 as Reference, R1, R2};
-use kinegen::ParallelRobot;
 
-/// R0's base centroid `c` (mm), the centre of both of the paper's paths.
-pub fn centroid() -> Vector2<f64> {
-    kinegen::reference::R0::CENTROID
-}
+pub use kinegen_paper::base_centroid;
 
 /// The reference robots the commands know by name.
 #[derive(clap::ValueEnum, Copy, Clone, Debug, PartialEq, Eq)]
@@ -45,17 +40,4 @@ pub fn parse_robot(s: &str) -> Result<RobotChoice, String> {
         l if l.ends_with(".toml") => Ok(RobotChoice::File(PathBuf::from(s))),
         _ => Err(format!("`{s}` is neither r0, r1, r2 nor a robot description ending in .toml")),
     }
-}
-
-/// The centroid of the chains' base joints for the end point `C` (mm): the mean of `A_i − q_i`,
-/// `q_i` the attachment offset at orientation 0 (zero for a point robot). For R0 it is `c`.
-pub fn base_centroid<R: ParallelRobot<N, M>, const N: usize, const M: usize>(
-    robot: &R,
-) -> Vector2<f64> {
-    let chains = robot.chains();
-    let sum = chains.iter().fold(Vector2::zeros(), |s, c| {
-        let q = c.platform.map_or(Vector2::zeros(), Vector2::from);
-        s + Vector2::from(c.base) - q
-    });
-    sum / N as f64
 }

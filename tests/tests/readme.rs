@@ -114,7 +114,8 @@ fn ignored_blocks_are_excerpts_of_compiled_files() {
     let sources = ["examples/haptic-shift/src/lib.rs", "runtime/examples/track_target.rs"];
     let sources: Vec<(&str, String)> = sources.iter().map(|s| (*s, read(s))).collect();
     let all = all_blocks();
-    let ignored: Vec<&(String, Block)> = all.iter().filter(|(_, b)| b.info == "rust,ignore").collect();
+    let ignored: Vec<&(String, Block)> =
+        all.iter().filter(|(_, b)| b.info == "rust,ignore").collect();
     assert!(!ignored.is_empty(), "no `rust,ignore` block found: is the guide read?");
     for (doc, b) in ignored {
         let code: Vec<&str> = b

@@ -1,4 +1,21 @@
-//! `kinegen paper`: the paper's Table I and Figs. 5–6 reproduced on the reference robot R0.
+//! `kinegen-paper`: the paper's Table I and Figs. 3, 5 and 6 reproduced on the reference robot
+//! R0, as a library; `kinegen paper` parses its options and writes what [`reproduce`] returns.
+//!
+//! [`reproduce`] runs the paper's experiments on R0; [`reproduce_on`] runs its two paths, scaled
+//! to the workspace, on any robot that implements [`kinegen::ParallelRobot`] (a derived robot, a
+//! reference robot or one read from a TOML file at run time). Nothing is written here: a
+//! [`Report`] holds the table and every file in memory.
+//!
+//! ```
+//! let report = kinegen_paper::reproduce_on(
+//!     &kinegen::reference::R0,
+//!     "R0",
+//!     &kinegen_paper::Options { samples: 36, line_samples: 10, ..Default::default() },
+//! )?;
+//! assert!(report.table.contains("min-max"));
+//! assert!(report.files.iter().any(|f| f.name == "fig5b_circle_torques.svg"));
+//! # Ok::<(), anyhow::Error>(())
+//! ```
 //!
 //! Both paths of docs/model.md §6, the four distribution methods of docs/model.md §5, the
 //! per-pose metric `m(x) = max_i |τ_i|` (N·mm), its peak and mean per path, compared with the
@@ -8,82 +25,137 @@
 //! the end point (= the start) not repeated; each linear pass has its end points included,
 //! `x = 150 + 100·k/(m − 1)` forward and `250 − 100·k/(m − 1)` back.
 
+#![warn(missing_docs)]
+
 use std::fmt::Write as _;
-use std::path::PathBuf;
-use std::time::Instant;
 
 use anyhow::{Context, Result};
 use kinegen::distribution::{distribute, max_abs, Method};
 use kinegen::nalgebra::{Matrix2, Vector2, Vector3};
+use kinegen::reference::R0 as Reference;
 use kinegen::ParallelRobot;
-
-use crate::interpreted;
-use crate::output::{self, File};
-use crate::plot::{self, XAxis};
-use crate::ratings;
-use crate::robots::{centroid, parse_robot, Reference, RobotChoice, RobotName, R1, R2};
+use kinegen_plot::{self as plot, XAxis};
 
 pub mod active;
 mod custom;
 mod fig3;
 mod figures;
 pub mod rated;
+pub mod ratings;
 pub mod readings;
 pub mod search;
 pub mod speed;
 
-/// Arguments of `kinegen paper`.
-#[derive(clap::Args, Debug)]
-pub struct Args {
-    /// The robot: r0 (the paper's table and every figure), or r1, r2 or a TOML description (the
-    /// paper's two paths scaled to its workspace: centred on the base centroid c, scaled by the
-    /// radius of the largest disk about c every chain reaches relative to R0's, 169.06 mm; a pose
-    /// robot at γ = 0 under a pure force).
-    #[arg(long, value_name = "r0|r1|r2|FILE", default_value = "r0", value_parser = parse_robot)]
-    pub robot: RobotChoice,
-    /// Directory for the CSV, the table and the SVG figures (created if missing; a relative
-    /// path is taken from the current directory).
-    #[arg(long, value_name = "DIR", default_value = "kinegen-out/paper")]
-    pub out: PathBuf,
-    /// Samples on the circular path (360 is the paper's setting).
-    #[arg(long, default_value_t = 360, value_parser = clap::value_parser!(u32).range(3..=1_000_000))]
-    pub samples: u32,
-    /// Samples per pass of the repeated linear path, end points included.
-    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u32).range(2..=1_000_000))]
-    pub line_samples: u32,
-    /// Also run the circle in motion: R0 with moving masses at rest and at lap periods of 4, 2,
-    /// 1, 0.5 and 0.25 s, the load of motion added to the paper's (speed.csv, speed_*.svg).
-    #[arg(long)]
+pub use custom::{placement, reproduce_on};
+
+/// R0's base centroid `c` (mm), the centre of both of the paper's paths.
+pub fn centroid() -> Vector2<f64> {
+    Reference::CENTROID
+}
+
+/// The centroid of the chains' base joints for the end point `C` (mm): the mean of `A_i − q_i`,
+/// `q_i` the attachment offset at orientation 0 (zero for a point robot). For R0 it is `c`.
+pub fn base_centroid<R: ParallelRobot<N, M>, const N: usize, const M: usize>(
+    robot: &R,
+) -> Vector2<f64> {
+    let chains = robot.chains();
+    let sum = chains.iter().fold(Vector2::zeros(), |s, c| {
+        let q = c.platform.map_or(Vector2::zeros(), Vector2::from);
+        s + Vector2::from(c.base) - q
+    });
+    sum / N as f64
+}
+
+/// `e` as the command words it: a chain numbered from 1 with its base joint's name
+/// (`chain 2 (A2)`), as the figures label the joints; other errors as the runtime words them.
+pub fn distribution_message(e: &kinegen::distribution::DistributionError) -> String {
+    use kinegen::distribution::DistributionError;
+    use kinegen::KinematicsError;
+    let chain = |i: usize| format!("chain {} (A{})", i + 1, i + 1);
+    match e {
+        DistributionError::Kinematics(KinematicsError::Unreachable { chain: i, by }) => {
+            format!(
+                "{} cannot reach the pose: it is {} mm outside its workspace",
+                chain(*i),
+                plot::number_with(*by, 3)
+            )
+        }
+        DistributionError::Kinematics(KinematicsError::Singular { chain: i, moment_arm }) => {
+            format!("{} is singular at the pose (moment arm {moment_arm:.3e} mm)", chain(*i))
+        }
+        DistributionError::Kinematics(KinematicsError::InvalidGeometry { chain: i }) => {
+            format!("{} has a length or base that is not a finite positive number", chain(*i))
+        }
+        other => other.to_string(),
+    }
+}
+
+/// What to compute: the options of `kinegen paper` once the command line is parsed.
+///
+/// [`Options::default`] is the paper's setting: 360 circle samples, 100 per line pass, no extras.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Options {
+    /// Samples on the circular path (360 is the paper's setting; at least 3).
+    pub samples: usize,
+    /// Samples per pass of the repeated linear path, end points included (at least 2).
+    pub line_samples: usize,
+    /// Also run the circle in motion: R0 with moving masses at rest and at the lap periods of
+    /// [`speed::PERIODS`] (s), the load of motion added to the paper's (`speed.csv`,
+    /// `speed_*.svg`). R0 only.
     pub speed: bool,
-    /// Add the rated table: every actuator rated V = τmax (N·mm), per path and method the peak
-    /// utilisation max_i |τ_i|/V, the largest load scale carried along the whole path and the
-    /// largest torque step between samples, with rated min-max and preloaded rows, and the
-    /// numbers at the centroid (rated.csv; conventions: docs/model.md §11).
-    #[arg(long, value_name = "V", value_parser = ratings::parse_tau_max,
-          allow_negative_numbers = true)]
+    /// The rated table with every actuator rated `V = tau_max` (N·mm): per path and method the
+    /// peak utilisation, the largest load scale and the largest torque step, with rated min-max
+    /// and preloaded rows (`rated.csv`, `rated.txt`; docs/model.md §11). R0 only.
     pub tau_max: Option<f64>,
-    /// The preload P (N·mm, every actuator) of the preloaded rows: s_i τ_i ≥ P with the
-    /// internal-force signs s (default: 10 % of --tau-max).
-    #[arg(long, value_name = "P", requires = "tau_max", value_parser = ratings::parse_preload,
-          allow_negative_numbers = true)]
+    /// The preload `P` (N·mm, every actuator) of the preloaded rows (default: 10 % of
+    /// `tau_max`).
     pub preload: Option<f64>,
-    /// The internal-force sign pattern of the preloaded rows (the signs of the torques with
-    /// which the actuators push against each other without loading the end point), taken at the
-    /// centroid and kept along the paths: 0 (first actuator's torque positive) or 1 (its
-    /// opposite). Default: the one whose internal force raises the smallest eigenvalue of the
-    /// exact stiffness K at the centroid.
-    #[arg(long, value_name = "0|1", requires = "tau_max",
-          value_parser = clap::value_parser!(u8).range(0..=1))]
+    /// The internal-force sign pattern of the preloaded rows, 0 or 1 (default: the one that
+    /// raises the smallest eigenvalue of the exact stiffness at the centroid).
     pub preload_signs: Option<u8>,
-    /// Also sample N random robots of R0's family (equilateral base of side 250–600 mm, a_i = b_i
-    /// of 100–350 mm per chain, random elbows, path centre within ±40 mm of the base centroid,
-    /// cond J ≤ 10 on both paths) and report how often the exact optimum (min-max) reaches the
-    /// paper's stated gains over min-norm and weighted on both of its paths.
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    /// Sample this many random robots of R0's family and report how often the exact optimum
+    /// reaches the paper's gains ([`search`]). R0 only.
     pub search: Option<u32>,
-    /// The seed of --search (the same seed gives the same robots and numbers).
-    #[arg(long, value_name = "S", default_value_t = 1, requires = "search")]
+    /// The seed of the search (the same seed gives the same robots and numbers).
     pub seed: u64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            samples: 360,
+            line_samples: 100,
+            speed: false,
+            tau_max: None,
+            preload: None,
+            preload_signs: None,
+            search: None,
+            seed: 1,
+        }
+    }
+}
+
+/// What a run computed: the table as printed, and every file, in memory, in writing order.
+pub struct Report {
+    /// The table and its notes, as `kinegen paper` prints them (also `table.txt`).
+    pub table: String,
+    /// The CSV, text and SVG files, named as they are written into the output directory.
+    pub files: Vec<File>,
+}
+
+/// One output file, rendered in memory; the caller decides where and how to write it.
+pub struct File {
+    /// The file name inside the output directory.
+    pub name: String,
+    /// Its whole contents.
+    pub contents: Vec<u8>,
+}
+
+impl File {
+    /// A text file.
+    pub fn text(name: impl Into<String>, contents: String) -> Self {
+        File { name: name.into(), contents: contents.into_bytes() }
+    }
 }
 
 /// The methods in table order, with the labels the figures use.
@@ -253,7 +325,7 @@ pub fn solve(path: &PathDef) -> Result<Solved> {
         let mut row = [Vector3::zeros(); 4];
         for (slot, (method, _)) in row.iter_mut().zip(METHODS) {
             *slot = distribute(&Reference, &sample.x, &sample.f, method)
-                .map_err(|e| anyhow::anyhow!(output::distribution_message(&e)))
+                .map_err(|e| anyhow::anyhow!(distribution_message(&e)))
                 .with_context(|| {
                     format!(
                         "{} sample {} of {} at ({:.3}, {:.3}) mm, method {method}",
@@ -316,26 +388,15 @@ fn eigenvalues(m: &Matrix2<f64>) -> [f64; 2] {
     [mid - rad, mid + rad]
 }
 
-/// Runs `kinegen paper`.
+/// The paper's experiments on R0: Table I on both paths with the paper's numbers beside ours, the
+/// ceiling, stiffness and reading notes, the Figs. 3, 5 and 6 analogs and the stiffness figures,
+/// plus whatever `options` adds (`speed`, `tau_max`, `search`).
 ///
 /// # Errors
-/// A failed distribution or stiffness evaluation (nothing is written then), or the first file
-/// that cannot be written.
-pub fn run(args: &Args) -> Result<()> {
-    match &args.robot {
-        RobotChoice::Named(RobotName::R0) => run_r0(args),
-        RobotChoice::Named(RobotName::R1) => custom::run(&R1, "R1", args),
-        RobotChoice::Named(RobotName::R2) => custom::run(&R2, "R2", args),
-        RobotChoice::File(path) => {
-            let robot = interpreted::load(path)?;
-            crate::with_robot!(&robot, |r| custom::run(r, robot.name(), args))
-        }
-    }
-}
-
-fn run_r0(args: &Args) -> Result<()> {
-    let start = Instant::now();
-    let paths = [circle(args.samples as usize), repeated_line(args.line_samples as usize)];
+/// A failed distribution or stiffness evaluation, with the path, sample and method, or invalid
+/// rating options.
+pub fn reproduce(options: &Options) -> Result<Report> {
+    let paths = [circle(options.samples), repeated_line(options.line_samples)];
     let solved = paths.iter().map(solve).collect::<Result<Vec<_>>>()?;
     let stiff = stiffness(&paths[0], &solved[0])?;
     let mut table = table(&paths, &solved, &stiff);
@@ -357,10 +418,10 @@ fn run_r0(args: &Args) -> Result<()> {
         figures::active_stiffness(&paths[0], &solved[0])?,
     ));
     files.extend(fig3::figures(&paths)?);
-    if let Some(n) = args.search {
-        table = format!("{table}\n{}", search::run(n, args.seed, &paths)?);
+    if let Some(n) = options.search {
+        table = format!("{table}\n{}", search::run(n, options.seed, &paths)?);
     }
-    if args.speed {
+    if options.speed {
         let laps = speed::PERIODS
             .iter()
             .map(|&period| speed::lap(&paths[0], period))
@@ -371,40 +432,15 @@ fn run_r0(args: &Args) -> Result<()> {
         files.extend(speed::figures(&paths[0], &laps)?);
         table = format!("{table}\n{speed_table}");
     }
-    if let Some(tau_max) = args.tau_max {
-        let settings = rated::Settings::new(tau_max, args.preload, args.preload_signs)?;
+    if let Some(tau_max) = options.tau_max {
+        let settings = rated::Settings::new(tau_max, options.preload, options.preload_signs)?;
         let report = rated::report(&paths, &solved, settings)?;
         let rated_table = rated::table(&paths, &report)?;
         files.push(File::text("rated.csv", rated::csv(&paths, &report)));
         files.push(File::text("rated.txt", rated_table.clone()));
         table = format!("{table}\n{rated_table}");
     }
-    let computed = start.elapsed();
-
-    report_and_write(&table, &args.out, &files, start, computed)
-}
-
-/// Prints the table, writes the files into `out` and says what was written and how long the
-/// computing (`computed`) and the whole run (since `start`) took.
-fn report_and_write(
-    table: &str,
-    out: &std::path::Path,
-    files: &[File],
-    start: std::time::Instant,
-    computed: std::time::Duration,
-) -> Result<()> {
-    crate::say!("{table}");
-    let written = output::write_all(out, files)?;
-    crate::say!("\nwrote {} files to {}:\n", written.len(), out.display());
-    for p in &written {
-        crate::say!("  {}\n", p.display());
-    }
-    crate::say!(
-        "computed in {:.0} ms, done in {:.0} ms\n",
-        computed.as_secs_f64() * 1e3,
-        start.elapsed().as_secs_f64() * 1e3
-    );
-    Ok(())
+    Ok(Report { table, files })
 }
 
 /// `(reference − value) / reference` in percent: positive when `value` is the smaller peak.

@@ -8,7 +8,7 @@ use anyhow::Result;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::plot::draw_error;
+use crate::draw_error;
 
 const FONT: &str = "sans-serif";
 /// Colour levels of the map (and of the bar).
@@ -290,8 +290,8 @@ pub fn render(h: &Heatmap<'_>) -> Result<String> {
             .disable_mesh()
             .x_desc("x (mm)")
             .y_desc("y (mm)")
-            .x_label_formatter(&|v| crate::plot::number(*v))
-            .y_label_formatter(&|v| crate::plot::number(*v))
+            .x_label_formatter(&|v| crate::number(*v))
+            .y_label_formatter(&|v| crate::number(*v))
             .label_style((FONT, 12))
             .axis_desc_style((FONT, 13))
             .draw()

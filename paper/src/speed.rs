@@ -12,8 +12,8 @@ use kinegen::nalgebra::{Vector2, Vector3};
 use kinegen::reference::LoadedR0;
 
 use super::{PathDef, METHODS};
-use crate::output::File;
-use crate::plot::{self, Panel, XAxis};
+use crate::File;
+use kinegen_plot::{self as plot, Panel, XAxis};
 
 /// Lap periods (s), from at rest (an infinite period: the static problem) to fast.
 pub const PERIODS: [f64; 6] = [f64::INFINITY, 4.0, 2.0, 1.0, 0.5, 0.25];

@@ -8,7 +8,7 @@ use kinegen::nalgebra::{Matrix2, Vector3};
 use kinegen::ParallelRobot;
 
 use super::{gain, PathDef, Solved};
-use crate::robots::Reference;
+use kinegen::reference::R0 as Reference;
 
 /// The gains the paper states for its proposed method (percent): against min-norm on the circle
 /// and on the line, against weighted on the circle and on the line.
@@ -113,7 +113,7 @@ pub fn notes(path: &PathDef, solved: &Solved) -> Result<Vec<String>> {
     let (pm, px) = mean_max(&preload);
     let (om, ox) = mean_max(&off);
     let centre_off = {
-        let c = crate::robots::centroid();
+        let c = crate::centroid();
         let j = Reference.try_jacobian(&c)?;
         let t = Reference.moment_arms(&c);
         (t - null_space_projector(&j) * t).norm() / t.norm()

@@ -18,8 +18,9 @@ use kinegen::nalgebra::{Matrix3x2, Vector2, Vector3};
 use kinegen::ParallelRobot;
 
 use super::{circle, eigenvalues, repeated_line, wrap, PathDef, Solved, METHODS};
+use crate::centroid;
 use crate::ratings::{self, signs_label};
-use crate::robots::{centroid, Reference};
+use kinegen::reference::R0 as Reference;
 
 /// The actuator stiffness of the centroid block and of the sign choice (N·mm/rad).
 pub const K_CENTROID: f64 = 1e3;

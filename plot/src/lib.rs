@@ -1,6 +1,35 @@
-//! SVG figures drawn with plotters into strings: stacked line charts and the robot drawn at a
-//! few poses over a path. Only plotters' pure-Rust SVG backend is used (no system fonts: text is
-//! emitted as SVG `<text>` and laid out by the viewer).
+//! `kinegen-plot`: the SVG figures of the `kinegen` command and of the paper's reproduction,
+//! drawn with plotters into strings: stacked line charts, the robot drawn at a few poses over a
+//! path, and workspace heatmaps ([`heatmap`]). Only plotters' pure-Rust SVG backend is used (no
+//! system fonts: text is emitted as SVG `<text>` and laid out by the viewer), so a figure is the
+//! same bytes on every machine.
+//!
+//! Lengths are in mm wherever a robot is drawn; charts take data in the units their axes name.
+//!
+//! ```
+//! use kinegen_plot::{line_chart, Panel, Series, XAxis, PALETTE};
+//!
+//! let series = Series {
+//!     label: "m(x)".into(),
+//!     color: PALETTE[0],
+//!     dashed: false,
+//!     points: (0..=36).map(|k| (10.0 * k as f64, (k as f64 / 6.0).sin())).collect(),
+//! };
+//! let panel = Panel {
+//!     title: "m(x) on the circle".into(),
+//!     x_desc: "angle on the circle from +x (deg)".into(),
+//!     y_desc: "N·mm".into(),
+//!     series: vec![series],
+//!     markers: vec![],
+//!     x_axis: XAxis::Turn,
+//!     y_log: false,
+//! };
+//! let svg = line_chart("a sine", &[panel], 640, 240)?;
+//! assert!(svg.starts_with("<svg"));
+//! # Ok::<(), anyhow::Error>(())
+//! ```
+
+#![warn(missing_docs)]
 
 use anyhow::{anyhow, Result};
 use kinegen::nalgebra::{SVector, Vector2};
@@ -23,6 +52,7 @@ pub const PALETTE: [RGBColor; 6] = [
 const FONT: &str = "sans-serif";
 
 mod axis;
+pub mod heatmap;
 
 use axis::{log_ticks, power_label, Ticked};
 pub use axis::{nice_ticks, number, number_with, XAxis};

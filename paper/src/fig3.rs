@@ -10,9 +10,9 @@ use plotters::prelude::*;
 
 use super::readings::inputs;
 use super::PathDef;
-use crate::output::File;
-use crate::plot::{self, draw_error, Panel, Series, PALETTE};
-use crate::robots::Reference;
+use crate::File;
+use kinegen::reference::R0 as Reference;
+use kinegen_plot::{self as plot, draw_error, Panel, Series, PALETTE};
 
 /// `v` rotated by `angle` (rad) counter-clockwise.
 fn rot(v: Vector2<f64>, angle: f64) -> Vector2<f64> {

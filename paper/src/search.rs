@@ -99,8 +99,9 @@ impl Draw {
 }
 
 /// SplitMix64: a small, fast, well-mixed generator; enough for drawing geometry (and the
-/// run-time robot's test poses).
-pub(crate) struct SplitMix(pub(crate) u64);
+/// run-time robot's test poses in the CLI). The field is the state; the same state gives the
+/// same sequence on every platform.
+pub struct SplitMix(pub u64);
 
 impl SplitMix {
     fn next(&mut self) -> u64 {
@@ -110,8 +111,8 @@ impl SplitMix {
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         z ^ (z >> 31)
     }
-    /// Uniform in `[lo, hi)`.
-    pub(crate) fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+    /// Uniform in `[lo, hi)`, in the units of `lo` and `hi`.
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
         lo + (hi - lo) * (self.next() >> 11) as f64 / (1u64 << 53) as f64
     }
 }
@@ -131,7 +132,7 @@ pub type Peaks = [[f64; 3]; 2];
 /// The peaks on both paths (moved to `draw.centre`), or `None` when a sample is unreachable,
 /// singular or has `cond J >` [`MAX_COND`].
 fn evaluate(draw: &Draw, paths: &[PathDef]) -> Option<Peaks> {
-    let shift = draw.centre - crate::robots::centroid();
+    let shift = draw.centre - crate::centroid();
     let mut out = [[0.0f64; 3]; 2];
     for (peaks, path) in out.iter_mut().zip(paths) {
         for sample in &path.samples {

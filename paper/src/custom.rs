@@ -10,17 +10,19 @@
 //! `c.x + 50·s` mm at `y = c.y`. The loads and the sampling are R0's.
 
 use std::fmt::Write as _;
-use std::time::Instant;
 
 use anyhow::{anyhow, bail, Context, Result};
 use kinegen::distribution::{distribute, max_abs, Method, TaskDim};
 use kinegen::nalgebra::{Const, SVector, Vector2};
 use kinegen::ParallelRobot;
 
-use super::{circle_at, figures, gain, repeated_line_at, Args, PathDef, METHODS};
-use crate::output::{self, File};
-use crate::plot;
-use crate::robots::{base_centroid, centroid, Reference};
+use kinegen::reference::R0 as Reference;
+use kinegen_plot as plot;
+
+use super::{
+    base_centroid, centroid, circle_at, distribution_message, figures, gain, repeated_line_at,
+    File, Options, PathDef, Report, METHODS,
+};
 
 /// `ρ = min_i (a_i + b_i − |c − (A_i − c_i)|)` (mm) of `robot` about `c`.
 fn margin<R: ParallelRobot<N, M>, const N: usize, const M: usize>(
@@ -57,12 +59,19 @@ pub fn placement<R: ParallelRobot<N, M>, const N: usize, const M: usize>(
     Ok((c, rho / margin(&Reference, centroid())))
 }
 
-/// Runs the paper's experiments on `robot`, named `label`.
+/// The paper's two paths on `robot`, named `label` in the table and figures: placed by
+/// [`placement`], with R0's loads and sampling; the table of peaks and means of `m(x)` (N·mm)
+/// with the gains against min-norm and weighted, `paper.csv` with every torque (N·mm), and the
+/// Figs. 5 and 6 analogs drawn for that robot. The geometric method is left out for a pose robot.
 ///
 /// # Errors
-/// An option only R0 has, a pose where a method fails (with the path, sample and method), or the
-/// first file that cannot be written.
-pub fn run<R, const N: usize, const M: usize>(robot: &R, label: &str, args: &Args) -> Result<()>
+/// An option only R0 has (`speed`, `tau_max`, `search`), a base centroid out of reach, or a pose
+/// where a method fails (with the path, sample and method).
+pub fn reproduce_on<R, const N: usize, const M: usize>(
+    robot: &R,
+    label: &str,
+    args: &Options,
+) -> Result<Report>
 where
     R: ParallelRobot<N, M>,
     Const<M>: TaskDim,
@@ -76,12 +85,8 @@ where
             bail!("{option} runs on R0 only (the robot of the paper's table), not on {label}");
         }
     }
-    let start = Instant::now();
     let (c, scale) = placement(robot)?;
-    let paths = [
-        circle_at(args.samples as usize, c, scale),
-        repeated_line_at(args.line_samples as usize, c, scale),
-    ];
+    let paths = [circle_at(args.samples, c, scale), repeated_line_at(args.line_samples, c, scale)];
     // The geometric method is defined for the point task only.
     let methods: Vec<usize> =
         (0..METHODS.len()).filter(|&m| M == 2 || METHODS[m].0 != Method::Geometric).collect();
@@ -172,8 +177,7 @@ where
     }
     files.insert(0, File::text("paper.csv", csv));
     files.insert(1, File::text("table.txt", table.clone()));
-    let computed = start.elapsed();
-    super::report_and_write(&table, &args.out, &files, start, computed)
+    Ok(Report { table, files })
 }
 
 /// The torques `[sample][k]` of `methods[k]` along `path` (checked).
@@ -197,7 +201,7 @@ where
                 .map(|&m| {
                     let method = METHODS[m].0;
                     distribute(robot, &x, &w, method)
-                        .map_err(|e| anyhow!(output::distribution_message(&e)))
+                        .map_err(|e| anyhow!(distribution_message(&e)))
                         .with_context(|| {
                             format!(
                                 "{} sample {} of {} at ({}, {}) mm, method {method}",

@@ -10,7 +10,7 @@ use kinegen::nalgebra::{Matrix3x2, Vector2, Vector3};
 use kinegen::ParallelRobot;
 
 use super::{PathDef, Solved};
-use crate::robots::Reference;
+use kinegen::reference::R0 as Reference;
 
 /// What the geometric method needs at one pose of R0.
 pub struct Inputs {

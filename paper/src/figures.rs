@@ -6,9 +6,9 @@ use kinegen::nalgebra::{SVector, Vector2};
 use kinegen::ParallelRobot;
 
 use super::{PathDef, Sample, Solved, Stiffness, METHODS};
-use crate::output::File;
-use crate::plot::{self, Panel, Series, PALETTE};
-use crate::robots::Reference;
+use crate::File;
+use kinegen::reference::R0 as Reference;
+use kinegen_plot::{self as plot, Panel, Series, PALETTE};
 
 /// Figures (a), (b), (c) of the paper's Fig. 5 or 6 for one path of R0.
 pub(super) fn path_figures(path: &PathDef, solved: &Solved) -> Result<Vec<File>> {
