@@ -241,7 +241,8 @@ pub struct Report {
 /// torques of `solved`.
 ///
 /// # Errors
-/// From [`rated_rows`].
+/// A sample where the Jacobian has no one-dimensional null space (none on the paper's paths), or
+/// a pose of the four-times denser check path where a method fails.
 pub fn report(paths: &[PathDef], solved: &[Solved], settings: Settings) -> Result<Report> {
     let mut all_rows = Vec::new();
     let mut steps_all = Vec::new();

@@ -3,7 +3,7 @@
 
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
 
-/// What the x axis of a [`Panel`] shows.
+/// What the x axis of a [`Panel`](crate::Panel) shows.
 #[derive(Clone, Debug, PartialEq)]
 pub enum XAxis {
     /// Plain numbers, ticked at round values.

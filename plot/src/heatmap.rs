@@ -35,7 +35,7 @@ pub enum Value {
 pub enum Scale {
     /// Linear from the smallest to the largest value.
     Linear,
-    /// Logarithmic from the smallest value to the [`CLIP_QUANTILE`] (larger values get the top
+    /// Logarithmic from the smallest value to the 95 % quantile (larger values get the top
     /// colour).
     Log10,
 }
