@@ -1,4 +1,4 @@
-//! Compiles the TOML robots the integration tests (and the README's doctests) include, the way
+//! Compiles the TOML robots the integration tests (and the guide's doctests) include, the way
 //! a user's build script does.
 
 fn main() {

@@ -3,8 +3,9 @@
 //! `robot_build_script` (in `src/bin/`) is a build script's `main`; it runs here on a copy of
 //! `examples/haptic-shift/robot.toml` with four mistakes, in a directory of its own with
 //! `OUT_DIR` set, as Cargo runs a build script. Cargo turns each `cargo::error=` line into an
-//! `error: <crate>: <message>` line and fails the build once the script returns; the README
-//! shows that output, and this test checks it against what the script prints.
+//! `error: <crate>: <message>` line and fails the build once the script returns; the guide's
+//! chapter on build scripts shows that output, and this test checks it against what the script
+//! prints.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -31,12 +32,11 @@ fn run_build_script(description: &Path, case: &str) -> (Output, PathBuf) {
     (output, dir)
 }
 
-/// The README's sample output, without Cargo's `error: <crate>: ` prefix and its closing line.
-fn readme_errors() -> Vec<String> {
-    let readme =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../README.md"))
-            .expect("README.md");
-    readme
+/// The guide's sample output, without Cargo's `error: <crate>: ` prefix and its closing line.
+fn guide_errors() -> Vec<String> {
+    let chapter = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/guide/build-script.md");
+    let guide = std::fs::read_to_string(&chapter).expect("docs/guide/build-script.md");
+    guide
         .lines()
         .filter_map(|l| l.strip_prefix("error: haptic-shift@0.1.0: "))
         .map(str::to_string)
@@ -65,7 +65,7 @@ fn a_bad_description_gives_cargo_errors_and_no_panic() {
         ],
         "{stdout}"
     );
-    assert_eq!(errors, readme_errors(), "the README's sample output is stale");
+    assert_eq!(errors, guide_errors(), "docs/guide/build-script.md's sample output is stale");
     // Every other line is an instruction Cargo knows.
     for line in stdout.lines().filter(|l| !l.starts_with("cargo::error=")) {
         assert!(line.starts_with("cargo:rerun-if-changed="), "unexpected output `{line}`");
