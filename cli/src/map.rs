@@ -34,10 +34,10 @@ use kinegen::task::TaskDim;
 use kinegen::{KinematicsError, ParallelRobot};
 use plotters::style::RGBColor;
 
-use crate::heatmap::{self, Heatmap, Scale, Value};
 use crate::output::{self, File};
 use crate::ratings::{self, Load};
 use crate::robots::{parse_robot, Reference, RobotChoice, RobotName, R1, R2};
+use kinegen_plot::heatmap::{self, Heatmap, Scale, Value};
 
 mod grid;
 mod report;

@@ -21,8 +21,9 @@ use kinegen::nalgebra::{Matrix3x2, Vector2, Vector3};
 use kinegen::ParallelRobot;
 
 use super::{circle, eigenvalues, repeated_line, wrap, PathDef, Solved, METHODS};
+use crate::centroid;
 use crate::ratings::{self, signs_label};
-use crate::robots::{centroid, Reference};
+use kinegen::reference::R0 as Reference;
 
 /// The actuator stiffness of the centroid block and of the sign choice (N·mm/rad).
 pub const K_CENTROID: f64 = 1e3;
@@ -243,7 +244,8 @@ pub struct Report {
 /// torques of `solved`.
 ///
 /// # Errors
-/// From [`rated_rows`].
+/// A sample where the Jacobian has no one-dimensional null space (none on the paper's paths), or
+/// a pose of the four-times denser check path where a method fails.
 pub fn report(paths: &[PathDef], solved: &[Solved], settings: Settings) -> Result<Report> {
     let mut all_rows = Vec::new();
     let mut steps_all = Vec::new();
