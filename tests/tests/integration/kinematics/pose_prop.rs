@@ -71,7 +71,7 @@ fn check<R: ParallelRobot<N, 3>, const N: usize>(
     let dtheta = |x: Vector3<f64>| (robot.inverse_kinematics(&x) - theta0).map(wrap);
     let j_cd = diff(dtheta, x0);
     close("J", &j, &j_cd, j.amax())?;
-    // H against J, slice by slice (its symmetry is by construction; tests/tests/symmetry.rs
+    // H against J, slice by slice (its symmetry is by construction; kinematics/symmetry.rs
     // checks the premise).
     let hs = h.iter().map(|m| m.amax()).fold(0.0, f64::max);
     for kk in 0..3 {

@@ -19,7 +19,7 @@
 //! Case counts: `KINEGEN_CASES` (default 10,000 per soaked function, split over the chain
 //! counts and tasks; see `limits_support::cases`).
 
-mod limits_support;
+use crate::limits_support;
 
 use kinegen::distribution::{
     preloaded, rated_min_max, stiffest, utilisation, wrench_inradius, wrench_inradius_at_moment,

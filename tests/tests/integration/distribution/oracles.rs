@@ -11,7 +11,7 @@
 //!   ("interpretation A") on SVD pseudo-inverses, on random robots and direct cases, ties
 //!   included.
 
-mod distribution_support;
+use crate::distribution_support;
 
 use distribution_support::{dd_solve, exact_residual, Dd};
 use kinegen::distribution::{

@@ -165,7 +165,7 @@ fn boundary_distance<R: ParallelRobot<N, 2>, const N: usize>(robot: &R, x: &Vect
 /// The model of a struct declared in `src/robots.rs`, parsed from the very source the derive
 /// compiled, and its symbolic quantities.
 fn kinematics(name: &str) -> Kinematics {
-    let file = syn::parse_file(include_str!("../src/robots.rs")).expect("robots.rs parses");
+    let file = syn::parse_file(include_str!("../../../src/robots.rs")).expect("robots.rs parses");
     let item = file
         .items
         .into_iter()
@@ -378,7 +378,7 @@ fn geometry_identities<R: ParallelRobot<N, 2>, const N: usize>(
             );
         }
         // H[k][(i, p)] = H[p][(i, k)] holds by construction (one derivative per symmetric pair
-        // is generated and mirrored); tests/tests/symmetry.rs checks the premise with both orders.
+        // is generated and mirrored); kinematics/symmetry.rs checks the premise with both orders.
     }
     // The combined body gives what the separate ones give.
     let close =

@@ -61,7 +61,7 @@ fn has_stub(name: &str, src: &str) -> bool {
 
 macro_rules! fixture {
     ($name:literal) => {
-        ($name, include_str!(concat!("../fixtures/", $name, ".rs")))
+        ($name, include_str!(concat!("../../../fixtures/", $name, ".rs")))
     };
 }
 

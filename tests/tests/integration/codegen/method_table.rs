@@ -59,7 +59,7 @@ fn substitute(tokens: TokenStream, n: usize, m: usize) -> TokenStream {
 /// The methods the trait requires (those without a default body), and its hidden `__*_lanes`
 /// twins (with a default body, which the generated impl replaces), for `N = n`, `M = m`.
 fn trait_methods(n: usize, m: usize) -> (BTreeMap<String, String>, BTreeMap<String, String>) {
-    let file = syn::parse_file(include_str!("../../runtime/src/robot.rs")).expect("robot.rs");
+    let file = syn::parse_file(include_str!("../../../../runtime/src/robot.rs")).expect("robot.rs");
     let trait_ = file
         .items
         .iter()
@@ -124,13 +124,13 @@ fn check(n: usize, m: usize, good: &str, bad: &str) {
 
 #[test]
 fn point_task_table_impl_stub_and_trait_agree() {
-    let good = include_str!("../fixtures/reference.rs");
+    let good = include_str!("../../../fixtures/reference.rs");
     let bad = good.replacen("proximal = 200.0", "proximal = -1.0", 1);
     check(3, 2, good, &bad);
 }
 
 #[test]
 fn pose_task_table_impl_stub_and_trait_agree() {
-    let bad = include_str!("../fixtures/r1.rs").replacen("proximal = 200.0", "proximal = -1.0", 1);
-    check(3, 3, include_str!("../fixtures/r1.rs"), &bad);
+    let bad = include_str!("../../../fixtures/r1.rs").replacen("proximal = 200.0", "proximal = -1.0", 1);
+    check(3, 3, include_str!("../../../fixtures/r1.rs"), &bad);
 }

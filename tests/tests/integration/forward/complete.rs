@@ -12,7 +12,7 @@
 //! Size: `KINEGEN_FORWARD_CASES` robots (default 50) × `KINEGEN_FORWARD_SEEDS` seeds each
 //! (default 100), about a second in a debug build. The full run:
 //! `KINEGEN_FORWARD_CASES=1000 KINEGEN_FORWARD_SEEDS=500 cargo test --release -p kinegen-tests
-//! --test forward_complete -- --nocapture`.
+//! --test integration -- forward::complete --nocapture`.
 
 use std::f64::consts::{PI, TAU};
 
@@ -205,7 +205,7 @@ fn multi_start_newton_finds_no_missed_mode() {
 /// every actuator angle, `KINEGEN_FORWARD_GRID` steps per turn (default 90: 4°, 729,000 angle
 /// triples, a few seconds in a release build), confirmed by the oracle (every listed mode
 /// rediscovered from 2000 seeds, nothing missed). Prints the histogram of mode counts.
-/// `cargo test --release -p kinegen-tests --test forward_complete -- --ignored --nocapture`.
+/// `cargo test --release -p kinegen-tests --test integration -- forward::complete --ignored --nocapture`.
 #[test]
 #[ignore]
 fn most_modes_of_r1() {

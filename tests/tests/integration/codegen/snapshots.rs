@@ -11,17 +11,17 @@ use kinegen_codegen::derive;
 use kinegen_codegen::internals::{attr, generate};
 
 /// R0 (docs/model.md §6), as declared in `src/robots.rs`.
-const REFERENCE: &str = include_str!("../fixtures/reference.rs");
+const REFERENCE: &str = include_str!("../../../fixtures/reference.rs");
 /// `Param3` of `src/robots.rs`: every value a runtime parameter, elbows left, right, left.
-const PARAM3: &str = include_str!("../fixtures/param3.rs");
+const PARAM3: &str = include_str!("../../../fixtures/param3.rs");
 /// Literals and runtime values mixed in one chain, integer and negative literals, `crate = ..`.
-const MIXED: &str = include_str!("../fixtures/mixed.rs");
+const MIXED: &str = include_str!("../../../fixtures/mixed.rs");
 /// R1 (docs/model.md §9) as `kinegen::reference` declares it: the classic 3-RRR with a moving platform.
-const R1: &str = include_str!("../fixtures/r1.rs");
+const R1: &str = include_str!("../../../fixtures/r1.rs");
 /// R0 with moving masses (docs/model.md §12), as `kinegen::reference` declares it.
-const LOADED_R0: &str = include_str!("../fixtures/loaded_r0.rs");
+const LOADED_R0: &str = include_str!("../../../fixtures/loaded_r0.rs");
 /// R2 (docs/model.md §9) as `kinegen::reference` declares it: a redundant 4-RRR with a moving platform.
-const R2: &str = include_str!("../fixtures/r2.rs");
+const R2: &str = include_str!("../../../fixtures/r2.rs");
 
 fn parse(src: &str) -> syn::DeriveInput {
     syn::parse_str(src).expect("fixtures are valid derive inputs")
@@ -104,8 +104,8 @@ fn op_counts_r2() {
 /// snapshots describe the code under test.
 #[test]
 fn fixtures_match_the_compiled_robots() {
-    let robots = syn::parse_file(include_str!("../src/robots.rs")).expect("robots.rs parses");
-    let shipped = syn::parse_file(include_str!("../../runtime/src/reference.rs"))
+    let robots = syn::parse_file(include_str!("../../../src/robots.rs")).expect("robots.rs parses");
+    let shipped = syn::parse_file(include_str!("../../../../runtime/src/reference.rs"))
         .expect("reference.rs parses");
     for fixture in [REFERENCE, PARAM3, R1, R2, LOADED_R0] {
         let fixture = parse(fixture);

@@ -115,7 +115,7 @@ fn check<R: ParallelRobot<N, 2>, const N: usize>(
     prop_assert!((ks - ks_cd).amax() <= 1e-6 * scale, "Ks {ks} vs central differences {ks_cd}");
     // K and Ks are symmetric by construction (the generator mirrors the upper triangle), so a
     // symmetry assertion here could not fail. Both off-diagonal entries are checked above against
-    // independent differences (∂F_y/∂x and ∂F_x/∂y), and tests/tests/symmetry.rs checks the
+    // independent differences (∂F_y/∂x and ∂F_x/∂y), and kinematics/symmetry.rs checks the
     // premise, the symmetry of each chain's Hessian, with both orders differentiated.
     // The gap is independent of k and equals the closed form (rounding: differences of
     // numbers of size |K|, so 1e-9 relative).

@@ -11,9 +11,9 @@ use kinegen_tests::sample::SplitMix;
 pub use oracle::{Affine, Spec};
 
 /// How many random cases a soak runs: `KINEGEN_CASES`, default 10,000 (per function; the
-/// default keeps `cargo test -p kinegen-tests --test limits` to seconds in the debug profile).
+/// default keeps `cargo test -p kinegen-tests --test integration -- distribution::limits` to seconds in the debug profile).
 /// Raise it for a soak run, e.g. `KINEGEN_CASES=1000000 cargo test --release -p kinegen-tests
-/// --test limits`.
+/// --test integration -- distribution::limits`.
 pub fn cases() -> usize {
     std::env::var("KINEGEN_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(10_000)
 }

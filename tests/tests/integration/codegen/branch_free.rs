@@ -8,9 +8,9 @@
 
 use syn::visit::{self, Visit};
 
-const REFERENCE: &str = include_str!("../fixtures/reference.rs");
-const PARAM3: &str = include_str!("../fixtures/param3.rs");
-const MIXED: &str = include_str!("../fixtures/mixed.rs");
+const REFERENCE: &str = include_str!("../../../fixtures/reference.rs");
+const PARAM3: &str = include_str!("../../../fixtures/param3.rs");
+const MIXED: &str = include_str!("../../../fixtures/mixed.rs");
 
 /// Records every control-flow construct met, as `"<fn>: <construct>"`.
 #[derive(Default)]

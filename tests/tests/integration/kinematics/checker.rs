@@ -10,7 +10,7 @@
 //!
 //! Count: `KINEGEN_POSES / 25` per robot (default 4,000: 33,000 poses in all, about 5 s in a debug
 //! build; raise it for a soak run, e.g. `KINEGEN_POSES=25000000 cargo test --release -p
-//! kinegen-tests --test checker` checks 10⁶ per robot). Seed: `KINEGEN_SEED` (default fixed, so a
+//! kinegen-tests --test integration -- kinematics::checker` checks 10⁶ per robot). Seed: `KINEGEN_SEED` (default fixed, so a
 //! failure reproduces).
 
 use kinegen::nalgebra::{SMatrix, SVector, Vector2, Vector3};

@@ -1,4 +1,4 @@
-//! Helpers shared by the distribution test files (`mod distribution_support;`): double-double
+//! Helpers shared by the distribution test files (`crate::distribution_support`): double-double
 //! arithmetic for oracles that must be far more accurate than `f64`, the exact residual of
 //! `Jᵀτ = W`, a deterministic random source and the five-bar robot (`N = M = 2`).
 //!

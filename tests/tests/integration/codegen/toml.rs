@@ -80,7 +80,7 @@ fn a_missing_file_is_an_io_error() {
 fn toml_and_derive_generate_the_same_impl() {
     let from_toml =
         Builder::new().emit_rerun_if_changed(false).load(fixture("reference.toml")).expect("valid");
-    let from_derive = derive_model(include_str!("../src/robots.rs"), "Reference");
+    let from_derive = derive_model(include_str!("../../../src/robots.rs"), "Reference");
     assert_eq!(from_toml, from_derive);
     let a = kinegen_codegen::internals::generate::generate_impl(&from_toml).to_string();
     let b = kinegen_codegen::internals::generate::generate_impl(&from_derive).to_string();
@@ -106,7 +106,7 @@ fn derive_model(src: &str, name: &str) -> kinegen_codegen::internals::model::Val
 fn a_pose_robot_from_toml_matches_its_derive() {
     let from_toml =
         Builder::new().emit_rerun_if_changed(false).load(fixture("r1.toml")).expect("valid");
-    let from_derive = derive_model(include_str!("../../runtime/src/reference.rs"), "R1");
+    let from_derive = derive_model(include_str!("../../../../runtime/src/reference.rs"), "R1");
     assert_eq!(from_toml, from_derive);
 }
 
@@ -157,7 +157,7 @@ fn two_robots_with_one_file_name_are_an_error() {
 fn a_robot_with_masses_from_toml_matches_its_derive() {
     let from_toml =
         Builder::new().emit_rerun_if_changed(false).load(fixture("loaded_r0.toml")).expect("valid");
-    let from_derive = derive_model(include_str!("../../runtime/src/reference.rs"), "LoadedR0");
+    let from_derive = derive_model(include_str!("../../../../runtime/src/reference.rs"), "LoadedR0");
     assert_eq!(from_toml, from_derive);
     let a = kinegen_codegen::internals::generate::generate_impl(&from_toml).to_string();
     let b = kinegen_codegen::internals::generate::generate_impl(&from_derive).to_string();

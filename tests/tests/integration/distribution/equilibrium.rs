@@ -9,10 +9,10 @@
 //! Loads have a random direction and a magnitude over six decades (5 % are zero).
 //!
 //! Size: `KINEGEN_EQUILIBRIUM_POSES` poses per robot (default 4,000 for CI, a few seconds). The
-//! soak run is `KINEGEN_EQUILIBRIUM_POSES=100000 cargo test -p kinegen-tests --test equilibrium
-//! -- --nocapture`, which prints the counts.
+//! soak run is `KINEGEN_EQUILIBRIUM_POSES=100000 cargo test -p kinegen-tests --test integration
+//! -- distribution::equilibrium --nocapture`, which prints the counts.
 
-mod distribution_support;
+use crate::distribution_support;
 
 use std::collections::BTreeMap;
 

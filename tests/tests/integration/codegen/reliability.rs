@@ -3,7 +3,8 @@
 //!
 //! Case counts: `KINEGEN_FUZZ_CASES` (default 1,000 per fuzz test) and `KINEGEN_POSES` (default
 //! 100,000 poses per robot, about a second in a debug build; raise it for a soak run, e.g.
-//! `KINEGEN_POSES=1000000 cargo test --release -p kinegen-tests --test reliability`).
+//! `KINEGEN_POSES=1000000 cargo test --release -p kinegen-tests --test integration --
+//! codegen::reliability`).
 
 use std::str::FromStr;
 
