@@ -131,6 +131,7 @@ fn point_task_table_impl_stub_and_trait_agree() {
 
 #[test]
 fn pose_task_table_impl_stub_and_trait_agree() {
-    let bad = include_str!("../../../fixtures/r1.rs").replacen("proximal = 200.0", "proximal = -1.0", 1);
+    let bad =
+        include_str!("../../../fixtures/r1.rs").replacen("proximal = 200.0", "proximal = -1.0", 1);
     check(3, 3, include_str!("../../../fixtures/r1.rs"), &bad);
 }

@@ -157,7 +157,8 @@ fn two_robots_with_one_file_name_are_an_error() {
 fn a_robot_with_masses_from_toml_matches_its_derive() {
     let from_toml =
         Builder::new().emit_rerun_if_changed(false).load(fixture("loaded_r0.toml")).expect("valid");
-    let from_derive = derive_model(include_str!("../../../../runtime/src/reference.rs"), "LoadedR0");
+    let from_derive =
+        derive_model(include_str!("../../../../runtime/src/reference.rs"), "LoadedR0");
     assert_eq!(from_toml, from_derive);
     let a = kinegen_codegen::internals::generate::generate_impl(&from_toml).to_string();
     let b = kinegen_codegen::internals::generate::generate_impl(&from_derive).to_string();
