@@ -7,7 +7,7 @@
 //! - [`kinematics`]: the generated kinematics, stiffness, dynamics and parameter derivatives;
 //! - [`forward`]: forward kinematics and calibration;
 //! - [`distribution`]: torque distribution, its oracles, and the ratings and limits API;
-//! - [`batch`] and [`readme`].
+//! - [`batch`], [`readme`], and [`layout`] (at most twelve test binaries in the workspace).
 //!
 //! Run one area or one file with a filter, e.g. `cargo test -p kinegen-tests --test integration
 //! -- distribution::limits`. The compile-fail cases are the `ui` binary beside this one.
@@ -20,5 +20,6 @@ mod codegen;
 mod distribution;
 mod forward;
 mod kinematics;
+mod layout;
 mod readme;
 mod symbolic;
