@@ -212,8 +212,8 @@ fn a_hand_written_robot_batches_through_its_own_methods() {
 /// their sources: a marker is a `pub struct` or a `Name: method, __method_lanes` line of
 /// `pose_kernels!`.
 fn twins_and_markers() -> (Vec<String>, Vec<(String, String)>) {
-    let robot = include_str!("../../runtime/src/robot.rs");
-    let kernel = include_str!("../../runtime/src/batch/kernel.rs");
+    let robot = include_str!("../../../runtime/src/robot.rs");
+    let kernel = include_str!("../../../runtime/src/batch/kernel.rs");
     let twins = robot
         .lines()
         .filter_map(|l| l.trim().strip_prefix("fn __")?.split_once("_lanes"))
