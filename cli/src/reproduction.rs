@@ -40,7 +40,9 @@ pub struct Args {
     /// Add the rated table: every actuator rated V = τmax (N·mm), per path and method the peak
     /// utilisation max_i |τ_i|/V, the largest load scale carried along the whole path and the
     /// largest torque step between samples, with rated min-max and preloaded rows, and the
-    /// numbers at the centroid (rated.csv; conventions: docs/model.md §11).
+    /// numbers at the centroid (rated.csv; conventions: docs/model.md §11). With --robot, every
+    /// actuator rated V instead of the robot's declared ratings (which are used by default): the
+    /// table adds each method's peak utilisation.
     #[arg(long, value_name = "V", value_parser = ratings::parse_tau_max,
           allow_negative_numbers = true)]
     pub tau_max: Option<f64>,

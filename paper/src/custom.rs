@@ -12,7 +12,7 @@
 use std::fmt::Write as _;
 
 use anyhow::{anyhow, bail, Context, Result};
-use kinegen::distribution::kernel::max_abs;
+use kinegen::distribution::kernel::{max_abs, utilisation};
 use kinegen::distribution::{distribute, Method};
 use kinegen::nalgebra::{Const, SVector, Vector2};
 use kinegen::task::TaskDim;
@@ -65,9 +65,11 @@ pub fn placement<R: ParallelRobot<N, M>, const N: usize, const M: usize>(
 /// [`placement`], with R0's loads and sampling; the table of peaks and means of `m(x)` (N·mm)
 /// with the gains against min-norm and weighted, `paper.csv` with every torque (N·mm), and the
 /// Figs. 5 and 6 analogs drawn for that robot. The geometric method is left out for a pose robot.
+/// With ratings (`tau_max` on every actuator, else the robot's declared ones) the table adds each
+/// method's peak utilisation `max_i |τ_i|/τmax_i` along the path.
 ///
 /// # Errors
-/// An option only R0 has (`speed`, `tau_max`, `search`), a base centroid out of reach, or a pose
+/// An option only R0 has (`speed`, `preload`, `preload_signs`, `search`), a base centroid out of reach, or a pose
 /// where a method fails (with the path, sample and method).
 pub fn reproduce_on<R, const N: usize, const M: usize>(
     robot: &R,
@@ -80,7 +82,8 @@ where
 {
     for (given, option) in [
         (args.speed, "--speed"),
-        (args.tau_max.is_some(), "--tau-max"),
+        (args.preload.is_some(), "--preload"),
+        (args.preload_signs.is_some(), "--preload-signs"),
         (args.search.is_some(), "--search"),
     ] {
         if given {
@@ -112,16 +115,28 @@ where
     for p in &paths {
         let _ = writeln!(table, "  {}", p.title);
     }
+    // The ratings: `tau_max` on every actuator if given, else the robot's declared ones.
+    let ratings: Option<SVector<f64, N>> = args.tau_max.map(SVector::repeat).or(robot.ratings());
+    if let Some(r) = &ratings {
+        let _ = writeln!(
+            table,
+            "peak u = max over the path of max_i |τ_i|/τmax_i, with τmax = ({}) N·mm ({}); \
+             u > 1 overloads an actuator",
+            r.iter().map(|v| format!("{v}")).collect::<Vec<_>>().join(", "),
+            if args.tau_max.is_some() { "--tau-max" } else { "declared" }
+        );
+    }
     let _ = writeln!(
         table,
-        "\n{:<7} {:<10} {:>8} {:>8} {:>12} {:>12}\n{}",
+        "\n{:<7} {:<10} {:>8} {:>8} {:>12} {:>12}{}\n{}",
         "path",
         "method",
         "peak",
         "mean",
         "vs min-norm",
         "vs weighted",
-        "-".repeat(62)
+        if ratings.is_some() { format!(" {:>8}", "peak u") } else { String::new() },
+        "-".repeat(if ratings.is_some() { 71 } else { 62 })
     );
     let mut files = Vec::new();
     let mut csv = String::from("path,index,x_mm,y_mm,fx_n,fy_n");
@@ -147,9 +162,13 @@ where
                     format!("{:+10.2} %", gain(peak[r], peak[k]))
                 }
             };
+            let peak_u = ratings.map_or(String::new(), |r| {
+                let u = tau.iter().map(|t| utilisation(&t[k], &r)).fold(0.0, f64::max);
+                format!(" {u:>8.4}")
+            });
             let _ = writeln!(
                 table,
-                "{:<7} {:<10} {:>8.2} {:>8.2} {} {}",
+                "{:<7} {:<10} {:>8.2} {:>8.2} {} {}{peak_u}",
                 path.key,
                 METHODS[m].0.name(),
                 peak[k],

@@ -34,13 +34,13 @@ fn the_generic_path_on_r0_is_the_papers() {
     assert!(a == b, "the generic path's paper.csv differs from the paper's on R0");
 }
 
-/// `speed`, `tau_max` and `search` are R0's experiments; on another robot they are refused,
-/// not silently ignored.
+/// `speed`, the preload and `search` are R0's experiments; on another robot they are refused,
+/// not silently ignored. `tau_max` is not: it rates the other robot's actuators.
 #[test]
 fn options_only_r0_has_are_refused_on_other_robots() {
     let cases = [
         (Options { speed: true, ..small() }, "--speed"),
-        (Options { tau_max: Some(300.0), ..small() }, "--tau-max"),
+        (Options { tau_max: Some(300.0), preload: Some(10.0), ..small() }, "--preload"),
         (Options { search: Some(2), ..small() }, "--search"),
     ];
     for (options, flag) in cases {
@@ -100,4 +100,24 @@ fn errors_number_chains_as_the_figures_do() {
         distribution_message(&e),
         "chain 1 (A1) cannot reach the pose: it is 600 mm outside its workspace"
     );
+}
+
+/// With ratings the other robot's table gains each method's peak utilisation, which is its peak
+/// torque over the rating when every actuator has the same one; without, the table is as before.
+#[test]
+fn ratings_add_the_peak_utilisation_on_other_robots() {
+    let plain = reproduce_on(&R1, "R1", &small()).expect("R1 runs");
+    assert!(!plain.table.contains("peak u"), "{}", plain.table);
+    let rated = reproduce_on(&R1, "R1", &Options { tau_max: Some(250.0), ..small() }).expect("R1");
+    assert!(rated.table.contains("τmax = (250, 250, 250) N·mm (--tau-max)"), "{}", rated.table);
+    let mut rows = 0;
+    for line in rated.table.lines().filter(|l| l.starts_with("circle ") || l.starts_with("line ")) {
+        let cols: Vec<&str> = line.split_whitespace().collect();
+        let peak: f64 = cols[2].parse().expect("peak");
+        let u: f64 = cols.last().expect("peak u").parse().expect("a number");
+        // The peak is printed to 0.01 N·mm and u to 1e-4.
+        assert!((u - peak / 250.0).abs() <= 0.005 / 250.0 + 5e-5, "{line}");
+        rows += 1;
+    }
+    assert_eq!(rows, 2 * 3, "two paths, three methods on a pose robot:\n{}", rated.table);
 }

@@ -195,3 +195,45 @@ fn paper_on_r0_from_toml_reproduces_the_compiled_table() {
     assert_eq!(rows(&stdout), compiled);
     assert_eq!(compiled.len(), 8, "{compiled:?}");
 }
+
+/// `paper --robot` rates a TOML robot's actuators with its declared ratings, and `--tau-max`
+/// overrides them: the table's peak utilisation is the peak torque over that rating.
+#[test]
+fn paper_on_a_rated_toml_robot_uses_its_ratings() {
+    let dir = tempfile::tempdir().unwrap();
+    let rated = std::fs::read_to_string(four_chain())
+        .unwrap()
+        .replace("distal = 250.0\n", "distal = 250.0\nrating = 100.0\n");
+    assert_eq!(rated.matches("rating = 100.0").count(), 4);
+    let path = dir.path().join("rated.toml");
+    std::fs::write(&path, rated).unwrap();
+    let table = |extra: &[&str]| {
+        let mut args: Vec<&std::ffi::OsStr> = ["paper", "--samples", "12", "--line-samples", "5"]
+            .iter()
+            .map(|s| s.as_ref())
+            .collect();
+        args.extend(extra.iter().map(|s| std::ffi::OsStr::new(*s)));
+        args.extend([
+            "--out".as_ref(),
+            dir.path().as_os_str(),
+            "--robot".as_ref(),
+            path.as_os_str(),
+        ]);
+        ok(&kinegen(&args))
+    };
+    for (extra, rating, source) in
+        [(&[][..], 100.0, "declared"), (&["--tau-max", "250"][..], 250.0, "--tau-max")]
+    {
+        let text = table(extra);
+        let want = format!("τmax = ({r}, {r}, {r}, {r}) N·mm ({source})", r = rating);
+        assert!(text.contains(&want), "{want}\n{text}");
+        let rows: Vec<&str> = text.lines().filter(|l| l.starts_with("circle ")).collect();
+        assert_eq!(rows.len(), Method::ALL.len(), "{text}");
+        for row in rows {
+            let cols: Vec<&str> = row.split_whitespace().collect();
+            let peak: f64 = cols[2].parse().unwrap();
+            let u: f64 = cols.last().unwrap().parse().unwrap();
+            assert!((u - peak / rating).abs() <= 0.005 / rating + 5e-5, "{row}");
+        }
+    }
+}
