@@ -33,6 +33,10 @@
 //! torques in N·mm.
 #![warn(missing_docs)]
 
+// First, so that `parallel_robot_methods!` is in scope in the modules below (a macro from
+// `include!` is not reachable by path inside its own crate).
+include!(concat!(env!("OUT_DIR"), "/parallel_robot_methods.rs"));
+
 mod calibration;
 #[doc(hidden)]
 pub mod methods;

@@ -1,9 +1,10 @@
-//! The generated methods of `ParallelRobot`, written once for every implementation that is not
-//! generated code: [`parallel_robot_methods!`](crate::parallel_robot_methods) expands to their
-//! signatures with one-line bodies `$call!(self, name, shape, arguments…)`, and the caller's
-//! `$call` macro says what a body does (run a tape, forward to another robot). The method table
-//! of the generator (`kinegen_codegen`'s `METHODS`) is the authority: [`index`] finds a method in
-//! it at compile time, and the tests check that this list, the table and the trait agree.
+//! The generated methods of `ParallelRobot` for every implementation that is not generated code:
+//! [`parallel_robot_methods!`](crate::parallel_robot_methods), written by `build.rs` from the
+//! generator's method table (`kinegen_codegen`'s `METHODS`), expands to their signatures with
+//! one-line bodies `$call!(self, name, shape, arguments…)`, and the caller's `$call` macro says
+//! what a body does (run a tape, forward to another robot). [`index`] finds a method in the
+//! table at compile time, [`decode`] turns a method's flat outputs into its return value, and the
+//! tests check that the macro's signatures are the trait's.
 
 use kinegen_codegen::internals::generate::METHODS;
 
@@ -92,178 +93,6 @@ pub mod decode {
     }
 }
 
-/// The generated methods of `kinegen::ParallelRobot<N, M>`, for an `impl` block of an
-/// implementation that is not generated code: each body is `$call!(self, name, shape,
-/// arguments…)`, with `shape` the return shape in the generator's table (snake case) and the
-/// arguments in order. The signatures name the sizes `N` and `M`, so the `impl` must be generic
-/// over `const N: usize, const M: usize`. Write `chains` (and `ratings`, if declared) beside it.
-///
-/// ```
-/// use kinegen::nalgebra::Vector2;
-/// use kinegen::reference::R0;
-/// use kinegen::{ChainGeometry, ParallelRobot};
-///
-/// /// A robot seen through another type.
-/// struct Wrapped<R>(R);
-///
-/// macro_rules! forward {
-///     ($self:ident, $name:ident, $shape:ident, $($arg:ident),+) => { $self.0.$name($($arg),+) };
-/// }
-///
-/// impl<R: ParallelRobot<N, M>, const N: usize, const M: usize> ParallelRobot<N, M> for Wrapped<R> {
-///     fn chains(&self) -> [ChainGeometry; N] {
-///         self.0.chains()
-///     }
-///     kinegen_interp::parallel_robot_methods!(forward);
-/// }
-///
-/// let x = Vector2::new(200.0, 115.0);
-/// assert_eq!(Wrapped(R0).jacobian(&x), R0.jacobian(&x));
-/// ```
-#[macro_export]
-macro_rules! parallel_robot_methods {
-    ($call:ident) => {
-        fn inverse_kinematics<T: $crate::__rt::Real>(
-            &self,
-            x: &$crate::__rt::SVector<T, M>,
-        ) -> $crate::__rt::SVector<T, N> {
-            $call!(self, inverse_kinematics, vector, x)
-        }
-
-        fn attachment_points<T: $crate::__rt::Real>(
-            &self,
-            x: &$crate::__rt::SVector<T, M>,
-        ) -> [$crate::__rt::SVector<T, 2>; N] {
-            $call!(self, attachment_points, points, x)
-        }
-
-        fn passive_joints<T: $crate::__rt::Real>(
-            &self,
-            x: &$crate::__rt::SVector<T, M>,
-        ) -> [$crate::__rt::SVector<T, 2>; N] {
-            $call!(self, passive_joints, points, x)
-        }
-
-        fn distal_directions<T: $crate::__rt::Real>(
-            &self,
-            x: &$crate::__rt::SVector<T, M>,
-        ) -> [$crate::__rt::SVector<T, 2>; N] {
-            $call!(self, distal_directions, points, x)
-        }
-
-        fn moment_arms<T: $crate::__rt::Real>(
-            &self,
-            x: &$crate::__rt::SVector<T, M>,
-        ) -> $crate::__rt::SVector<T, N> {
-            $call!(self, moment_arms, vector, x)
-        }
-
-        fn deviation_angles<T: $crate::__rt::Real>(
-            &self,
-            x: &$crate::__rt::SVector<T, M>,
-        ) -> $crate::__rt::SVector<T, N> {
-            $call!(self, deviation_angles, vector, x)
-        }
-
-        fn link_angles<T: $crate::__rt::Real>(
-            &self,
-            x: &$crate::__rt::SVector<T, M>,
-        ) -> $crate::__rt::SVector<T, N> {
-            $call!(self, link_angles, vector, x)
-        }
-
-        fn jacobian<T: $crate::__rt::Real>(
-            &self,
-            x: &$crate::__rt::SVector<T, M>,
-        ) -> $crate::__rt::SMatrix<T, N, M> {
-            $call!(self, jacobian, matrix, x)
-        }
-
-        fn hessian<T: $crate::__rt::Real>(
-            &self,
-            x: &$crate::__rt::SVector<T, M>,
-        ) -> [$crate::__rt::SMatrix<T, N, M>; M] {
-            $call!(self, hessian, slices, x)
-        }
-
-        fn jacobian_and_hessian<T: $crate::__rt::Real>(
-            &self,
-            x: &$crate::__rt::SVector<T, M>,
-        ) -> ($crate::__rt::SMatrix<T, N, M>, [$crate::__rt::SMatrix<T, N, M>; M]) {
-            $call!(self, jacobian_and_hessian, matrix_and_slices, x)
-        }
-
-        fn distal_lines<T: $crate::__rt::Real>(
-            &self,
-            x: &$crate::__rt::SVector<T, M>,
-        ) -> [$crate::__rt::SVector<T, 3>; N] {
-            $call!(self, distal_lines, lines, x)
-        }
-
-        fn line_forces<T: $crate::__rt::Real>(
-            &self,
-            x: &$crate::__rt::SVector<T, M>,
-            tau: &$crate::__rt::SVector<T, N>,
-        ) -> $crate::__rt::SVector<T, N> {
-            $call!(self, line_forces, vector, x, tau)
-        }
-
-        fn stiffness<T: $crate::__rt::Real>(
-            &self,
-            x: &$crate::__rt::SVector<T, M>,
-            tau: &$crate::__rt::SVector<T, N>,
-            k: &$crate::__rt::SVector<T, N>,
-        ) -> $crate::__rt::SMatrix<T, M, M> {
-            $call!(self, stiffness, square, x, tau, k)
-        }
-
-        fn screw_stiffness<T: $crate::__rt::Real>(
-            &self,
-            x: &$crate::__rt::SVector<T, M>,
-            tau: &$crate::__rt::SVector<T, N>,
-            k: &$crate::__rt::SVector<T, N>,
-        ) -> $crate::__rt::SMatrix<T, M, M> {
-            $call!(self, screw_stiffness, square, x, tau, k)
-        }
-
-        fn forward_step<T: $crate::__rt::Real>(
-            &self,
-            theta: &$crate::__rt::SVector<T, N>,
-            x: &$crate::__rt::SVector<T, M>,
-        ) -> $crate::__rt::SVector<T, M> {
-            $call!(self, forward_step, pose, theta, x)
-        }
-
-        fn mass_matrix<T: $crate::__rt::Real>(
-            &self,
-            x: &$crate::__rt::SVector<T, M>,
-        ) -> $crate::__rt::SMatrix<T, M, M> {
-            $call!(self, mass_matrix, square, x)
-        }
-
-        fn inverse_dynamics<T: $crate::__rt::Real>(
-            &self,
-            x: &$crate::__rt::SVector<T, M>,
-            xd: &$crate::__rt::SVector<T, M>,
-            xdd: &$crate::__rt::SVector<T, M>,
-        ) -> $crate::__rt::SVector<T, M> {
-            $call!(self, inverse_dynamics, pose, x, xd, xdd)
-        }
-
-        fn kinetic_energy<T: $crate::__rt::Real>(
-            &self,
-            x: &$crate::__rt::SVector<T, M>,
-            xd: &$crate::__rt::SVector<T, M>,
-        ) -> T {
-            $call!(self, kinetic_energy, scalar, x, xd)
-        }
-
-        fn potential_energy<T: $crate::__rt::Real>(&self, x: &$crate::__rt::SVector<T, M>) -> T {
-            $call!(self, potential_energy, scalar, x)
-        }
-    };
-}
-
 #[cfg(test)]
 mod tests {
     use std::collections::BTreeMap;
@@ -297,10 +126,10 @@ mod tests {
     /// The methods of the macro's body, as an `impl` block with `$call` read as `call` and
     /// `$crate::__rt::` dropped.
     fn macro_methods() -> Vec<syn::ImplItemFn> {
-        let text = include_str!("methods.rs");
+        let text = include_str!(concat!(env!("OUT_DIR"), "/parallel_robot_methods.rs"));
         let start = text.find("($call:ident) => {").expect("the macro's arm");
         let body = &text[start + "($call:ident) => {".len()..];
-        let end = body.find("\n    };\n}").expect("the arm's end");
+        let end = body.rfind("    };\n}").expect("the arm's end");
         let body = body[..end].replace("$crate::__rt::", "").replace("$call", "call");
         let block: syn::ItemImpl =
             syn::parse_str(&format!("impl X {{ {body} }}")).expect("the methods parse");

@@ -337,7 +337,7 @@ impl<const N: usize, const M: usize> ParallelRobot<N, M> for RuntimeRobot<N, M> 
         self.ratings
     }
 
-    crate::parallel_robot_methods!(tape);
+    parallel_robot_methods!(tape);
 }
 
 #[cfg(test)]

@@ -8,7 +8,7 @@ mod parameters;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
-use methods::Dim;
+pub use methods::Dim;
 pub use methods::{Args, Method, Shape, METHODS};
 #[cfg(feature = "internals")]
 pub use parameters::parameter_programs;

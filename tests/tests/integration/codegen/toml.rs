@@ -163,7 +163,7 @@ fn a_robot_with_masses_from_toml_matches_its_derive() {
     let a = kinegen_codegen::internals::generate::generate_impl(&from_toml).to_string();
     let b = kinegen_codegen::internals::generate::generate_impl(&from_derive).to_string();
     assert_eq!(a, b);
-    assert!(a.contains("fn mass_matrix"));
+    assert!(a.contains("mass_matrix <"), "the dynamics are generated");
 }
 
 /// A robot with `self.` values gets no struct from the generated file, which says so where a
