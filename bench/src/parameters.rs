@@ -155,7 +155,7 @@ pub fn measure(inputs: &Inputs, options: &Options) -> ParameterSection {
 
 /// The operation counts of [`Arm`]'s two parameter functions, from the generator.
 pub fn counts() -> [OpCounts; 2] {
-    use kinegen_codegen::internals::{attr, front};
+    use kinegen_codegen::internals::front::{self, derive as attr};
     let input: syn::DeriveInput = syn::parse_str(ARM).expect("the declaration parses");
     let robot = front::validate(attr::read(&input)).unwrap_or_else(|_| panic!("Arm is valid"));
     let programs = parameter_programs(&robot).expect("Arm is parameterized");

@@ -4,7 +4,7 @@
 use proc_macro2::TokenStream;
 
 use crate::generate::{generate_impl, stub_impl};
-use crate::{attr, front};
+use crate::front;
 
 /// Expands `#[derive(Robot)]` on `input` (the item the derive is on).
 ///
@@ -16,12 +16,12 @@ pub fn expand(input: TokenStream) -> TokenStream {
         Ok(i) => i,
         Err(e) => return e.to_compile_error(),
     };
-    let raw = attr::read(&input);
+    let raw = front::derive::read(&input);
     let outline = raw.outline();
     match front::validate(raw) {
         Ok(robot) => generate_impl(&robot),
         Err(problems) => {
-            let mut out = attr::render(problems).to_compile_error();
+            let mut out = front::derive::render(problems).to_compile_error();
             let plain =
                 matches!(input.data, syn::Data::Struct(_)) && input.generics.params.is_empty();
             if plain && outline.chains >= 2 {

@@ -14,9 +14,10 @@
 //! kinegen_codegen::build::compile_robot_or_report("robot.toml");
 //! ```
 //!
-//! Inside, one module per stage, each taking the previous stage's types: a front end per syntax
-//! (`attr` for the derive, `build` for TOML) produces one raw description; the shared `front`
-//! validates it into a `model::ValidRobot`; `kinematics` builds the robot's quantities in the
+//! Inside, one module per stage, each taking the previous stage's types: `front` holds a reader
+//! per syntax (`front::derive` for the attributes, `front::toml` for a description file), each
+//! producing one raw description, and the validation they share, which makes a
+//! `model::ValidRobot`; `kinematics` builds the robot's quantities in the
 //! hash-consed expression graph of `expr` (simplified as it is built, differentiated
 //! symbolically); `lower` turns each method of the `generate` table into a straight-line
 //! program (common subexpressions fall out there) and `emit` into tokens generic over the scalar.
@@ -42,7 +43,7 @@ macro_rules! stages {
     )*};
 }
 
-stages!(attr, emit, expr, front, generate, kinematics, lower, model, share);
+stages!(emit, expr, front, generate, kinematics, lower, model, share);
 
 #[cfg(feature = "build")]
 pub mod build;
@@ -62,7 +63,6 @@ pub use lower::OpCounts;
 /// covered by semver; enable the `internals` feature only in code released with this crate.
 #[cfg(feature = "internals")]
 pub mod internals {
-    pub use crate::attr;
     pub use crate::emit;
     pub use crate::expr;
     pub use crate::front;

@@ -178,5 +178,5 @@ fn too_many_chains() {
     let max = kinegen_codegen::internals::front::MAX_CHAINS;
     insta::assert_snapshot!(errors("too many", &robot(max + 1)), @"kinegen supports robots of up to 32 chains, found 33");
     let input: syn::DeriveInput = syn::parse_str(&robot(max)).expect("parses");
-    assert!(kinegen_codegen::internals::attr::parse_robot(&input).is_ok());
+    assert!(kinegen_codegen::internals::front::derive::parse_robot(&input).is_ok());
 }

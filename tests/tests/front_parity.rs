@@ -11,7 +11,7 @@
 use std::path::PathBuf;
 
 use kinegen_codegen::build::Builder;
-use kinegen_codegen::internals::{attr, front};
+use kinegen_codegen::internals::front;
 use kinegen_codegen::Error;
 
 /// A bad robot in both syntaxes. The derive source is the part after `#[derive(Robot)]`.
@@ -42,7 +42,7 @@ fn robot_level(message: &str) -> bool {
 
 fn derive_problems(src: &str) -> Found {
     let input: syn::DeriveInput = syn::parse_str(src).expect("cases parse as derive inputs");
-    let problems = match front::validate(attr::read(&input)) {
+    let problems = match front::validate(front::derive::read(&input)) {
         Ok(_) => panic!("expected problems for\n{src}"),
         Err(p) => p,
     };

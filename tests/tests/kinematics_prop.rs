@@ -23,7 +23,7 @@ use std::f64::consts::PI;
 
 use kinegen::nalgebra::{SMatrix, SVector, Vector2};
 use kinegen::ParallelRobot;
-use kinegen_codegen::internals::attr;
+use kinegen_codegen::internals::front::derive as attr;
 use kinegen_codegen::internals::kinematics::Kinematics;
 use kinegen_tests::robots::{Param3, Param4};
 use proptest::prelude::*;

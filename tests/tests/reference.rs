@@ -36,7 +36,7 @@ fn one_runtime_value_written_two_ways_is_one_parameter() {
         #[chain(base = [self.base[0][0], self.base[0][1]], proximal = self.a, distal = self.a, elbow = "right")]
         struct Twin { base: [[f64; 2]; 1], a: f64 }
     };
-    let robot = kinegen_codegen::internals::attr::parse_robot(&input).expect("valid");
+    let robot = kinegen_codegen::internals::front::derive::parse_robot(&input).expect("valid");
     let k = kinegen_codegen::internals::kinematics::Kinematics::build(&robot);
     // base x, base y and a: three parameters, not five.
     assert_eq!(k.params.len(), 3, "{:?}", k.params);

@@ -11,7 +11,7 @@ use kinegen::distribution::{distribute, Method};
 use kinegen::nalgebra::{SVector, Vector2, Vector3};
 use kinegen::{KinematicsError, ParallelRobot};
 use kinegen_codegen::derive;
-use kinegen_codegen::internals::attr;
+use kinegen_codegen::internals::front::derive as attr;
 use kinegen_tests::robots::{Param3, Reference, R1, R2};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};

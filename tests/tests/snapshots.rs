@@ -8,7 +8,7 @@
 use std::fmt::Write as _;
 
 use kinegen_codegen::derive;
-use kinegen_codegen::internals::{attr, generate};
+use kinegen_codegen::internals::{front, generate};
 
 /// R0 (docs/model.md §6), as declared in `src/robots.rs`.
 const REFERENCE: &str = include_str!("../fixtures/reference.rs");
@@ -36,7 +36,7 @@ fn expand(src: &str) -> String {
 
 /// One line per generated function: its name and operation counts.
 fn op_counts(src: &str) -> String {
-    let robot = attr::parse_robot(&parse(src)).expect("fixture is valid");
+    let robot = front::derive::parse_robot(&parse(src)).expect("fixture is valid");
     let mut out = String::new();
     for f in generate::functions(&robot) {
         let c = f.counts();

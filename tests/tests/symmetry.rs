@@ -10,7 +10,7 @@
 //! operations on well-conditioned poses).
 
 use kinegen::nalgebra::{Vector2, Vector3};
-use kinegen_codegen::internals::attr::parse_robot;
+use kinegen_codegen::internals::front::derive::parse_robot;
 use kinegen_codegen::internals::kinematics::Kinematics;
 use kinegen_codegen::internals::model::ValidRobot;
 use kinegen_tests::sample::{place, place_pose, ChainSeed, PoseChainSeed};

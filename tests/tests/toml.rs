@@ -99,7 +99,7 @@ fn derive_model(src: &str, name: &str) -> kinegen_codegen::internals::model::Val
         })
         .unwrap_or_else(|| panic!("{name} is declared"));
     let input: syn::DeriveInput = syn::parse_quote!(#item);
-    kinegen_codegen::internals::attr::parse_robot(&input).expect("valid")
+    kinegen_codegen::internals::front::derive::parse_robot(&input).expect("valid")
 }
 
 #[test]

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use quote::quote;
 
-use super::description::{self, diagnostic};
+use crate::front::toml::{self as description, diagnostic};
 use super::interpreted::{Tape, F64};
 use crate::error::Error;
 use crate::front::{self, Item, RawValue};
@@ -44,7 +44,7 @@ impl GeometryModel {
     /// and for a geometric value written as a `self.` expression: those live in a struct only
     /// compiled code has (calibrate such a robot with `kinegen::calibrate::fit`).
     pub fn from_toml(source: &str, path: &Path) -> Result<Self, Error> {
-        let robot = description::parse_description(source, path)?;
+        let robot = description::parse_robot(source, path)?;
         let raw = description::read(source).map_err(|p| Error::Description {
             path: path.to_path_buf(),
             problems: vec![diagnostic(source, p)],

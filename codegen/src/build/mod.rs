@@ -46,7 +46,6 @@
 //! [`GeometryModel`] turns every geometric number into a parameter and evaluates the actuator
 //! angles and their parameter Jacobian, for `kinegen calibrate ROBOT.toml SAMPLES.csv`.
 
-mod description;
 mod geometry;
 mod interpreted;
 
@@ -179,7 +178,7 @@ impl Builder {
     fn load_valid(&self, path: &Path) -> Result<ValidRobot, Error> {
         let source = fs::read_to_string(path)
             .map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
-        let mut robot = description::parse_description(&source, path)?;
+        let mut robot = crate::front::toml::parse_robot(&source, path)?;
         let runtime_path =
             syn::parse_str::<syn::Path>(&self.runtime_path).map_err(|e| Error::Option {
                 option: "runtime_path",

@@ -1,4 +1,5 @@
-//! The front end shared by the derive and the TOML description, in two layers.
+//! The front end: both readers (the derive's attributes in [`derive`], the TOML description in
+//! `toml`) and the validation they share, in two layers.
 //!
 //! 1. A reader turns its syntax into a [`Raw`] description: keys and values as written, each with
 //!    where it came from (`L`: a `Span` for the derive, a byte range for TOML). Readers decide
@@ -9,8 +10,11 @@
 //!    with the same messages whichever reader produced it. Each reader then renders problems its
 //!    own way (spanned `compile_error!`s, or `file:line:column` lines).
 
+pub mod derive;
 pub(crate) mod keys;
 mod suggest;
+#[cfg(feature = "build")]
+pub mod toml;
 mod values;
 
 use std::collections::HashMap;

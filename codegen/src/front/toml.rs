@@ -1,11 +1,12 @@
 //! The TOML reader: a description becomes the shared front end's [`Raw`] description, and its
-//! problems `file:line:column` diagnostics. The format is documented on [`crate::build`].
+//! problems `file:line:column` diagnostics. The format is documented on `kinegen_codegen::build`.
+//! The only module that reads TOML.
 
 use std::ops::Range;
 use std::path::Path;
 
-use toml::de::{DeTable, DeValue};
-use toml::Spanned;
+use ::toml::de::{DeTable, DeValue};
+use ::toml::Spanned;
 
 use crate::error::{Diagnostic, Error};
 use crate::front::{self, Entry, Front, Item, Problem, Raw, RawValue, Section};
@@ -17,7 +18,7 @@ use crate::model::ValidRobot;
 /// [`Error::Description`] with every problem, each with its line and column: malformed TOML
 /// (only that, since nothing after it can be read), and otherwise every problem the shared
 /// validation finds.
-pub(crate) fn parse_description(source: &str, path: &Path) -> Result<ValidRobot, Error> {
+pub fn parse_robot(source: &str, path: &Path) -> Result<ValidRobot, Error> {
     let fail = |problems: Vec<Problem<Range<usize>>>| {
         let mut problems: Vec<Diagnostic> =
             problems.into_iter().map(|p| diagnostic(source, p)).collect();
@@ -31,7 +32,7 @@ pub(crate) fn parse_description(source: &str, path: &Path) -> Result<ValidRobot,
 }
 
 /// The [`Raw`] description of a TOML file, or its syntax error.
-pub(crate) fn read(source: &str) -> Result<Raw<Range<usize>>, Problem<Range<usize>>> {
+pub fn read(source: &str) -> Result<Raw<Range<usize>>, Problem<Range<usize>>> {
     let table = DeTable::parse(source)
         .map_err(|e| Problem::new(e.span().unwrap_or(0..0), e.message().to_string()))?;
     let mut raw = Raw {
@@ -107,7 +108,8 @@ fn item(value: &Spanned<DeValue<'_>>) -> Item<Range<usize>> {
     Item { value: v, at: value.span() }
 }
 
-pub(crate) fn diagnostic(source: &str, p: Problem<Range<usize>>) -> Diagnostic {
+/// `p` with its byte offsets in `source` turned into 1-based lines and columns.
+pub fn diagnostic(source: &str, p: Problem<Range<usize>>) -> Diagnostic {
     let (line, column) = line_column(source, p.at.start);
     let notes = p
         .notes
