@@ -8,7 +8,7 @@ use std::hint::black_box;
 
 use kinegen::nalgebra::SMatrix;
 use kinegen::{ParallelRobot, Parameterized, Robot};
-use kinegen_codegen::internals::generate::parameter_programs;
+use kinegen_codegen::internals::generate::parameter_functions;
 use kinegen_codegen::OpCounts;
 use serde::Serialize;
 
@@ -158,7 +158,7 @@ pub fn counts() -> [OpCounts; 2] {
     use kinegen_codegen::internals::front::{self, derive as attr};
     let input: syn::DeriveInput = syn::parse_str(ARM).expect("the declaration parses");
     let robot = front::validate(attr::read(&input)).unwrap_or_else(|_| panic!("Arm is valid"));
-    let programs = parameter_programs(&robot).expect("Arm is parameterized");
+    let programs = parameter_functions(&robot).expect("Arm is parameterized");
     [programs[0].counts(), programs[1].counts()]
 }
 

@@ -320,7 +320,7 @@ impl Interpreted {
         for v in robot.bodies.values() {
             literal(v)?;
         }
-        let mut k = Kinematics::build(&robot);
+        let k = Kinematics::build(&robot);
         let sym = |ids: &[crate::expr::ExprId], k: &Kinematics| -> Vec<SymId> {
             ids.iter().filter_map(|id| k.pool.as_symbol(*id)).collect()
         };
@@ -337,7 +337,7 @@ impl Interpreted {
                 }
             };
             let inputs = sym(&inputs, &k);
-            let program = program(&mut k, method);
+            let program = program(&k, method);
             tapes.push((method.name, Tape::compile(&program, &inputs)));
         }
         Ok(Interpreted {
@@ -422,11 +422,11 @@ mod tests {
 
     fn check(path: &Path) {
         let robot = super::super::Builder::new().load_valid(path).expect("a valid robot");
-        let mut k = Kinematics::build(&robot);
+        let k = Kinematics::build(&robot);
         let interpreted = Interpreted::load(path).expect("a literal robot");
         let mut state = 7;
         for method in METHODS {
-            let program = program(&mut k, method);
+            let program = program(&k, method);
             let tape = interpreted.tape(method.name).expect("a tape per method");
             let unshared = tape.inputs() + program.instrs.len();
             assert!(tape.slots() <= unshared, "{}", method.name);

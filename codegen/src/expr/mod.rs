@@ -228,6 +228,31 @@ impl ExprPool {
         uses
     }
 
+    /// The sub-DAG under `roots` copied into a fresh pool of its own, with the roots' ids there
+    /// (in order), in the manner of egg's `extract`: every reached node is re-interned in id
+    /// order, so the copy holds exactly the nodes the roots need, numbered `0..` in the order
+    /// they were made. The symbol table is copied whole, so a [`SymId`] means the same symbol in
+    /// both pools (and evaluation takes the same values).
+    ///
+    /// What runs on the copy (rewrites, lowering) depends only on these nodes and their order:
+    /// not on nodes built for other roots, nor on what other rewrites added to `self`. Children
+    /// keep smaller ids than their parents and commutative operands their ascending order, since
+    /// the renumbering is monotone; no node is simplified again, so the copy computes the same
+    /// values operation for operation.
+    pub fn extract(&self, roots: &[ExprId]) -> (ExprPool, Vec<ExprId>) {
+        let reached = self.use_counts(roots, |_| true);
+        let mut copy = ExprPool { symbols: self.symbols.clone(), ..ExprPool::default() };
+        let mut new = vec![ExprId(u32::MAX); reached.len()];
+        for (i, &uses) in reached.iter().enumerate() {
+            if uses > 0 {
+                let node = self.nodes[i].map_children(|c| new[c.index()]);
+                new[i] = copy.intern(node);
+            }
+        }
+        let roots = roots.iter().map(|r| new[r.index()]).collect();
+        (copy, roots)
+    }
+
     /// Evaluates every node up to and including `max` for the given symbol values (indexed by
     /// [`SymId::index`]). The reference interpreter: plain `f64`, one pass in id order.
     ///

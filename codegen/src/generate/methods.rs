@@ -1,6 +1,7 @@
-//! The table of generated methods: one entry per `ParallelRobot` method whose body is a lowered
-//! program. The emitted impl, the derive's error stub and the test against the runtime trait all
-//! read this table, so a new method is one entry here (and its declaration in the trait).
+//! The tables of generated methods: one entry per method whose body is a lowered program, for
+//! `ParallelRobot` ([`METHODS`]) and for `Parameterized` ([`PARAMETER_METHODS`]). The emitted
+//! impls, the derive's error stub and the test against the runtime trait all read these tables,
+//! so a new method is one entry here (and its declaration in the trait).
 
 use crate::expr::ExprId;
 use crate::kinematics::{ChainExprs, Kinematics};
@@ -67,6 +68,10 @@ pub enum Shape {
     Pose,
     /// `T`, one number.
     Scalar,
+    /// `SMatrix<T, N, P>` from `N·P` outputs, row-major: one column per parameter.
+    ByParameter,
+    /// `[SMatrix<T, N, M>; P]`, one slice per parameter, then row-major.
+    SlicesByParameter,
 }
 
 /// One generated method.
@@ -75,7 +80,7 @@ pub struct Method {
     pub name: &'static str,
     /// What it computes, with units: the first line of the emitted doc comment.
     pub doc: &'static str,
-    /// Its arguments after `x`.
+    /// Its arguments after `&self`.
     pub args: Args,
     /// Its return shape.
     pub shape: Shape,
@@ -280,6 +285,29 @@ pub const METHODS: &[Method] = &[
         args: Args::Pose,
         shape: Shape::Scalar,
         outputs: |k| vec![k.potential_energy],
+        batch: false,
+        decouple: false,
+    },
+];
+
+/// The generated methods of `Parameterized<N, M, P>` (docs/model.md §13), emitted beside
+/// [`METHODS`] when the robot's geometric runtime values are its parameters.
+pub const PARAMETER_METHODS: &[Method] = &[
+    Method {
+        name: "ik_parameter_jacobian",
+        doc: "∂θ/∂p at fixed x (rad/mm).",
+        args: Args::Pose,
+        shape: Shape::ByParameter,
+        outputs: |k| k.ik_parameter_jacobian.concat(),
+        batch: false,
+        decouple: false,
+    },
+    Method {
+        name: "jacobian_parameter_derivative",
+        doc: "∂J/∂p_j at fixed x, one slice per parameter.",
+        args: Args::Pose,
+        shape: Shape::SlicesByParameter,
+        outputs: |k| k.jacobian_parameter_derivative.iter().flatten().flatten().copied().collect(),
         batch: false,
         decouple: false,
     },

@@ -1,6 +1,11 @@
 //! A [`ValidRobot`] to tokens: the `impl ParallelRobot<N, M>` with one lowered [`Program`] per
-//! entry of the method table ([`METHODS`]), all from one expression graph so the programs share
-//! their construction; and the stub `impl` the derive emits beside its errors.
+//! entry of the method table ([`METHODS`]), the `impl Parameterized<N, M, P>` from
+//! [`PARAMETER_METHODS`], and the stub `impl` the derive emits beside its errors.
+//!
+//! Every method's program comes from its own arena: its output expressions are extracted from
+//! the one graph [`Kinematics`] builds ([`ExprPool::extract`]) before they are rewritten
+//! (`share`) and lowered, so the emitted code of a method depends only on its own expressions,
+//! not on the other methods or on what their rewrites made.
 
 mod methods;
 mod parameters;
@@ -12,22 +17,28 @@ use methods::Dim;
 // The interpreted tape (`build`) picks each method's inputs by its `Args`.
 #[cfg(any(feature = "build", feature = "internals"))]
 pub use methods::Args;
-pub use methods::{Method, Shape, METHODS};
+pub use methods::{Method, Shape, METHODS, PARAMETER_METHODS};
 #[cfg(feature = "internals")]
-pub use parameters::parameter_programs;
+pub use parameters::parameter_functions;
 
 use crate::emit::{emit_program, float_literal};
+use crate::expr::{ExprId, ExprPool, SymId};
 use crate::kinematics::Kinematics;
 use crate::lower::{lower, OpCounts, Program};
 use crate::model::{Elbow, ValidRobot, Value};
 use crate::share::{decouple_square_roots, share_reciprocals, sink_signs};
 
-/// One generated method: its table entry and its program (for operation counts and tests).
+/// One generated method: its table entry, its program (for operation counts, tests and the
+/// run-time tapes) and which symbol is which argument.
 pub struct GeneratedFunction {
-    /// The method's entry in [`METHODS`].
+    /// The method's entry in [`METHODS`] or [`PARAMETER_METHODS`].
     pub method: &'static Method,
     /// The straight-line program of its body.
     pub program: Program,
+    /// The symbols of its arguments after `&self`, in argument order ([`Args::params`]), each
+    /// vector entry by entry: `x` then `tau`, `k`; or `theta` then `x`; and so on. The program
+    /// reads no other symbol except runtime values of the robot (read from `self`).
+    pub inputs: Vec<SymId>,
 }
 
 impl GeneratedFunction {
@@ -39,23 +50,57 @@ impl GeneratedFunction {
 
 /// Lowers every method of `robot` without emitting tokens: the operation counts and programs.
 pub fn functions(robot: &ValidRobot) -> Vec<GeneratedFunction> {
-    let mut k = Kinematics::build(robot);
-    METHODS.iter().map(|method| GeneratedFunction { method, program: program(&mut k, method) }).collect()
+    let k = Kinematics::build(robot);
+    METHODS.iter().map(|method| function(&k, method)).collect()
 }
 
-pub(crate) fn program(k: &mut Kinematics, method: &Method) -> Program {
-    let mut outputs = (method.outputs)(k);
-    if method.decouple {
-        outputs = decouple_square_roots(&mut k.pool, &outputs);
+/// The program of `method` and its inputs.
+pub(crate) fn function(k: &Kinematics, method: &'static Method) -> GeneratedFunction {
+    GeneratedFunction { method, program: program(k, method), inputs: inputs(k, method) }
+}
+
+/// The program of `method`'s body, from the method's own arena.
+pub(crate) fn program(k: &Kinematics, method: &Method) -> Program {
+    lowered(&k.pool, &(method.outputs)(k), method.decouple)
+}
+
+/// The straight-line program computing `outputs` of `pool`: extracted into an arena of their
+/// own, rewritten there (square-root decoupling where asked, reciprocal sharing, sign sinking)
+/// and lowered.
+fn lowered(pool: &ExprPool, outputs: &[ExprId], decouple: bool) -> Program {
+    let (mut pool, mut outputs) = pool.extract(outputs);
+    if decouple {
+        outputs = decouple_square_roots(&mut pool, &outputs);
     }
-    lowered(k, &outputs)
+    let outputs = share_reciprocals(&mut pool, &outputs);
+    let outputs = sink_signs(&mut pool, &outputs);
+    lower(&pool, &outputs)
 }
 
-/// The straight-line program computing `outputs`.
-fn lowered(k: &mut Kinematics, outputs: &[crate::expr::ExprId]) -> Program {
-    let outputs = share_reciprocals(&mut k.pool, outputs);
-    let outputs = sink_signs(&mut k.pool, &outputs);
-    lower(&k.pool, &outputs)
+/// Every argument name of [`Args::params`] with its symbols in `k`, entry by entry.
+fn arguments(k: &Kinematics) -> [(&'static str, &[ExprId]); 6] {
+    [
+        ("x", &k.input),
+        ("tau", &k.torques),
+        ("k", &k.stiffnesses),
+        ("theta", &k.angles),
+        ("xd", &k.velocities),
+        ("xdd", &k.accelerations),
+    ]
+}
+
+/// The symbols of `method`'s arguments, in argument order.
+fn inputs(k: &Kinematics, method: &Method) -> Vec<SymId> {
+    let all = arguments(k);
+    method
+        .args
+        .params()
+        .iter()
+        .flat_map(|(name, _)| {
+            let (_, ids) = all.iter().find(|(arg, _)| arg == name).expect("every argument is known");
+            ids.iter().map(|&id| k.pool.as_symbol(id).expect("arguments are symbols"))
+        })
+        .collect()
 }
 
 /// The operation counts of a body, as the last line of its doc comment.
@@ -77,7 +122,7 @@ fn ops_doc(program: &Program) -> String {
 fn bindings(
     k: &Kinematics,
     program: &Program,
-    sources: &[(crate::expr::ExprId, TokenStream)],
+    sources: &[(ExprId, TokenStream)],
 ) -> TokenStream {
     let mut bindings = TokenStream::new();
     for (id, source) in sources {
@@ -91,6 +136,7 @@ fn bindings(
 }
 
 /// The sizes and paths every emitted signature uses.
+#[derive(Clone)]
 struct Context {
     rt: TokenStream,
     /// `N`, the chain count, as an unsuffixed literal (reads better than `3usize`).
@@ -99,6 +145,8 @@ struct Context {
     m: Literal,
     /// `(N, M)` as numbers.
     sizes: (usize, usize),
+    /// `P`, the number of parameters (0 outside the `Parameterized` impl).
+    p: Literal,
 }
 
 impl Context {
@@ -108,7 +156,13 @@ impl Context {
             n: Literal::usize_unsuffixed(chains),
             m: Literal::usize_unsuffixed(dimension),
             sizes: (chains, dimension),
+            p: Literal::usize_unsuffixed(0),
         }
+    }
+
+    /// The same context with `P = parameters`.
+    fn with_parameters(&self, parameters: usize) -> Self {
+        Context { p: Literal::usize_unsuffixed(parameters), ..self.clone() }
     }
 
     fn vector(&self) -> TokenStream {
@@ -137,7 +191,7 @@ impl Context {
         name: &Ident,
         bound: &TokenStream,
     ) -> TokenStream {
-        let (n, m) = (&self.n, &self.m);
+        let (n, m, p) = (&self.n, &self.m, &self.p);
         let (vector, matrix) = (self.vector(), self.matrix());
         let args = method.args.params().iter().map(|&(name, dim)| {
             let name = if used { format_ident!("{name}") } else { format_ident!("_{name}") };
@@ -157,6 +211,8 @@ impl Context {
             Shape::MatrixAndSlices => quote!((#matrix<T, #n, #m>, [#matrix<T, #n, #m>; #m])),
             Shape::Pose => quote!(#vector<T, #m>),
             Shape::Scalar => quote!(T),
+            Shape::ByParameter => quote!(#matrix<T, #n, #p>),
+            Shape::SlicesByParameter => quote!([#matrix<T, #n, #m>; #p]),
         };
         quote!(fn #name<T: #bound>(&self, #(#args),*) -> #ret)
     }
@@ -206,6 +262,11 @@ impl Context {
                 let slices = h.chunks(n * m).map(|s| matrix_of(s, n));
                 quote!((#j, [#(#slices),*]))
             }
+            Shape::ByParameter => self.matrix_of(out, n, out.len() / n),
+            Shape::SlicesByParameter => {
+                let slices = out.chunks(n * m).map(|s| matrix_of(s, n));
+                quote!([#(#slices),*])
+            }
         }
     }
 }
@@ -215,20 +276,12 @@ pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
     let ctx = Context::new(&quote!(__kinegen), robot.chains.len(), robot.task.dimension());
     let (rt, nl, ml) = (&ctx.rt, &ctx.n, &ctx.m);
     let name = &robot.name;
-    let mut k = Kinematics::build(robot);
+    let k = Kinematics::build(robot);
 
     // Where each symbol's value comes from: the arguments `x`, `tau`, `k`, or a runtime
     // parameter read from `self` (converted to `T` once per call).
-    let mut sources: Vec<(crate::expr::ExprId, TokenStream)> = Vec::new();
-    let args = [
-        ("x", &k.input),
-        ("tau", &k.torques),
-        ("k", &k.stiffnesses),
-        ("theta", &k.angles),
-        ("xd", &k.velocities),
-        ("xdd", &k.accelerations),
-    ];
-    for (arg, symbols) in args {
+    let mut sources: Vec<(ExprId, TokenStream)> = Vec::new();
+    for (arg, symbols) in arguments(&k) {
         let arg = Ident::new(arg, Span::call_site());
         for (i, id) in symbols.iter().enumerate() {
             let i = Literal::usize_unsuffixed(i);
@@ -243,55 +296,13 @@ pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
     let mut fns = TokenStream::new();
     let mut bodies = TokenStream::new();
     for method in METHODS {
-        let program = program(&mut k, method);
-        let body = emit_program(&k.pool, &program);
-        let bindings = bindings(&k, &program, &sources);
-        let doc = format!(" {}", method.doc);
-        let ops = ops_doc(&program);
-        let signature = ctx.signature(method, true);
-        let statements = body.statements;
-        let value = ctx.value(method, &body.outputs);
-        let body = quote! {
-            #[allow(unused_imports)]
-            use #rt::__private as __rt;
-            #bindings
-            #statements
-            #value
-        };
         // `inline(always)`: a body inlined into its caller's loop is compiled with the caller's
         // target features, which is how `kinegen::batch` runs it on AVX2 lanes without
         // `RUSTFLAGS` (the inliner declines the larger bodies otherwise).
-        let documented = |signature: &TokenStream, body: &TokenStream| {
-            quote! {
-                #[doc = #doc]
-                #[doc = ""]
-                #[doc = #ops]
-                #[inline(always)]
-                #signature {
-                    #body
-                }
-            }
-        };
-        if !method.batch {
-            fns.extend(documented(&signature, &body));
-            continue;
-        }
-        // One body for the scalar method and for the batch's SIMD lanes: an inherent method
-        // generic over `Arith`, which both trait methods call.
-        let shared = format_ident!("__kinegen_{}", method.name);
-        let lanes = format_ident!("__{}_lanes", method.name);
-        let shared_signature = ctx.signature_as(method, true, &shared, &quote!(#rt::__private::Arith));
-        let lanes_signature = ctx.signature_as(method, true, &lanes, &quote!(#rt::__private::Lanes));
-        let args = Context::forwarded(method);
-        let call = quote!(self.#shared(#args));
-        bodies.extend(documented(&shared_signature, &body));
-        fns.extend(documented(&signature, &call));
-        fns.extend(quote! {
-            #[inline(always)]
-            #lanes_signature {
-                #call
-            }
-        });
+        let (method_fns, shared) =
+            emit_function(&ctx, &k, &function(&k, method), &sources, &quote!(#[inline(always)]));
+        fns.extend(method_fns);
+        bodies.extend(shared);
     }
 
     let value = |v: &Value| match v {
@@ -345,7 +356,7 @@ pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
             }
         }
     });
-    let parameterized = parameters::parameterized_impl(robot, &mut k, &ctx, &sources);
+    let parameterized = parameters::parameterized_impl(robot, &k, &ctx, &sources);
     within_runtime(
         &robot.runtime_path,
         quote! {
@@ -365,6 +376,65 @@ pub fn generate_impl(robot: &ValidRobot) -> TokenStream {
             #parameterized
         },
     )
+}
+
+/// The emitted method of `f`: its doc comment (the table's line and the operation counts), its
+/// signature and its body, as items of the trait impl; and, for a batched method, the body
+/// shared by the scalar method and its `__{name}_lanes` twin, as an item of the inherent impl.
+/// `inline` is the attribute every emitted body gets.
+fn emit_function(
+    ctx: &Context,
+    k: &Kinematics,
+    f: &GeneratedFunction,
+    sources: &[(ExprId, TokenStream)],
+    inline: &TokenStream,
+) -> (TokenStream, TokenStream) {
+    let (method, program) = (f.method, &f.program);
+    let rt = &ctx.rt;
+    let body = emit_program(&k.pool, program);
+    let bindings = bindings(k, program, sources);
+    let doc = format!(" {}", method.doc);
+    let ops = ops_doc(program);
+    let signature = ctx.signature(method, true);
+    let statements = body.statements;
+    let value = ctx.value(method, &body.outputs);
+    let body = quote! {
+        #[allow(unused_imports)]
+        use #rt::__private as __rt;
+        #bindings
+        #statements
+        #value
+    };
+    let documented = |signature: &TokenStream, body: &TokenStream| {
+        quote! {
+            #[doc = #doc]
+            #[doc = ""]
+            #[doc = #ops]
+            #inline
+            #signature {
+                #body
+            }
+        }
+    };
+    if !method.batch {
+        return (documented(&signature, &body), TokenStream::new());
+    }
+    // One body for the scalar method and for the batch's SIMD lanes: an inherent method generic
+    // over `Arith`, which both trait methods call.
+    let shared = format_ident!("__kinegen_{}", method.name);
+    let lanes = format_ident!("__{}_lanes", method.name);
+    let shared_signature = ctx.signature_as(method, true, &shared, &quote!(#rt::__private::Arith));
+    let lanes_signature = ctx.signature_as(method, true, &lanes, &quote!(#rt::__private::Lanes));
+    let args = Context::forwarded(method);
+    let call = quote!(self.#shared(#args));
+    let mut fns = documented(&signature, &call);
+    fns.extend(quote! {
+        #[inline(always)]
+        #lanes_signature {
+            #call
+        }
+    });
+    (fns, documented(&shared_signature, &body))
 }
 
 /// `items` inside an anonymous `const` with the runtime imported once as `__kinegen`: the runtime

@@ -4,8 +4,8 @@
 use proc_macro2::{Literal, TokenStream};
 use quote::quote;
 
-use super::{bindings, lowered, ops_doc, Context};
-use crate::emit::emit_program;
+use super::{emit_function, function, Context, GeneratedFunction, PARAMETER_METHODS};
+use crate::expr::ExprId;
 use crate::kinematics::Kinematics;
 use crate::model::{Parameterized, ValidRobot};
 
@@ -14,16 +14,15 @@ use crate::model::{Parameterized, ValidRobot};
 /// `"required"`).
 pub(super) fn parameterized_impl(
     robot: &ValidRobot,
-    k: &mut Kinematics,
+    k: &Kinematics,
     ctx: &Context,
-    sources: &[(crate::expr::ExprId, TokenStream)],
+    sources: &[(ExprId, TokenStream)],
 ) -> Option<TokenStream> {
     if !wanted(robot, k) {
         return None;
     }
     let geometry = &k.params[..k.geometry_params];
     let (rt, nl, ml) = (&ctx.rt, &ctx.n, &ctx.m);
-    let (n, m) = ctx.sizes;
     let (vector, matrix) = (ctx.vector(), ctx.matrix());
     let p = geometry.len();
     let pl = Literal::usize_unsuffixed(p);
@@ -60,17 +59,11 @@ pub(super) fn parameterized_impl(
             }
         }
     } else {
-        // ∂θ/∂p, N×P row-major.
-        let [program, program2] = programs(k);
-        let body = emit_program(&k.pool, &program);
-        let (bind, statements) = (bindings(k, &program, sources), body.statements);
-        let value = ctx.matrix_of(&body.outputs, n, p);
-        let ops = ops_doc(&program);
-        // ∂J/∂p_j, P slices of N×M.
-        let body2 = emit_program(&k.pool, &program2);
-        let (bind2, statements2) = (bindings(k, &program2, sources), body2.statements);
-        let slices = body2.outputs.chunks(n * m).map(|s| ctx.matrix_of(s, n, m));
-        let ops2 = ops_doc(&program2);
+        // The table's methods, emitted as the `ParallelRobot` ones are (none is batched).
+        let ctx = ctx.with_parameters(p);
+        let methods = PARAMETER_METHODS.iter().map(|method| {
+            emit_function(&ctx, k, &function(k, method), sources, &quote!(#[inline])).0
+        });
         quote! {
             fn parameters(&self) -> #vector<f64, #pl> {
                 use #rt::__private as __rt;
@@ -83,31 +76,7 @@ pub(super) fn parameterized_impl(
             fn parameter_names() -> [&'static str; #pl] {
                 [#(#names),*]
             }
-            #[doc = " ∂θ/∂p at fixed x (rad/mm)."]
-            #[doc = ""]
-            #[doc = #ops]
-            #[inline]
-            fn ik_parameter_jacobian<T: #rt::Real>(&self, x: &#vector<T, #ml>) -> #matrix<T, #nl, #pl> {
-                #[allow(unused_imports)]
-                use #rt::__private as __rt;
-                #bind
-                #statements
-                #value
-            }
-            #[doc = " ∂J/∂p_j at fixed x, one slice per parameter."]
-            #[doc = ""]
-            #[doc = #ops2]
-            #[inline]
-            fn jacobian_parameter_derivative<T: #rt::Real>(
-                &self,
-                x: &#vector<T, #ml>,
-            ) -> [#matrix<T, #nl, #ml>; #pl] {
-                #[allow(unused_imports)]
-                use #rt::__private as __rt;
-                #bind2
-                #statements2
-                [#(#slices),*]
-            }
+            #(#methods)*
         }
     };
     Some(quote! {
@@ -119,26 +88,18 @@ pub(super) fn parameterized_impl(
     })
 }
 
-/// The lowered programs of `robot`'s `ik_parameter_jacobian` and
-/// `jacobian_parameter_derivative` (for operation counts), or `None` when it has no
-/// `Parameterized` impl.
-pub fn parameter_programs(robot: &ValidRobot) -> Option<[crate::lower::Program; 2]> {
-    let mut k = Kinematics::build(robot);
-    if !wanted(robot, &k) {
+/// The generated functions of `robot`'s `Parameterized` impl ([`PARAMETER_METHODS`]: `∂θ/∂p`
+/// and `∂J/∂p`), or `None` when it has none or has no parameters.
+pub fn parameter_functions(robot: &ValidRobot) -> Option<Vec<GeneratedFunction>> {
+    let k = Kinematics::build(robot);
+    if !wanted(robot, &k) || k.geometry_params == 0 {
         return None;
     }
-    Some(programs(&mut k))
+    Some(PARAMETER_METHODS.iter().map(|method| function(&k, method)).collect())
 }
 
 /// Whether `robot` gets the impl: not refused, and every geometric runtime value assignable.
 fn wanted(robot: &ValidRobot, k: &Kinematics) -> bool {
     robot.parameterized != Parameterized::No
         && k.params[..k.geometry_params].iter().all(|(_, e)| e.is_place())
-}
-
-/// The programs of `∂θ/∂p` (N×P row-major) and `∂J/∂p` (P slices of N×M).
-fn programs(k: &mut Kinematics) -> [crate::lower::Program; 2] {
-    let dtheta: Vec<_> = k.ik_parameter_jacobian.iter().flatten().copied().collect();
-    let djac: Vec<_> = k.jacobian_parameter_derivative.iter().flatten().flatten().copied().collect();
-    [lowered(k, &dtheta), lowered(k, &djac)]
 }
