@@ -474,3 +474,109 @@ pub fn stub_impl(
         },
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The robots of `tests/fixtures`: literal and runtime values, both tasks, masses.
+    fn fixtures() -> Vec<(&'static str, ValidRobot)> {
+        ["reference", "param3", "mixed", "r1", "r2", "loaded_r0"]
+            .into_iter()
+            .map(|name| {
+                let path = format!("{}/../tests/fixtures/{name}.rs", env!("CARGO_MANIFEST_DIR"));
+                let src = std::fs::read_to_string(path).expect("a fixture");
+                let input: syn::DeriveInput = syn::parse_str(&src).expect("a derive input");
+                (name, crate::front::derive::parse_robot(&input).expect("a valid robot"))
+            })
+            .collect()
+    }
+
+    /// Every generated method (both tables), in table order.
+    fn every_method() -> impl DoubleEndedIterator<Item = &'static Method> {
+        METHODS.iter().chain(PARAMETER_METHODS)
+    }
+
+    /// The emitted body of `method` (the tokens as text) and its inputs' names.
+    fn emitted(k: &Kinematics, method: &'static Method) -> (String, Vec<String>) {
+        let f = function(k, method);
+        let body = emit_program(&k.pool, &f.program);
+        let outputs = body.outputs.iter().map(ToString::to_string).collect::<Vec<_>>();
+        let text = format!("{} => {}", body.statements, outputs.join(", "));
+        let inputs = f.inputs.iter().map(|&s| k.pool.symbol_name(s).to_string()).collect();
+        (text, inputs)
+    }
+
+    /// What the rewrites of every method add to a shared pool (as they did when all methods
+    /// were rewritten in one pool): afterwards the pool holds, with small ids, nodes that a
+    /// method's own rewrites would otherwise make last.
+    fn rewrite_every_method_in_place(k: &mut Kinematics) {
+        for method in every_method() {
+            let mut outputs = (method.outputs)(k);
+            if method.decouple {
+                outputs = decouple_square_roots(&mut k.pool, &outputs);
+            }
+            let outputs = share_reciprocals(&mut k.pool, &outputs);
+            sink_signs(&mut k.pool, &outputs);
+        }
+    }
+
+    #[test]
+    fn a_method_program_does_not_depend_on_the_other_methods() {
+        for (name, robot) in fixtures() {
+            let k = Kinematics::build(&robot);
+            let alone: Vec<_> = every_method().map(|m| emitted(&k, m)).collect();
+            // In reverse table order, from one `Kinematics`.
+            let reverse: Vec<_> = every_method().rev().map(|m| emitted(&k, m)).collect();
+            // From a pool that every method's rewrites have already run in.
+            let mut polluted = Kinematics::build(&robot);
+            rewrite_every_method_in_place(&mut polluted);
+            let after: Vec<_> = every_method().map(|m| emitted(&polluted, m)).collect();
+            for (i, method) in every_method().enumerate() {
+                let j = alone.len() - 1 - i;
+                assert_eq!(alone[i], reverse[j], "{name}: {} in reverse order", method.name);
+                assert_eq!(alone[i], after[i], "{name}: {} after the others' rewrites", method.name);
+            }
+        }
+    }
+
+    #[test]
+    fn unrelated_expressions_built_first_change_no_program() {
+        for (name, robot) in fixtures() {
+            let k = Kinematics::build(&robot);
+            // Symbols, constants and operations the robot does not use, before everything.
+            let mut pool = ExprPool::new();
+            let [a, b] = ["__unrelated_a", "__unrelated_b"].map(|s| pool.symbol(s));
+            let c = pool.constant(-7.25);
+            let ab = pool.mul(a, b);
+            let root = pool.sqrt(ab);
+            let sum = pool.add(root, c);
+            let r = pool.recip(sum);
+            let _ = pool.atan2(r, a);
+            let crowded = Kinematics::build_in(pool, &robot);
+            for method in every_method() {
+                assert_eq!(emitted(&k, method), emitted(&crowded, method), "{name}: {}", method.name);
+            }
+        }
+    }
+
+    #[test]
+    fn inputs_are_the_arguments_in_order() {
+        let (_, robot) = fixtures().swap_remove(3);
+        let k = Kinematics::build(&robot);
+        let names = |m: &'static Method| emitted(&k, m).1.join(" ");
+        let find = |name: &str| METHODS.iter().find(|m| m.name == name).expect("a method");
+        assert_eq!(names(find("jacobian")), "__x __y __gamma");
+        assert_eq!(names(find("stiffness")), "__x __y __gamma __tau0 __tau1 __tau2 __k0 __k1 __k2");
+        assert_eq!(names(find("forward_step")), "__theta0 __theta1 __theta2 __x __y __gamma");
+        assert_eq!(names(find("inverse_dynamics")), "__x __y __gamma __xd0 __xd1 __xd2 __xdd0 __xdd1 __xdd2");
+        for method in every_method() {
+            let f = function(&k, method);
+            let len: usize = method.args.params().iter().map(|(_, d)| match d {
+                Dim::Chains => robot.chains.len(),
+                Dim::Task => robot.task.dimension(),
+            }).sum();
+            assert_eq!(f.inputs.len(), len, "{}", method.name);
+        }
+    }
+}

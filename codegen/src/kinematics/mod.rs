@@ -114,7 +114,12 @@ pub struct Kinematics {
 impl Kinematics {
     /// Builds every quantity of `robot`.
     pub fn build(robot: &ValidRobot) -> Self {
-        let mut pool = ExprPool::new();
+        Self::build_in(ExprPool::new(), robot)
+    }
+
+    /// Builds every quantity of `robot` in `pool`, which may already hold other expressions
+    /// (the generator's tests check that those change no method's program).
+    pub(crate) fn build_in(mut pool: ExprPool, robot: &ValidRobot) -> Self {
         let mut input = vec![pool.symbol("__x"), pool.symbol("__y")];
         // sin γ and cos γ once, shared by every chain and every derivative.
         let rotation = match robot.task {
