@@ -22,7 +22,7 @@ use std::collections::HashMap;
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 
-use crate::model::{Chain, Parameterized, Robot, Task, ValidRobot, Value};
+use crate::model::{Chain, Geometric, Location, Parameterized, Robot, Task, ValidRobot, Value};
 use keys::{Key, Kind, Need};
 pub(crate) use suggest::nearest;
 #[cfg(feature = "build")]
@@ -125,6 +125,36 @@ impl<L> Problem<L> {
     }
 }
 
+/// A reader's place type, as the model records where a value is written.
+pub trait Locate: Clone {
+    /// The place as a [`Location`].
+    fn location(&self) -> Location;
+}
+
+impl Locate for Span {
+    fn location(&self) -> Location {
+        Location::Span(*self)
+    }
+}
+
+impl Locate for std::ops::Range<usize> {
+    fn location(&self) -> Location {
+        Location::Bytes(self.clone())
+    }
+}
+
+/// Where each geometric value of `section` is written, in [`Geometric::ALL`] order: a
+/// coordinate of a pair `[x, y]` at its own number, a point written whole at the whole value.
+fn written_at<L: Locate>(section: &Section<L>) -> [Option<Location>; 6] {
+    Geometric::ALL.map(|which| {
+        let item = &section.entries.iter().find(|e| e.key == which.key())?.value;
+        match (&item.value, which.coordinate()) {
+            (RawValue::List(xy), Some(c)) if xy.len() == 2 => Some(xy[c].at.location()),
+            _ => Some(item.at.location()),
+        }
+    })
+}
+
 /// What a description says about its shape even when it has mistakes: enough for the derive to
 /// emit a stub `impl` of the right `ParallelRobot<N, M>` beside its errors.
 #[derive(Clone, Debug)]
@@ -175,7 +205,7 @@ pub const MAX_CHAINS: usize = 32;
 /// nearest known key for a typo), values of the wrong kind, lengths that are not finite and
 /// positive, coordinates that are not finite, a key that does not fit the task, too few chains
 /// for the task, and chains whose literal bases are too far apart to ever meet.
-pub fn validate<L: Clone>(raw: Raw<L>) -> Result<ValidRobot, Vec<Problem<L>>> {
+pub fn validate<L: Locate>(raw: Raw<L>) -> Result<ValidRobot, Vec<Problem<L>>> {
     // The task decides which keys fit, robot-level ones included, wherever `task` is written.
     let task = raw.outline().task;
     let mut problems = raw.problems;
@@ -218,6 +248,7 @@ pub fn validate<L: Clone>(raw: Raw<L>) -> Result<ValidRobot, Vec<Problem<L>>> {
             if robot.parameterized == Parameterized::Required {
                 not_places(&chain, i, &at, &section.at, &mut problems);
             }
+            chain.written_at = written_at(section);
             ok.then(|| at.get("base").cloned().unwrap_or_else(|| section.at.clone()))
         };
         bases.push(base);

@@ -19,7 +19,7 @@ use methods::Dim;
 pub use methods::Args;
 pub use methods::{Method, Shape, METHODS, PARAMETER_METHODS};
 #[cfg(feature = "internals")]
-pub use parameters::parameter_functions;
+pub use parameters::{parameter_functions, parameter_model, ParameterModel};
 
 use crate::emit::{emit_program, float_literal};
 use crate::expr::{ExprId, ExprPool, SymId};
@@ -478,6 +478,7 @@ pub fn stub_impl(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::ParameterPolicy;
 
     /// The robots of `tests/fixtures`: literal and runtime values, both tasks, masses.
     fn fixtures() -> Vec<(&'static str, ValidRobot)> {
@@ -553,7 +554,7 @@ mod tests {
             let sum = pool.add(root, c);
             let r = pool.recip(sum);
             let _ = pool.atan2(r, a);
-            let crowded = Kinematics::build_in(pool, &robot);
+            let crowded = Kinematics::build_in(pool, &robot, ParameterPolicy::RuntimeValues);
             for method in every_method() {
                 assert_eq!(emitted(&k, method), emitted(&crowded, method), "{name}: {}", method.name);
             }

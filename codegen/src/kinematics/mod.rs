@@ -23,7 +23,9 @@ use std::collections::HashMap;
 
 use self::hessian::{point_hessian, point_stiffness, pose_hessian};
 use crate::expr::{ExprId, ExprPool};
-use crate::model::{RuntimeExpr, Task, ValidRobot, Value};
+use crate::model::{
+    Chain, Geometric, Origin, Parameter, ParameterPolicy, RuntimeExpr, Task, ValidRobot, Value,
+};
 
 /// The symbolic quantities of one chain.
 #[derive(Clone, Debug)]
@@ -105,21 +107,32 @@ pub struct Kinematics {
     /// How many of `params` (the first ones) are geometric: read by `base`, `proximal`,
     /// `distal` or `platform`, so they change `θ` (docs/model.md §13).
     pub geometry_params: usize,
-    /// `∂θ_i/∂p_j` at fixed `X`, indexed `[i][j]` over the geometric parameters.
+    /// The parameters under the policy the quantities were built with, each with its symbol:
+    /// under [`ParameterPolicy::RuntimeValues`] the first `geometry_params` of `params`, under
+    /// [`ParameterPolicy::EveryGeometricValue`] every geometric value (a literal then has a
+    /// symbol of its own instead of being a constant).
+    pub parameters: Vec<(ExprId, Parameter)>,
+    /// `∂θ_i/∂p_j` at fixed `X`, indexed `[i][j]` over `parameters`.
     pub ik_parameter_jacobian: Vec<Vec<ExprId>>,
-    /// `∂J_ik/∂p_j` at fixed `X`, indexed `[j][i][k]`.
+    /// `∂J_ik/∂p_j` at fixed `X`, indexed `[j][i][k]` over `parameters`.
     pub jacobian_parameter_derivative: Vec<Vec<Vec<ExprId>>>,
 }
 
 impl Kinematics {
-    /// Builds every quantity of `robot`.
+    /// Builds every quantity of `robot`, its parameters its geometric runtime values
+    /// ([`ParameterPolicy::RuntimeValues`]), as the derive's code reads them.
     pub fn build(robot: &ValidRobot) -> Self {
-        Self::build_in(ExprPool::new(), robot)
+        Self::build_with(robot, ParameterPolicy::RuntimeValues)
+    }
+
+    /// Builds every quantity of `robot` with the parameters `policy` says.
+    pub fn build_with(robot: &ValidRobot, policy: ParameterPolicy) -> Self {
+        Self::build_in(ExprPool::new(), robot, policy)
     }
 
     /// Builds every quantity of `robot` in `pool`, which may already hold other expressions
     /// (the generator's tests check that those change no method's program).
-    pub(crate) fn build_in(mut pool: ExprPool, robot: &ValidRobot) -> Self {
+    pub(crate) fn build_in(mut pool: ExprPool, robot: &ValidRobot, policy: ParameterPolicy) -> Self {
         let mut input = vec![pool.symbol("__x"), pool.symbol("__y")];
         // sin γ and cos γ once, shared by every chain and every derivative.
         let rotation = match robot.task {
@@ -130,21 +143,21 @@ impl Kinematics {
                 Some((pool.cos(gamma), pool.sin(gamma)))
             }
         };
-        let mut params = Params::default();
+        let mut params = Params { policy, ..Params::default() };
         let n = robot.chains.len();
         let torques: Vec<ExprId> = (0..n).map(|i| pool.symbol(format!("__tau{i}"))).collect();
         let stiffnesses: Vec<ExprId> = (0..n).map(|i| pool.symbol(format!("__k{i}"))).collect();
         let mut chains = Vec::with_capacity(n);
         for (i, chain) in robot.chains.iter().enumerate() {
-            let ax = params.value(&mut pool, &chain.base[0]);
-            let ay = params.value(&mut pool, &chain.base[1]);
-            let a = params.value(&mut pool, &chain.proximal);
-            let b = params.value(&mut pool, &chain.distal);
+            let ax = params.geometric(&mut pool, (i, chain), Geometric::BaseX);
+            let ay = params.geometric(&mut pool, (i, chain), Geometric::BaseY);
+            let a = params.geometric(&mut pool, (i, chain), Geometric::Proximal);
+            let b = params.geometric(&mut pool, (i, chain), Geometric::Distal);
             // q_i = R(γ) c_i, P_i = C + q_i.
             let q = match (rotation, &chain.platform) {
-                (Some((cg, sg)), Some([cx, cy])) => {
-                    let cx = params.value(&mut pool, cx);
-                    let cy = params.value(&mut pool, cy);
+                (Some((cg, sg)), Some(_)) => {
+                    let cx = params.geometric(&mut pool, (i, chain), Geometric::PlatformX);
+                    let cy = params.geometric(&mut pool, (i, chain), Geometric::PlatformY);
                     Some([lin_sub(&mut pool, cg, cx, sg, cy), lin(&mut pool, sg, cx, cg, cy)])
                 }
                 _ => None,
@@ -169,8 +182,15 @@ impl Kinematics {
             c.lengths = [a, b];
             chains.push(c);
         }
-        // Only the chain geometry has been read so far: these are the geometric parameters.
+        // Only the chain geometry has been read so far: these are the geometric runtime values.
         let geometry_params = params.list.len();
+        let parameters = match policy {
+            ParameterPolicy::RuntimeValues => params.list[..geometry_params]
+                .iter()
+                .map(|(s, e)| (*s, Parameter { name: e.name(), origin: Origin::Runtime(e.clone()) }))
+                .collect(),
+            ParameterPolicy::EveryGeometricValue => std::mem::take(&mut params.geometric),
+        };
         let (stiffness, screw_stiffness) =
             build_stiffness(&mut pool, &chains, &torques, &stiffnesses);
         // Built last, so the ids (and the canonical operand order) of everything above do not
@@ -218,7 +238,7 @@ impl Kinematics {
             dynamics::build(&mut pool, &input, rotation, &chains, &bodies, &robot_bodies);
         // Last of all, so no other quantity's node ids depend on them. `X` is held fixed: the
         // derivatives are partial in the symbols of the parameters.
-        let geometry: Vec<ExprId> = params.list[..geometry_params].iter().map(|(s, _)| *s).collect();
+        let geometry: Vec<ExprId> = parameters.iter().map(|(s, _)| *s).collect();
         let ik_parameter_jacobian = chains
             .iter()
             .map(|c| geometry.iter().map(|&p| pool.diff(c.theta, p)).collect())
@@ -250,20 +270,56 @@ impl Kinematics {
             kinetic_energy: dynamics.kinetic_energy,
             potential_energy: dynamics.potential_energy,
             geometry_params,
+            parameters,
             ik_parameter_jacobian,
             jacobian_parameter_derivative,
         }
     }
 }
 
-/// The runtime values read so far: one symbol per distinct expression, in first-use order.
-#[derive(Default)]
+/// The runtime values read so far: one symbol per distinct expression, in first-use order; and,
+/// under [`ParameterPolicy::EveryGeometricValue`], every geometric value read so far.
 struct Params {
+    policy: ParameterPolicy,
     list: Vec<(ExprId, RuntimeExpr)>,
     by_source: HashMap<String, ExprId>,
+    geometric: Vec<(ExprId, Parameter)>,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            policy: ParameterPolicy::RuntimeValues,
+            list: Vec::new(),
+            by_source: HashMap::new(),
+            geometric: Vec::new(),
+        }
+    }
 }
 
 impl Params {
+    /// The geometric value `which` of chain `i`: as [`Params::value`] reads it, except that
+    /// under [`ParameterPolicy::EveryGeometricValue`] it is also a parameter, a literal with a
+    /// symbol of its own (a runtime value is one parameter however often it is read).
+    fn geometric(&mut self, pool: &mut ExprPool, (i, chain): (usize, &Chain), which: Geometric) -> ExprId {
+        let v = chain.geometric(which).expect("the kinematics reads only the values the task has");
+        if self.policy == ParameterPolicy::RuntimeValues {
+            return self.value(pool, v);
+        }
+        let at = chain.written_at[which as usize].clone();
+        let (symbol, origin) = match v {
+            Value::Literal(value) => {
+                let s = pool.symbol(format!("__g{}", self.geometric.len()));
+                (s, Origin::Literal { value: *value, at })
+            }
+            Value::Runtime(e) => (self.value(pool, v), Origin::Runtime(e.clone())),
+        };
+        if !self.geometric.iter().any(|(s, _)| *s == symbol) {
+            self.geometric.push((symbol, Parameter { name: which.name(i), origin }));
+        }
+        symbol
+    }
+
     /// A literal as a constant; a runtime value as its parameter's symbol (made on first use).
     fn value(&mut self, pool: &mut ExprPool, v: &Value) -> ExprId {
         match v {

@@ -1,12 +1,17 @@
 //! The robot as plain data: [`Robot`], [`Chain`], [`Task`], [`Elbow`], [`Value`], and
-//! [`ValidRobot`], a robot that passed the front end's checks. No syn types: both front ends (the
+//! [`ValidRobot`], a robot that passed the front end's checks; and what its parameters are
+//! ([`ParameterPolicy`], [`Parameter`]). No syn types: both front ends (the
 //! derive's attributes and the TOML description) produce this model through one validation
 //! (`front`), and generation consumes only a [`ValidRobot`].
+
+mod parameters;
 
 use std::fmt;
 use std::ops::Deref;
 
 use proc_macro2::{Ident, TokenStream};
+
+pub use parameters::{Geometric, Location, Origin, Parameter, ParameterPolicy};
 
 /// What the end-effector is.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -183,7 +188,7 @@ impl Value {
 
 /// One RRR chain (docs/model.md §2): base joint `A_i` (actuated), proximal link `a_i`, distal
 /// link `b_i`.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Chain {
     /// `A_i = (x, y)` in mm.
     pub base: [Value; 2],
@@ -199,9 +204,37 @@ pub struct Chain {
     pub bodies: ChainBodies,
     /// `τmax_i`, the actuator's rating in N·mm, if declared (all chains or none).
     pub rating: Option<Value>,
+    /// Where each geometric value is written, indexed in [`Geometric::ALL`] order (`None` for a
+    /// value not written, such as the platform of a point robot).
+    pub written_at: [Option<Location>; 6],
+}
+
+/// Chains compare by their values, not by where they are written.
+impl PartialEq for Chain {
+    fn eq(&self, other: &Self) -> bool {
+        self.base == other.base
+            && self.proximal == other.proximal
+            && self.distal == other.distal
+            && self.elbow == other.elbow
+            && self.platform == other.platform
+            && self.bodies == other.bodies
+            && self.rating == other.rating
+    }
 }
 
 impl Chain {
+    /// The geometric value `which`, `None` for the platform of a point robot.
+    pub fn geometric(&self, which: Geometric) -> Option<&Value> {
+        match which {
+            Geometric::BaseX => Some(&self.base[0]),
+            Geometric::BaseY => Some(&self.base[1]),
+            Geometric::Proximal => Some(&self.proximal),
+            Geometric::Distal => Some(&self.distal),
+            Geometric::PlatformX => self.platform.as_ref().map(|p| &p[0]),
+            Geometric::PlatformY => self.platform.as_ref().map(|p| &p[1]),
+        }
+    }
+
     /// Every value of the chain: the geometry in declaration order (base x, base y, proximal,
     /// distal, platform x, platform y), then the bodies.
     pub fn values(&self) -> impl Iterator<Item = &Value> {
@@ -312,6 +345,7 @@ impl Default for Chain {
             platform: None,
             bodies: ChainBodies::default(),
             rating: None,
+            written_at: Default::default(),
         }
     }
 }
