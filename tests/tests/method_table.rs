@@ -1,11 +1,11 @@
-//! The generator's method table, the impl it emits, the stub it emits beside errors and the
-//! runtime trait agree: the same methods, with the same signatures once paths are shortened,
-//! argument names dropped and `N`, `M` replaced by the robot's sizes.
+//! The generator's method tables, the impls they emit, the stub emitted beside errors and the
+//! runtime traits agree: the same methods, with the same signatures once paths are shortened,
+//! argument names dropped and `N`, `M` (and `P`) replaced by the robot's sizes.
 
 use std::collections::BTreeMap;
 
 use kinegen_codegen::derive;
-use kinegen_codegen::internals::generate::METHODS;
+use kinegen_codegen::internals::generate::{METHODS, PARAMETER_METHODS};
 use proc_macro2::{Group, Literal, TokenStream, TokenTree};
 use syn::visit_mut::VisitMut;
 
@@ -26,31 +26,34 @@ impl VisitMut for Normalize {
     }
 }
 
-/// `name → signature` of every method, normalized, with `N` and `M` replaced by `n` and `m`.
+/// The sizes `N`, `M` and `P` of one robot.
+type Sizes = (usize, usize, usize);
+
+/// `name → signature` of every method, normalized, with `N`, `M`, `P` replaced by the sizes.
 fn signatures<'a>(
     sigs: impl Iterator<Item = &'a syn::Signature>,
-    n: usize,
-    m: usize,
+    sizes: Sizes,
 ) -> BTreeMap<String, String> {
     sigs.map(|sig| {
         let mut sig = sig.clone();
         Normalize.visit_signature_mut(&mut sig);
         // rustfmt leaves a trailing comma after the last argument of a long signature.
         sig.inputs.pop_punct();
-        let tokens = substitute(quote::ToTokens::to_token_stream(&sig), n, m);
+        let tokens = substitute(quote::ToTokens::to_token_stream(&sig), sizes);
         (sig.ident.to_string(), tokens.to_string())
     })
     .collect()
 }
 
-/// The tokens with every identifier `N` replaced by `n` and `M` by `m`.
-fn substitute(tokens: TokenStream, n: usize, m: usize) -> TokenStream {
+/// The tokens with every identifier `N`, `M` and `P` replaced by its size.
+fn substitute(tokens: TokenStream, sizes @ (n, m, p): Sizes) -> TokenStream {
     tokens
         .into_iter()
         .map(|tt| match tt {
             TokenTree::Ident(i) if i == "N" => Literal::usize_unsuffixed(n).into(),
             TokenTree::Ident(i) if i == "M" => Literal::usize_unsuffixed(m).into(),
-            TokenTree::Group(g) => Group::new(g.delimiter(), substitute(g.stream(), n, m)).into(),
+            TokenTree::Ident(i) if i == "P" => Literal::usize_unsuffixed(p).into(),
+            TokenTree::Group(g) => Group::new(g.delimiter(), substitute(g.stream(), sizes)).into(),
             tt => tt,
         })
         .collect()
@@ -76,12 +79,11 @@ fn trait_methods(n: usize, m: usize) -> (BTreeMap<String, String>, BTreeMap<Stri
         syn::TraitItem::Fn(f) if f.sig.ident.to_string().ends_with("_lanes") => Some(&f.sig),
         _ => None,
     });
-    (signatures(required, n, m), signatures(lanes, n, m))
+    (signatures(required, (n, m, 0)), signatures(lanes, (n, m, 0)))
 }
 
-/// The methods of the `ParallelRobot` impl in a derive's output (beside it may stand the
-/// `Parameterized` impl, which the compiler checks against its trait).
-fn impl_methods(src: &str, n: usize, m: usize) -> BTreeMap<String, String> {
+/// The methods of the `trait_` impl in a derive's output.
+fn impl_methods(src: &str, trait_: &str, sizes: Sizes) -> BTreeMap<String, String> {
     let input: syn::DeriveInput = syn::parse_str(src).expect("fixture");
     let out = derive::expand(quote::ToTokens::into_token_stream(input));
     let file: syn::File = syn::parse2(out).expect("the expansion parses");
@@ -89,20 +91,20 @@ fn impl_methods(src: &str, n: usize, m: usize) -> BTreeMap<String, String> {
     impls.retain(|i| {
         i.trait_
             .as_ref()
-            .is_some_and(|t| t.0.segments.last().is_some_and(|s| s.ident == "ParallelRobot"))
+            .is_some_and(|t| t.0.segments.last().is_some_and(|s| s.ident == trait_))
     });
-    let [imp] = impls[..] else { panic!("one ParallelRobot impl, found {}", impls.len()) };
+    let [imp] = impls[..] else { panic!("one {trait_} impl, found {}", impls.len()) };
     let fns = imp.items.iter().filter_map(|i| match i {
         syn::ImplItem::Fn(f) => Some(&f.sig),
         _ => None,
     });
-    signatures(fns, n, m)
+    signatures(fns, sizes)
 }
 
 fn check(n: usize, m: usize, good: &str, bad: &str) {
     let (want, lanes) = trait_methods(n, m);
-    let emitted = impl_methods(good, n, m);
-    let stub = impl_methods(bad, n, m);
+    let emitted = impl_methods(good, "ParallelRobot", (n, m, 0));
+    let stub = impl_methods(bad, "ParallelRobot", (n, m, 0));
     let mut with_lanes = want.clone();
     with_lanes.extend(lanes.clone());
     assert_eq!(emitted, with_lanes, "the emitted impl differs from the trait");
@@ -133,4 +135,40 @@ fn point_task_table_impl_stub_and_trait_agree() {
 fn pose_task_table_impl_stub_and_trait_agree() {
     let bad = include_str!("../fixtures/r1.rs").replacen("proximal = 200.0", "proximal = -1.0", 1);
     check(3, 3, include_str!("../fixtures/r1.rs"), &bad);
+}
+
+/// `Parameterized`'s methods, all required, for the sizes `sizes`.
+fn parameterized_trait(sizes: Sizes) -> BTreeMap<String, String> {
+    let file = syn::parse_file(include_str!("../../runtime/src/parameters.rs")).expect("parameters.rs");
+    let trait_ = file
+        .items
+        .iter()
+        .find_map(|i| match i {
+            syn::Item::Trait(t) if t.ident == "Parameterized" => Some(t),
+            _ => None,
+        })
+        .expect("the trait is in parameters.rs");
+    let fns = trait_.items.iter().filter_map(|i| match i {
+        syn::TraitItem::Fn(f) => Some(&f.sig),
+        _ => None,
+    });
+    signatures(fns, sizes)
+}
+
+#[test]
+fn parameter_table_impl_and_trait_agree() {
+    // Param3: twelve runtime geometric values; R1 of the pose task has none.
+    for (fixture, sizes) in [
+        (include_str!("../fixtures/param3.rs"), (3, 2, 12)),
+        (include_str!("../fixtures/r1.rs"), (3, 3, 0)),
+    ] {
+        let want = parameterized_trait(sizes);
+        assert_eq!(impl_methods(fixture, "Parameterized", sizes), want);
+        // The table is the trait's list less the three accessors (not generated programs).
+        let mut table: Vec<&str> = PARAMETER_METHODS.iter().map(|m| m.name).collect();
+        table.sort();
+        let mut in_trait: Vec<&str> = want.keys().map(String::as_str).collect();
+        in_trait.retain(|name| !["parameters", "set_parameters", "parameter_names"].contains(name));
+        assert_eq!(table, in_trait);
+    }
 }
