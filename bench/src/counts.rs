@@ -56,7 +56,8 @@ fn model(name: &str) -> kinegen_codegen::internals::model::ValidRobot {
         })
         .unwrap_or_else(|| panic!("no `{name}` in kinegen::reference"));
     let input = syn::DeriveInput::from(item);
-    kinegen_codegen::internals::front::derive::parse_robot(&input).expect("the declaration is valid")
+    kinegen_codegen::internals::front::derive::parse_robot(&input)
+        .expect("the declaration is valid")
 }
 
 /// This crate's `robot.rs`, where `LoadedR1` is declared.

@@ -42,7 +42,8 @@ fn main() {
             times[2], times[0], times[4]
         );
         let input: syn::DeriveInput = syn::parse_str(src).expect("derive input");
-        let robot = kinegen_codegen::internals::front::derive::parse_robot(&input).expect("valid robot");
+        let robot =
+            kinegen_codegen::internals::front::derive::parse_robot(&input).expect("valid robot");
         for f in kinegen_codegen::internals::generate::functions(&robot) {
             println!("  {:22} {}", f.method.name, f.counts());
         }

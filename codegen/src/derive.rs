@@ -3,8 +3,8 @@
 
 use proc_macro2::TokenStream;
 
-use crate::generate::{generate_impl, stub_impl};
 use crate::front;
+use crate::generate::{generate_impl, stub_impl};
 
 /// Expands `#[derive(Robot)]` on `input` (the item the derive is on).
 ///

@@ -89,9 +89,7 @@ fn impl_methods(src: &str, trait_: &str, sizes: Sizes) -> BTreeMap<String, Strin
     let file: syn::File = syn::parse2(out).expect("the expansion parses");
     let mut impls = kinegen_tests::expansion::impls(&file);
     impls.retain(|i| {
-        i.trait_
-            .as_ref()
-            .is_some_and(|t| t.0.segments.last().is_some_and(|s| s.ident == trait_))
+        i.trait_.as_ref().is_some_and(|t| t.0.segments.last().is_some_and(|s| s.ident == trait_))
     });
     let [imp] = impls[..] else { panic!("one {trait_} impl, found {}", impls.len()) };
     let fns = imp.items.iter().filter_map(|i| match i {
@@ -139,7 +137,8 @@ fn pose_task_table_impl_stub_and_trait_agree() {
 
 /// `Parameterized`'s methods, all required, for the sizes `sizes`.
 fn parameterized_trait(sizes: Sizes) -> BTreeMap<String, String> {
-    let file = syn::parse_file(include_str!("../../runtime/src/parameters.rs")).expect("parameters.rs");
+    let file =
+        syn::parse_file(include_str!("../../runtime/src/parameters.rs")).expect("parameters.rs");
     let trait_ = file
         .items
         .iter()

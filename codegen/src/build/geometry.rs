@@ -7,9 +7,9 @@ use std::path::Path;
 
 use quote::quote;
 
-use crate::front::toml::{self as description, diagnostic};
 use super::interpreted::{Tape, F64};
 use crate::error::Error;
+use crate::front::toml::{self as description, diagnostic};
 use crate::front::{self, Item, RawValue};
 use crate::kinematics::Kinematics;
 use crate::lower::lower;
