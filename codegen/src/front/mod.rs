@@ -25,9 +25,9 @@ use quote::quote;
 use crate::model::{Chain, Geometric, Location, Parameterized, Robot, Task, ValidRobot, Value};
 use keys::{Key, Kind, Need};
 pub(crate) use suggest::nearest;
+use values::store;
 #[cfg(feature = "build")]
 pub(crate) use values::type_name;
-use values::store;
 
 /// Which reader produced a [`Raw`]; the few rules that depend on syntax look at it.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -280,9 +280,15 @@ pub fn validate<L: Locate>(raw: Raw<L>) -> Result<ValidRobot, Vec<Problem<L>>> {
                 problems.push(
                     Problem::new(
                         section.at.clone(),
-                        format!("chain {} has no `rating`: declare one on every chain or on none", i + 1),
+                        format!(
+                            "chain {} has no `rating`: declare one on every chain or on none",
+                            i + 1
+                        ),
                     )
-                    .note(raw.chains[first].at.clone(), format!("chain {} declares one", first + 1)),
+                    .note(
+                        raw.chains[first].at.clone(),
+                        format!("chain {} declares one", first + 1),
+                    ),
                 );
             }
         }
@@ -290,7 +296,8 @@ pub fn validate<L: Locate>(raw: Raw<L>) -> Result<ValidRobot, Vec<Problem<L>>> {
     for (i, j, message) in unreachable_pairs(&chains) {
         if let (Some(a), Some(b)) = (&bases[i], &bases[j]) {
             problems.push(
-                Problem::new(a.clone(), message).note(b.clone(), format!("chain {} is declared here", j + 1)),
+                Problem::new(a.clone(), message)
+                    .note(b.clone(), format!("chain {} is declared here", j + 1)),
             );
         }
     }
@@ -352,7 +359,8 @@ fn read_section<T, L: Clone>(
     problems: &mut Vec<Problem<L>>,
 ) -> (bool, HashMap<&'static str, L>) {
     let before = problems.len();
-    let known: Vec<&'static str> = keys.iter().filter(|k| k.is_for(front)).map(|k| k.name).collect();
+    let known: Vec<&'static str> =
+        keys.iter().filter(|k| k.is_for(front)).map(|k| k.name).collect();
     let mut seen: HashMap<&'static str, (L, L)> = HashMap::new();
     for entry in entries {
         let Some(key) = keys.iter().find(|k| k.name == entry.key && k.is_for(front)) else {
@@ -395,9 +403,8 @@ fn read_section<T, L: Clone>(
             Need::Optional | Need::OnlyFor { .. } => false,
         };
         // A key written with a typo already has a "did you mean" problem; not also "missing".
-        let mentioned = entries
-            .iter()
-            .any(|e| e.key == key.name || nearest(&e.key, &known) == Some(key.name));
+        let mentioned =
+            entries.iter().any(|e| e.key == key.name || nearest(&e.key, &known) == Some(key.name));
         if required && !mentioned {
             let message = match (key.need, chain) {
                 (Need::Task { task, .. }, Some(i)) => format!(

@@ -97,7 +97,8 @@ fn inputs(k: &Kinematics, method: &Method) -> Vec<SymId> {
         .params()
         .iter()
         .flat_map(|(name, _)| {
-            let (_, ids) = all.iter().find(|(arg, _)| arg == name).expect("every argument is known");
+            let (_, ids) =
+                all.iter().find(|(arg, _)| arg == name).expect("every argument is known");
             ids.iter().map(|&id| k.pool.as_symbol(id).expect("arguments are symbols"))
         })
         .collect()
@@ -119,11 +120,7 @@ fn ops_doc(program: &Program) -> String {
 }
 
 /// `let` bindings of the symbols `program` reads, from `sources` (so no local is unused).
-fn bindings(
-    k: &Kinematics,
-    program: &Program,
-    sources: &[(ExprId, TokenStream)],
-) -> TokenStream {
+fn bindings(k: &Kinematics, program: &Program, sources: &[(ExprId, TokenStream)]) -> TokenStream {
     let mut bindings = TokenStream::new();
     for (id, source) in sources {
         let Some(sym) = k.pool.as_symbol(*id) else { continue };
@@ -536,7 +533,11 @@ mod tests {
             for (i, method) in every_method().enumerate() {
                 let j = alone.len() - 1 - i;
                 assert_eq!(alone[i], reverse[j], "{name}: {} in reverse order", method.name);
-                assert_eq!(alone[i], after[i], "{name}: {} after the others' rewrites", method.name);
+                assert_eq!(
+                    alone[i], after[i],
+                    "{name}: {} after the others' rewrites",
+                    method.name
+                );
             }
         }
     }
@@ -556,7 +557,12 @@ mod tests {
             let _ = pool.atan2(r, a);
             let crowded = Kinematics::build_in(pool, &robot, ParameterPolicy::RuntimeValues);
             for method in every_method() {
-                assert_eq!(emitted(&k, method), emitted(&crowded, method), "{name}: {}", method.name);
+                assert_eq!(
+                    emitted(&k, method),
+                    emitted(&crowded, method),
+                    "{name}: {}",
+                    method.name
+                );
             }
         }
     }
@@ -570,13 +576,21 @@ mod tests {
         assert_eq!(names(find("jacobian")), "__x __y __gamma");
         assert_eq!(names(find("stiffness")), "__x __y __gamma __tau0 __tau1 __tau2 __k0 __k1 __k2");
         assert_eq!(names(find("forward_step")), "__theta0 __theta1 __theta2 __x __y __gamma");
-        assert_eq!(names(find("inverse_dynamics")), "__x __y __gamma __xd0 __xd1 __xd2 __xdd0 __xdd1 __xdd2");
+        assert_eq!(
+            names(find("inverse_dynamics")),
+            "__x __y __gamma __xd0 __xd1 __xd2 __xdd0 __xdd1 __xdd2"
+        );
         for method in every_method() {
             let f = function(&k, method);
-            let len: usize = method.args.params().iter().map(|(_, d)| match d {
-                Dim::Chains => robot.chains.len(),
-                Dim::Task => robot.task.dimension(),
-            }).sum();
+            let len: usize = method
+                .args
+                .params()
+                .iter()
+                .map(|(_, d)| match d {
+                    Dim::Chains => robot.chains.len(),
+                    Dim::Task => robot.task.dimension(),
+                })
+                .sum();
             assert_eq!(f.inputs.len(), len, "{}", method.name);
         }
     }

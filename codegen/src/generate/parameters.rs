@@ -4,7 +4,9 @@
 use proc_macro2::{Literal, TokenStream};
 use quote::quote;
 
-use super::{emit_function, function, Context, GeneratedFunction, Method, METHODS, PARAMETER_METHODS};
+use super::{
+    emit_function, function, Context, GeneratedFunction, Method, METHODS, PARAMETER_METHODS,
+};
 use crate::expr::{ExprId, SymId};
 use crate::kinematics::Kinematics;
 use crate::model::{Parameter, ParameterPolicy, Parameterized, RuntimeExpr, ValidRobot};
@@ -35,7 +37,8 @@ pub(super) fn parameterized_impl(
     let reads = places.iter().map(|e| quote!(__rt::c::<f64>(#e)));
     let writes = places.iter().enumerate().map(|(i, e)| {
         let i = Literal::usize_unsuffixed(i);
-        let span = e.clone().into_iter().next().map_or_else(proc_macro2::Span::call_site, |t| t.span());
+        let span =
+            e.clone().into_iter().next().map_or_else(proc_macro2::Span::call_site, |t| t.span());
         quote::quote_spanned!(span=> __rt::set(&mut #e, p[#i]);)
     });
     let name = &robot.name;
@@ -177,7 +180,9 @@ mod tests {
             for (j, p) in model.parameters.iter().enumerate() {
                 let (chain, which) = (j / per_chain, Geometric::ALL[j % per_chain]);
                 assert_eq!(p.name, which.name(chain));
-                let Some(Location::Bytes(at)) = p.location() else { panic!("{}: no bytes", p.name) };
+                let Some(Location::Bytes(at)) = p.location() else {
+                    panic!("{}: no bytes", p.name)
+                };
                 let written: f64 = source[at.clone()].parse().expect("the number as written");
                 assert_eq!(Some(written), p.nominal(), "{name}: {}", p.name);
                 let value = robot.chains[chain].geometric(which).and_then(|v| v.literal());
@@ -215,11 +220,17 @@ mod tests {
                 let (mut plus, mut minus) = (nominal.clone(), nominal.clone());
                 plus[j] += 1e-4;
                 minus[j] -= 1e-4;
-                let (tp, tm) = (run(&model, &model.angles, &x, &plus), run(&model, &model.angles, &x, &minus));
+                let (tp, tm) =
+                    (run(&model, &model.angles, &x, &plus), run(&model, &model.angles, &x, &minus));
                 for i in 0..n {
                     let numeric = (tp[i] - tm[i]) / 2e-4;
                     let e = (d[i * count + j] - numeric).abs();
-                    assert!(e <= 1e-10 + 1e-8 * numeric.abs(), "{name}: ∂θ{i}/∂{}: {} against {numeric}", model.parameters[j].name, d[i * count + j]);
+                    assert!(
+                        e <= 1e-10 + 1e-8 * numeric.abs(),
+                        "{name}: ∂θ{i}/∂{}: {} against {numeric}",
+                        model.parameters[j].name,
+                        d[i * count + j]
+                    );
                 }
             }
         }

@@ -132,7 +132,11 @@ impl Kinematics {
 
     /// Builds every quantity of `robot` in `pool`, which may already hold other expressions
     /// (the generator's tests check that those change no method's program).
-    pub(crate) fn build_in(mut pool: ExprPool, robot: &ValidRobot, policy: ParameterPolicy) -> Self {
+    pub(crate) fn build_in(
+        mut pool: ExprPool,
+        robot: &ValidRobot,
+        policy: ParameterPolicy,
+    ) -> Self {
         let mut input = vec![pool.symbol("__x"), pool.symbol("__y")];
         // sin γ and cos γ once, shared by every chain and every derivative.
         let rotation = match robot.task {
@@ -187,7 +191,9 @@ impl Kinematics {
         let parameters = match policy {
             ParameterPolicy::RuntimeValues => params.list[..geometry_params]
                 .iter()
-                .map(|(s, e)| (*s, Parameter { name: e.name(), origin: Origin::Runtime(e.clone()) }))
+                .map(|(s, e)| {
+                    (*s, Parameter { name: e.name(), origin: Origin::Runtime(e.clone()) })
+                })
                 .collect(),
             ParameterPolicy::EveryGeometricValue => std::mem::take(&mut params.geometric),
         };
@@ -230,9 +236,15 @@ impl Kinematics {
         let robot_bodies = dynamics::RobotBodyExprs {
             payload_mass: params.value(&mut pool, &rb.payload_mass),
             platform_mass: params.value(&mut pool, &rb.platform_mass),
-            platform_com: [params.value(&mut pool, &rb.platform_com[0]), params.value(&mut pool, &rb.platform_com[1])],
+            platform_com: [
+                params.value(&mut pool, &rb.platform_com[0]),
+                params.value(&mut pool, &rb.platform_com[1]),
+            ],
             platform_inertia: params.value(&mut pool, &rb.platform_inertia),
-            gravity: [params.value(&mut pool, &rb.gravity[0]), params.value(&mut pool, &rb.gravity[1])],
+            gravity: [
+                params.value(&mut pool, &rb.gravity[0]),
+                params.value(&mut pool, &rb.gravity[1]),
+            ],
         };
         let dynamics =
             dynamics::build(&mut pool, &input, rotation, &chains, &bodies, &robot_bodies);
@@ -301,7 +313,12 @@ impl Params {
     /// The geometric value `which` of chain `i`: as [`Params::value`] reads it, except that
     /// under [`ParameterPolicy::EveryGeometricValue`] it is also a parameter, a literal with a
     /// symbol of its own (a runtime value is one parameter however often it is read).
-    fn geometric(&mut self, pool: &mut ExprPool, (i, chain): (usize, &Chain), which: Geometric) -> ExprId {
+    fn geometric(
+        &mut self,
+        pool: &mut ExprPool,
+        (i, chain): (usize, &Chain),
+        which: Geometric,
+    ) -> ExprId {
         let v = chain.geometric(which).expect("the kinematics reads only the values the task has");
         if self.policy == ParameterPolicy::RuntimeValues {
             return self.value(pool, v);

@@ -327,9 +327,10 @@ impl Default for RobotBodies {
 impl RobotBodies {
     /// Every value, in key order.
     pub fn values(&self) -> impl Iterator<Item = &Value> {
-        self.gravity.iter().chain([&self.payload_mass, &self.platform_mass]).chain(
-            self.platform_com.iter().chain([&self.platform_inertia]),
-        )
+        self.gravity
+            .iter()
+            .chain([&self.payload_mass, &self.platform_mass])
+            .chain(self.platform_com.iter().chain([&self.platform_inertia]))
     }
 }
 
