@@ -295,3 +295,36 @@ impl fmt::Debug for ExprPool {
             .finish()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn extract_copies_exactly_the_reached_nodes_in_order() {
+        let mut p = ExprPool::new();
+        let [x, y, z] = ["x", "y", "z"].map(|s| p.symbol(s));
+        let unrelated = p.mul(y, z);
+        let xy = p.add(x, y);
+        let _also_unrelated = p.sqrt(unrelated);
+        let root = p.recip(xy);
+        let square = p.powi(xy, 2);
+        let (copy, roots) = p.extract(&[square, root]);
+        // x, y, x + y, 1/(x + y), (x + y)²: nothing else, numbered in the order they were made.
+        assert_eq!(copy.len(), 5);
+        assert_eq!(roots, [ExprId(4), ExprId(3)]);
+        assert_eq!(copy.node(ExprId(2)), Node::Add(ExprId(0), ExprId(1)));
+        assert_eq!(copy.node(roots[1]), Node::Recip(ExprId(2)));
+        // The symbol table whole: a symbol means the same one in both pools.
+        assert_eq!(copy.symbol_count(), 3);
+        assert_eq!(copy.as_symbol(ExprId(1)), p.as_symbol(y));
+        let v = [0.7, -2.5, 9.0];
+        for (new, old) in roots.iter().zip([square, root]) {
+            assert_eq!(copy.eval(*new, &v).to_bits(), p.eval(old, &v).to_bits());
+        }
+        // The copy interns as the original: rebuilding a node finds it.
+        let mut copy = copy;
+        let (cx, cy) = (ExprId(0), ExprId(1));
+        assert_eq!(copy.add(cy, cx), ExprId(2));
+    }
+}
