@@ -19,8 +19,9 @@
 //! producing one raw description, and the validation they share, which makes a
 //! `model::ValidRobot`; `kinematics` builds the robot's quantities in the
 //! hash-consed expression graph of `expr` (simplified as it is built, differentiated
-//! symbolically); `lower` turns each method of the `generate` table into a straight-line
-//! program (common subexpressions fall out there) and `emit` into tokens generic over the scalar.
+//! symbolically); each method of the `generate` tables is extracted from it into an arena of its
+//! own, rewritten there (`share`), turned into a straight-line program by `lower` (common
+//! subexpressions fall out there) and into tokens generic over the scalar by `emit`.
 //! The conventions and formulas are in the repository's `docs/model.md`; `docs/architecture.md`
 //! walks through the stages and how to add an attribute key or a generated method.
 //!
