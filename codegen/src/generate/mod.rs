@@ -14,8 +14,7 @@ use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
 use methods::Dim;
-// The interpreted tape (`build`) picks each method's inputs by its `Args`.
-#[cfg(any(feature = "build", feature = "internals"))]
+#[cfg(feature = "internals")]
 pub use methods::Args;
 pub use methods::{Method, Shape, METHODS, PARAMETER_METHODS};
 #[cfg(feature = "internals")]
