@@ -34,6 +34,10 @@ fn returns(shape: Shape) -> &'static str {
         }
         Shape::Pose => "$crate::__rt::SVector<T, M>",
         Shape::Scalar => "T",
+        // The shapes of `Parameterized`'s methods (`PARAMETER_METHODS`), not of `METHODS`.
+        Shape::ByParameter | Shape::SlicesByParameter => {
+            panic!("`{shape:?}` is not a shape of a `ParallelRobot` method")
+        }
     }
 }
 

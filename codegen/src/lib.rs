@@ -14,12 +14,14 @@
 //! kinegen_codegen::build::compile_robot_or_report("robot.toml");
 //! ```
 //!
-//! Inside, one module per stage, each taking the previous stage's types: a front end per syntax
-//! (`attr` for the derive, `build` for TOML) produces one raw description; the shared `front`
-//! validates it into a `model::ValidRobot`; `kinematics` builds the robot's quantities in the
+//! Inside, one module per stage, each taking the previous stage's types: `front` holds a reader
+//! per syntax (`front::derive` for the attributes, `front::toml` for a description file), each
+//! producing one raw description, and the validation they share, which makes a
+//! `model::ValidRobot`; `kinematics` builds the robot's quantities in the
 //! hash-consed expression graph of `expr` (simplified as it is built, differentiated
-//! symbolically); `lower` turns each method of the `generate` table into a straight-line
-//! program (common subexpressions fall out there) and `emit` into tokens generic over the scalar.
+//! symbolically); each method of the `generate` tables is extracted from it into an arena of its
+//! own, rewritten there (`share`), turned into a straight-line program by `lower` (common
+//! subexpressions fall out there) and into tokens generic over the scalar by `emit`.
 //! The conventions and formulas are in the repository's `docs/model.md`; `docs/architecture.md`
 //! walks through the stages and how to add an attribute key or a generated method.
 //!
@@ -42,7 +44,7 @@ macro_rules! stages {
     )*};
 }
 
-stages!(attr, emit, expr, front, generate, kinematics, lower, model, share);
+stages!(emit, expr, front, generate, kinematics, lower, model, share);
 
 #[cfg(feature = "build")]
 pub mod build;
@@ -62,10 +64,6 @@ pub use lower::OpCounts;
 /// covered by semver; enable the `internals` feature only in code released with this crate.
 #[cfg(feature = "internals")]
 pub mod internals {
-    pub use crate::attr;
-    /// The TOML reader, for the run-time robot crate.
-    #[cfg(feature = "build")]
-    pub use crate::build::description;
     pub use crate::emit;
     pub use crate::expr;
     pub use crate::front;

@@ -8,7 +8,7 @@ use std::path::Path;
 
 use kinegen::calibrate::Model;
 use kinegen::nalgebra::{DMatrix, DVector, SVector};
-use kinegen_codegen::internals::description::{self, diagnostic};
+use kinegen_codegen::internals::front::toml::{self as description, diagnostic};
 use kinegen_codegen::internals::front::{self, Item, RawValue};
 use kinegen_codegen::internals::kinematics::Kinematics;
 use kinegen_codegen::internals::lower::lower;
@@ -46,7 +46,7 @@ impl GeometryModel {
     /// and for a geometric value written as a `self.` expression: those live in a struct only
     /// compiled code has (calibrate such a robot with `kinegen::calibrate::fit`).
     pub fn from_toml(source: &str, path: &Path) -> Result<Self, Error> {
-        let robot = description::parse_description(source, path)?;
+        let robot = description::parse_robot(source, path)?;
         let raw = description::read(source).map_err(|p| Error::Description {
             path: path.to_path_buf(),
             problems: vec![diagnostic(source, p)],

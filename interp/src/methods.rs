@@ -154,6 +154,9 @@ mod tests {
             Shape::MatrixAndSlices => "matrix_and_slices",
             Shape::Pose => "pose",
             Shape::Scalar => "scalar",
+            // `Parameterized` shapes, not in `METHODS`.
+            Shape::ByParameter => "by_parameter",
+            Shape::SlicesByParameter => "slices_by_parameter",
         }
     }
 

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use kinegen::nalgebra::{convert, SVector};
 use kinegen::{ChainGeometry, Elbow, ParallelRobot, Real};
-use kinegen_codegen::internals::description::parse_description;
+use kinegen_codegen::internals::front::toml::parse_robot as parse_description;
 use kinegen_codegen::internals::generate::{functions, METHODS};
 use kinegen_codegen::internals::model::{Elbow as ModelElbow, ValidRobot, Value};
 

@@ -43,13 +43,6 @@
 //! The `kinegen-interp` crate reads the same description and runs every generated method's
 //! straight-line program as a tape, for tools that meet a robot only at run time.
 
-// Public only for the run-time robot crate (`kinegen-interp`), through `internals`.
-#[cfg(feature = "internals")]
-#[doc(hidden)]
-pub mod description;
-#[cfg(not(feature = "internals"))]
-mod description;
-
 use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -176,7 +169,7 @@ impl Builder {
     fn load_valid(&self, path: &Path) -> Result<ValidRobot, Error> {
         let source = fs::read_to_string(path)
             .map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
-        let mut robot = description::parse_description(&source, path)?;
+        let mut robot = crate::front::toml::parse_robot(&source, path)?;
         let runtime_path =
             syn::parse_str::<syn::Path>(&self.runtime_path).map_err(|e| Error::Option {
                 option: "runtime_path",

@@ -228,6 +228,31 @@ impl ExprPool {
         uses
     }
 
+    /// The sub-DAG under `roots` copied into a fresh pool of its own, with the roots' ids there
+    /// (in order), in the manner of egg's `extract`: every reached node is re-interned in id
+    /// order, so the copy holds exactly the nodes the roots need, numbered `0..` in the order
+    /// they were made. The symbol table is copied whole, so a [`SymId`] means the same symbol in
+    /// both pools (and evaluation takes the same values).
+    ///
+    /// What runs on the copy (rewrites, lowering) depends only on these nodes and their order:
+    /// not on nodes built for other roots, nor on what other rewrites added to `self`. Children
+    /// keep smaller ids than their parents and commutative operands their ascending order, since
+    /// the renumbering is monotone; no node is simplified again, so the copy computes the same
+    /// values operation for operation.
+    pub fn extract(&self, roots: &[ExprId]) -> (ExprPool, Vec<ExprId>) {
+        let reached = self.use_counts(roots, |_| true);
+        let mut copy = ExprPool { symbols: self.symbols.clone(), ..ExprPool::default() };
+        let mut new = vec![ExprId(u32::MAX); reached.len()];
+        for (i, &uses) in reached.iter().enumerate() {
+            if uses > 0 {
+                let node = self.nodes[i].map_children(|c| new[c.index()]);
+                new[i] = copy.intern(node);
+            }
+        }
+        let roots = roots.iter().map(|r| new[r.index()]).collect();
+        (copy, roots)
+    }
+
     /// Evaluates every node up to and including `max` for the given symbol values (indexed by
     /// [`SymId::index`]). The reference interpreter: plain `f64`, one pass in id order.
     ///
@@ -268,5 +293,38 @@ impl fmt::Debug for ExprPool {
             .field("nodes", &self.nodes.len())
             .field("symbols", &self.symbols)
             .finish()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn extract_copies_exactly_the_reached_nodes_in_order() {
+        let mut p = ExprPool::new();
+        let [x, y, z] = ["x", "y", "z"].map(|s| p.symbol(s));
+        let unrelated = p.mul(y, z);
+        let xy = p.add(x, y);
+        let _also_unrelated = p.sqrt(unrelated);
+        let root = p.recip(xy);
+        let square = p.powi(xy, 2);
+        let (copy, roots) = p.extract(&[square, root]);
+        // x, y, x + y, 1/(x + y), (x + y)²: nothing else, numbered in the order they were made.
+        assert_eq!(copy.len(), 5);
+        assert_eq!(roots, [ExprId(4), ExprId(3)]);
+        assert_eq!(copy.node(ExprId(2)), Node::Add(ExprId(0), ExprId(1)));
+        assert_eq!(copy.node(roots[1]), Node::Recip(ExprId(2)));
+        // The symbol table whole: a symbol means the same one in both pools.
+        assert_eq!(copy.symbol_count(), 3);
+        assert_eq!(copy.as_symbol(ExprId(1)), p.as_symbol(y));
+        let v = [0.7, -2.5, 9.0];
+        for (new, old) in roots.iter().zip([square, root]) {
+            assert_eq!(copy.eval(*new, &v).to_bits(), p.eval(old, &v).to_bits());
+        }
+        // The copy interns as the original: rebuilding a node finds it.
+        let mut copy = copy;
+        let (cx, cy) = (ExprId(0), ExprId(1));
+        assert_eq!(copy.add(cy, cx), ExprId(2));
     }
 }

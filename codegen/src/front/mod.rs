@@ -1,4 +1,5 @@
-//! The front end shared by the derive and the TOML description, in two layers.
+//! The front end: both readers (the derive's attributes in [`derive`], the TOML description in
+//! `toml`) and the validation they share, in two layers.
 //!
 //! 1. A reader turns its syntax into a [`Raw`] description: keys and values as written, each with
 //!    where it came from (`L`: a `Span` for the derive, a byte range for TOML). Readers decide
@@ -9,8 +10,11 @@
 //!    with the same messages whichever reader produced it. Each reader then renders problems its
 //!    own way (spanned `compile_error!`s, or `file:line:column` lines).
 
+pub mod derive;
 pub(crate) mod keys;
 mod suggest;
+#[cfg(feature = "build")]
+pub mod toml;
 mod values;
 
 use std::collections::HashMap;
@@ -18,12 +22,12 @@ use std::collections::HashMap;
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 
-use crate::model::{Chain, Parameterized, Robot, Task, ValidRobot, Value};
+use crate::model::{Chain, Geometric, Location, Parameterized, Robot, Task, ValidRobot, Value};
 use keys::{Key, Kind, Need};
 pub(crate) use suggest::nearest;
+use values::store;
 #[cfg(feature = "build")]
 pub(crate) use values::type_name;
-use values::store;
 
 /// Which reader produced a [`Raw`]; the few rules that depend on syntax look at it.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -121,6 +125,36 @@ impl<L> Problem<L> {
     }
 }
 
+/// A reader's place type, as the model records where a value is written.
+pub trait Locate: Clone {
+    /// The place as a [`Location`].
+    fn location(&self) -> Location;
+}
+
+impl Locate for Span {
+    fn location(&self) -> Location {
+        Location::Span(*self)
+    }
+}
+
+impl Locate for std::ops::Range<usize> {
+    fn location(&self) -> Location {
+        Location::Bytes(self.clone())
+    }
+}
+
+/// Where each geometric value of `section` is written, in [`Geometric::ALL`] order: a
+/// coordinate of a pair `[x, y]` at its own number, a point written whole at the whole value.
+fn written_at<L: Locate>(section: &Section<L>) -> [Option<Location>; 6] {
+    Geometric::ALL.map(|which| {
+        let item = &section.entries.iter().find(|e| e.key == which.key())?.value;
+        match (&item.value, which.coordinate()) {
+            (RawValue::List(xy), Some(c)) if xy.len() == 2 => Some(xy[c].at.location()),
+            _ => Some(item.at.location()),
+        }
+    })
+}
+
 /// What a description says about its shape even when it has mistakes: enough for the derive to
 /// emit a stub `impl` of the right `ParallelRobot<N, M>` beside its errors.
 #[derive(Clone, Debug)]
@@ -171,7 +205,7 @@ pub const MAX_CHAINS: usize = 32;
 /// nearest known key for a typo), values of the wrong kind, lengths that are not finite and
 /// positive, coordinates that are not finite, a key that does not fit the task, too few chains
 /// for the task, and chains whose literal bases are too far apart to ever meet.
-pub fn validate<L: Clone>(raw: Raw<L>) -> Result<ValidRobot, Vec<Problem<L>>> {
+pub fn validate<L: Locate>(raw: Raw<L>) -> Result<ValidRobot, Vec<Problem<L>>> {
     // The task decides which keys fit, robot-level ones included, wherever `task` is written.
     let task = raw.outline().task;
     let mut problems = raw.problems;
@@ -214,6 +248,7 @@ pub fn validate<L: Clone>(raw: Raw<L>) -> Result<ValidRobot, Vec<Problem<L>>> {
             if robot.parameterized == Parameterized::Required {
                 not_places(&chain, i, &at, &section.at, &mut problems);
             }
+            chain.written_at = written_at(section);
             ok.then(|| at.get("base").cloned().unwrap_or_else(|| section.at.clone()))
         };
         bases.push(base);
@@ -245,9 +280,15 @@ pub fn validate<L: Clone>(raw: Raw<L>) -> Result<ValidRobot, Vec<Problem<L>>> {
                 problems.push(
                     Problem::new(
                         section.at.clone(),
-                        format!("chain {} has no `rating`: declare one on every chain or on none", i + 1),
+                        format!(
+                            "chain {} has no `rating`: declare one on every chain or on none",
+                            i + 1
+                        ),
                     )
-                    .note(raw.chains[first].at.clone(), format!("chain {} declares one", first + 1)),
+                    .note(
+                        raw.chains[first].at.clone(),
+                        format!("chain {} declares one", first + 1),
+                    ),
                 );
             }
         }
@@ -255,7 +296,8 @@ pub fn validate<L: Clone>(raw: Raw<L>) -> Result<ValidRobot, Vec<Problem<L>>> {
     for (i, j, message) in unreachable_pairs(&chains) {
         if let (Some(a), Some(b)) = (&bases[i], &bases[j]) {
             problems.push(
-                Problem::new(a.clone(), message).note(b.clone(), format!("chain {} is declared here", j + 1)),
+                Problem::new(a.clone(), message)
+                    .note(b.clone(), format!("chain {} is declared here", j + 1)),
             );
         }
     }
@@ -317,7 +359,8 @@ fn read_section<T, L: Clone>(
     problems: &mut Vec<Problem<L>>,
 ) -> (bool, HashMap<&'static str, L>) {
     let before = problems.len();
-    let known: Vec<&'static str> = keys.iter().filter(|k| k.is_for(front)).map(|k| k.name).collect();
+    let known: Vec<&'static str> =
+        keys.iter().filter(|k| k.is_for(front)).map(|k| k.name).collect();
     let mut seen: HashMap<&'static str, (L, L)> = HashMap::new();
     for entry in entries {
         let Some(key) = keys.iter().find(|k| k.name == entry.key && k.is_for(front)) else {
@@ -360,9 +403,8 @@ fn read_section<T, L: Clone>(
             Need::Optional | Need::OnlyFor { .. } => false,
         };
         // A key written with a typo already has a "did you mean" problem; not also "missing".
-        let mentioned = entries
-            .iter()
-            .any(|e| e.key == key.name || nearest(&e.key, &known) == Some(key.name));
+        let mentioned =
+            entries.iter().any(|e| e.key == key.name || nearest(&e.key, &known) == Some(key.name));
         if required && !mentioned {
             let message = match (key.need, chain) {
                 (Need::Task { task, .. }, Some(i)) => format!(
