@@ -8,10 +8,10 @@ use std::path::Path;
 
 use kinegen::calibrate::Model;
 use kinegen::nalgebra::{DMatrix, DVector, SVector};
-use kinegen_codegen::internals::front::toml::{self as description, diagnostic};
-use kinegen_codegen::internals::front::{self, Item, RawValue};
-use kinegen_codegen::internals::kinematics::Kinematics;
-use kinegen_codegen::internals::lower::lower;
+use kinegen_codegen::internals::front::toml::{diagnostic, parse_robot};
+use kinegen_codegen::internals::front::Problem;
+use kinegen_codegen::internals::generate::parameter_model;
+use kinegen_codegen::internals::model::{Geometric, Location, ParameterPolicy, Value};
 use kinegen_codegen::Error;
 
 use crate::tape::{Tape, F64};
@@ -46,74 +46,45 @@ impl GeometryModel {
     /// and for a geometric value written as a `self.` expression: those live in a struct only
     /// compiled code has (calibrate such a robot with `kinegen::calibrate::fit`).
     pub fn from_toml(source: &str, path: &Path) -> Result<Self, Error> {
-        let robot = description::parse_robot(source, path)?;
-        let raw = description::read(source).map_err(|p| Error::Description {
-            path: path.to_path_buf(),
-            problems: vec![diagnostic(source, p)],
-        })?;
-        let (mut names, mut nominal, mut spans) = (Vec::new(), Vec::new(), Vec::new());
+        let robot = parse_robot(source, path)?;
+        // A value read from `self` has no number to start from: refuse it where it is written.
         let mut problems = Vec::new();
-        for (i, section) in raw.chains.iter().enumerate() {
-            let find = |key: &str| section.entries.iter().find(|e| e.key == key).map(|e| &e.value);
-            let chain = i + 1;
-            // The numbers in parameter order, each with its name.
-            let mut items: Vec<(&Item<Range<usize>>, String)> = Vec::new();
-            let point = |items: &mut Vec<_>, key: &str| {
-                if let Some(item) = find(key) {
-                    match &item.value {
-                        RawValue::List(xy) if xy.len() == 2 => {
-                            items.push((&xy[0], format!("chain {chain} {key} x")));
-                            items.push((&xy[1], format!("chain {chain} {key} y")));
-                        }
-                        _ => items.push((item, format!("chain {chain} {key}"))),
-                    }
-                }
-            };
-            point(&mut items, "base");
-            for key in ["proximal", "distal"] {
-                if let Some(item) = find(key) {
-                    items.push((item, format!("chain {chain} {key}")));
-                }
-            }
-            point(&mut items, "platform");
-            for (item, name) in items {
-                match item.value {
-                    RawValue::Number(v) => {
-                        names.push(name);
-                        nominal.push(v);
-                        spans.push(item.at.clone());
-                    }
-                    _ => problems.push(front::Problem::new(
-                        item.at.clone(),
-                        format!(
-                            "{name} is read from `self`, which only a compiled robot has: \
-                             calibrate it with `kinegen::calibrate::fit`, or write the nominal \
-                             number here"
+        for (i, chain) in robot.chains.iter().enumerate() {
+            for (g, at) in Geometric::ALL.iter().zip(&chain.written_at) {
+                if let (Some(Value::Runtime(_)), Some(Location::Bytes(at))) =
+                    (chain.geometric(*g), at)
+                {
+                    problems.push(diagnostic(
+                        source,
+                        Problem::new(
+                            at.clone(),
+                            format!(
+                                "{} is read from `self`, which only a compiled robot has: \
+                                 calibrate it with `kinegen::calibrate::fit`, or write the \
+                                 nominal number here",
+                                g.name(i)
+                            ),
                         ),
-                    )),
+                    ));
                 }
             }
         }
         if !problems.is_empty() {
-            return Err(Error::Description {
-                path: path.to_path_buf(),
-                problems: problems.into_iter().map(|p| diagnostic(source, p)).collect(),
-            });
+            return Err(Error::Description { path: path.to_path_buf(), problems });
         }
-        let robot = robot.every_geometric_literal_as_parameter();
-        let k = Kinematics::build(&robot);
-        let angles_out: Vec<_> = k.chains.iter().map(|c| c.theta).collect();
-        let jacobian_out: Vec<_> = k.ik_parameter_jacobian.iter().flatten().copied().collect();
-        let angles = lower(&k.pool, &angles_out);
-        let jacobian = lower(&k.pool, &jacobian_out);
-        let symbol = |id| k.pool.as_symbol(id).expect("a symbol");
-        let inputs: Vec<_> = k
-            .input
-            .iter()
-            .map(|&id| symbol(id))
-            .chain(k.params[..k.geometry_params].iter().map(|(id, _)| symbol(*id)))
-            .collect();
-        debug_assert_eq!(inputs.len(), k.input.len() + nominal.len());
+        let model = parameter_model(&robot, ParameterPolicy::EveryGeometricValue);
+        let (mut names, mut nominal, mut spans) = (Vec::new(), Vec::new(), Vec::new());
+        for p in &model.parameters {
+            // Every geometric value is a literal here (checked above), with its bytes.
+            match (p.nominal(), p.location()) {
+                (Some(v), Some(Location::Bytes(at))) => {
+                    names.push(p.name.clone());
+                    nominal.push(v);
+                    spans.push(at.clone());
+                }
+                _ => unreachable!("a literal of a TOML description has its bytes"),
+            }
+        }
         Ok(GeometryModel {
             name: robot.name.to_string(),
             source: source.to_string(),
@@ -122,8 +93,8 @@ impl GeometryModel {
             names,
             nominal,
             spans,
-            angles: Tape::compile(&angles, &inputs),
-            jacobian: Tape::compile(&jacobian, &inputs),
+            angles: Tape::compile(&model.angles.program, &model.angles.inputs),
+            jacobian: Tape::compile(&model.angle_jacobian.program, &model.angle_jacobian.inputs),
         })
     }
 

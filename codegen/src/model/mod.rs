@@ -435,32 +435,6 @@ impl ValidRobot {
         ValidRobot(robot)
     }
 
-    /// The robot with every geometric literal (base `x`, `y`, proximal, distal, platform `x`,
-    /// `y`, chain by chain) turned into a runtime value of its own, `self.__p[j]` numbered in
-    /// that order, for evaluating `θ` and `∂θ/∂p` with respect to the drawing's numbers (the
-    /// calibration of a TOML robot). Runtime values stay as they are; values are still checked,
-    /// since only literals change and they become parameters.
-    pub fn every_geometric_literal_as_parameter(&self) -> ValidRobot {
-        let mut r = self.0.clone();
-        let mut next = 0usize;
-        let mut promote = |v: &mut Value| {
-            if let Value::Literal(_) = v {
-                let i = proc_macro2::Literal::usize_unsuffixed(next);
-                *v = Value::Runtime(RuntimeExpr::new(quote::quote!(self.__p[#i])));
-                next += 1;
-            }
-        };
-        for c in &mut r.chains {
-            c.base.iter_mut().for_each(&mut promote);
-            promote(&mut c.proximal);
-            promote(&mut c.distal);
-            if let Some(p) = &mut c.platform {
-                p.iter_mut().for_each(&mut promote);
-            }
-        }
-        ValidRobot(r)
-    }
-
     /// Overrides the type name (the build script's `Builder::type_name`).
     #[cfg(feature = "build")]
     pub(crate) fn rename(&mut self, name: Ident) {
