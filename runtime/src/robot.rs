@@ -142,7 +142,7 @@ pub trait ParallelRobot<const N: usize, const M: usize> {
     /// and term `i` vanishes where `ψ_i = 90°` or where `τ_i = 0`. The passive part `Jᵀ diag(k) J` grows with `k`
     /// and the difference does not, so relative to `K` the gap shrinks for stiff actuators and
     /// grows for compliant ones, where the torque-dependent part that `Ks` models differently
-    /// weighs more (docs/model.md §3; the README quotes the gap measured on R0). The passive part
+    /// weighs more (docs/model.md §3; the guide's statics chapter quotes the gap measured on R0). The passive part
     /// is the same in `K` and `Ks`: compared on the torque-dependent parts alone,
     /// `‖(Ks − Jᵀ diag(k) J) − (K − Jᵀ diag(k) J)‖ / ‖K − Jᵀ diag(k) J‖`, the model is off by
     /// about 50 % on average along R0's circle (`kinegen paper` prints the numbers).

@@ -212,7 +212,7 @@ mod tests {
                 assert!((t - w).abs() < 1e-12, "{name}: θ {t} against {w}");
             }
             // ∂θ/∂p against central differences of θ(x, p), h = 1e-4 mm (the tolerance of
-            // tests/tests/parameters.rs, where it is derived).
+            // the parameters tests of `kinegen-tests`, where it is derived).
             let d = run(&model, &model.angle_jacobian, &x, &nominal);
             let (n, count) = (robot.chains.len(), nominal.len());
             assert_eq!(d.len(), n * count);

@@ -42,7 +42,7 @@
 //! per 128-bit register. The batch gains most over that where a body is long and its results
 //! are few (the stiffness: four entries per pose), and least where its results are many
 //! (`J` and `H`, eighteen per pose for the point task, each moved from lanes into its pose's
-//! matrices) or its body is short (`J`). The README's performance section has the measured
+//! matrices) or its body is short (`J`). `bench/README.md` has the measured
 //! times of all three.
 //!
 //! # Outputs by entry

@@ -570,7 +570,7 @@ fn peaks(samples: &[(Vector2<f64>, Vector2<f64>)]) -> [f64; 4] {
 }
 
 /// The paths of docs/model.md §6 on R0. These peaks are this implementation's own measurements
-/// (regression values shown in the README's table, not published numbers): the paper's geometric
+/// (regression values shown in the guide's table, not published numbers): the paper's geometric
 /// method, read as interpretation A, is worse than minimum norm on both paths.
 #[test]
 fn reference_paths() {
