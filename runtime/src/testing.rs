@@ -59,8 +59,8 @@ pub const MAX_RESOLUTION: f64 = 1e-2;
 // The exact value's own rounding `e_f′` is the same model one derivative up.
 //
 // Measured at 8.25·10⁶ poses within 1e-6 to 1e-3 mm of every edge (base joints included) of the
-// reference robots and of random robots with links of 20 to 300 mm (the checker tests of `kinegen-tests`), the
-// whole error `|f′ − D_h f|` (truncation included) reached 0.46 times the rounding part alone,
+// reference robots and of random robots with links of 20 to 300 mm (the checker tests of
+// `kinegen-tests`), the whole error `|f′ − D_h f|` (truncation included) reached 0.46 times the rounding part alone,
 // `1.5·e_f/h + e_f′` with `K = 1`; `K = 2` keeps a factor of four, and `T` comes on top.
 
 /// `K`: the safety factor of the rounding model.
