@@ -49,6 +49,12 @@ pub use calibration::{GeometryModel, TomlModel};
 pub use robot::{Description, RuntimeRobot, CHAINS, MAX_SLOTS};
 pub use tape::{Arithmetic, RealOps, Tape, F64};
 
+/// The text of [`parallel_robot_methods!`] as `build.rs` wrote it, for the method-table test of
+/// the project's integration tests, which checks its signatures against the trait's.
+#[doc(hidden)]
+pub const __PARALLEL_ROBOT_METHODS: &str =
+    include_str!(concat!(env!("OUT_DIR"), "/parallel_robot_methods.rs"));
+
 /// The paths [`parallel_robot_methods!`] names, so that it expands anywhere.
 #[doc(hidden)]
 pub mod __rt {

@@ -122,6 +122,50 @@ fn check(n: usize, m: usize, good: &str, bad: &str) {
     assert_eq!(sorted, in_trait);
 }
 
+/// The methods of the run-time robot crate's `parallel_robot_methods!` (written from the table by
+/// its build script), as an `impl` block with `$call` read as `call` and `$crate::__rt::`
+/// dropped: the signatures, and each body `call!(self, name, shape, arguments…)`.
+fn macro_methods() -> Vec<syn::ImplItemFn> {
+    let text = kinegen_interp::__PARALLEL_ROBOT_METHODS;
+    let start = text.find("($call:ident) => {").expect("the macro's arm");
+    let body = &text[start + "($call:ident) => {".len()..];
+    let end = body.rfind("    };\n}").expect("the arm's end");
+    let body = body[..end].replace("$crate::__rt::", "").replace("$call", "call");
+    let block: syn::ItemImpl =
+        syn::parse_str(&format!("impl X {{ {body} }}")).expect("the methods parse");
+    block
+        .items
+        .into_iter()
+        .map(|i| match i {
+            syn::ImplItem::Fn(f) => f,
+            other => panic!("not a method: {}", quote::ToTokens::to_token_stream(&other)),
+        })
+        .collect()
+}
+
+/// The macro lists the table's methods in its order, with the trait's signatures (every
+/// required method but `chains`), and each body calls `call!` with the method's own name and its
+/// arguments in order.
+#[test]
+fn the_run_time_robots_methods_are_the_tables_and_the_traits() {
+    for (n, m) in [(3, 2), (4, 3)] {
+        let methods = macro_methods();
+        let names: Vec<String> = methods.iter().map(|f| f.sig.ident.to_string()).collect();
+        assert_eq!(names, METHODS.iter().map(|m| m.name).collect::<Vec<_>>());
+        let (mut want, _) = trait_methods(n, m);
+        want.remove("chains");
+        let listed = signatures(methods.iter().map(|f| &f.sig), (n, m, 0));
+        assert_eq!(listed, want, "the macro's signatures differ from the trait's");
+        for (f, method) in methods.iter().zip(METHODS) {
+            let body = quote::ToTokens::to_token_stream(&f.block).to_string();
+            let args: Vec<&str> = method.args.params().iter().map(|(a, _)| *a).collect();
+            let head = format!("{{ call ! (self , {} ,", method.name);
+            let tail = format!(", {}) }}", args.join(" , "));
+            assert!(body.starts_with(&head) && body.ends_with(&tail), "{}: {body}", method.name);
+        }
+    }
+}
+
 #[test]
 fn point_task_table_impl_stub_and_trait_agree() {
     let good = include_str!("../../../fixtures/reference.rs");
