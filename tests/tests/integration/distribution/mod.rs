@@ -8,3 +8,4 @@ mod oracles;
 mod point;
 mod pose;
 mod ratings;
+mod verbs;
