@@ -42,6 +42,8 @@ mod calibration;
 pub mod methods;
 mod robot;
 mod tape;
+#[cfg(test)]
+mod test_rng;
 
 use std::path::PathBuf;
 

@@ -89,7 +89,8 @@ impl Description {
         let name = robot.name.to_string();
         let task_dimension = robot.task.dimension();
         let count = robot.chains.len();
-        if !CHAINS.contains(&count) || count < task_dimension {
+        // The front end already asks three chains of a pose robot.
+        if !CHAINS.contains(&count) {
             return Err(Error::Unsupported { name, chains: count, dimension: task_dimension });
         }
         let mut chains = Vec::with_capacity(count);
@@ -153,11 +154,6 @@ impl Description {
     /// The tape of the generated method `name` (as in `ParallelRobot`), if there is one.
     pub fn tape(&self, name: &str) -> Option<&Tape> {
         METHODS.iter().position(|m| m.name == name).map(|i| &self.tapes[i])
-    }
-
-    /// The names of the generated methods, in the order of the trait.
-    pub fn methods(&self) -> impl Iterator<Item = &'static str> {
-        METHODS.iter().map(|m| m.name)
     }
 
     /// The most scratch slots any of its tapes needs.

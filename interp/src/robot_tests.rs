@@ -10,25 +10,10 @@ use kinegen::nalgebra::{SMatrix, SVector};
 use kinegen::reference::{LoadedR0, R0, R1, R2};
 use kinegen::ParallelRobot;
 
-use super::{Description, RuntimeRobot, CHAINS, MAX_SLOTS};
+use super::{Description, RuntimeRobot, CHAINS};
 use crate::Error;
 
-/// SplitMix64, for random test poses.
-struct SplitMix(u64);
-
-impl SplitMix {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in `[lo, hi)`.
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+use crate::test_rng::SplitMix;
 
 /// The same geometry as `examples/robots/four_chain.toml`, compiled by the derive.
 #[derive(kinegen::Robot)]
@@ -121,7 +106,6 @@ fn repo(path: &str) -> PathBuf {
 
 fn runtime<const N: usize, const M: usize>(path: &Path) -> RuntimeRobot<N, M> {
     let robot = Description::load(path).unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
-    assert!(robot.max_slots() <= MAX_SLOTS, "{} needs {} slots", robot.name(), robot.max_slots());
     robot.robot().expect("sizes")
 }
 
@@ -335,8 +319,8 @@ fn with_robot_covers_every_supported_size() {
         }
     }
     assert_eq!(seen, 2 * CHAINS.count() - 1);
-    let below = Description::from_toml(&ring(CHAINS.end() + 1, 2), "ring.toml");
-    assert!(matches!(below, Err(Error::Unsupported { chains: 9, .. })), "{below:?}");
+    let above = Description::from_toml(&ring(CHAINS.end() + 1, 2), "ring.toml");
+    assert!(matches!(above, Err(Error::Unsupported { chains: 9, .. })), "{above:?}");
     let rated = ring(3, 2).replace("elbow = \"left\"\n", "elbow = \"left\"\nrating = 100.0\n");
     let d = Description::from_toml(&rated, "rated.toml").expect("a rated ring");
     assert_eq!(sizes(&d).expect("3 chains"), (3, 2, 3));

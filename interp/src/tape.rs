@@ -258,16 +258,6 @@ mod tests {
 
     use super::*;
 
-    /// A uniform value in [-500, 500) from a SplitMix64 state.
-    fn uniform(state: &mut u64) -> f64 {
-        *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = *state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64 * 1000.0 - 500.0
-    }
-
     #[test]
     fn tapes_reproduce_their_programs_with_fewer_slots() {
         let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/fixtures/toml");
@@ -298,7 +288,7 @@ mod tests {
     /// Every method's tape against its program's own interpreter (`Program::run`), bit for bit.
     fn check(path: &Path) {
         let robot = Builder::new().load(path).expect("a valid robot");
-        let mut state = 7;
+        let mut rng = crate::test_rng::SplitMix(7);
         for f in functions(&robot) {
             let (name, program) = (f.method.name, &f.program);
             let tape = Tape::compile(program, &f.inputs);
@@ -311,7 +301,8 @@ mod tests {
             let symbols =
                 symbols.max(program.symbols.iter().map(|s| s.index() + 1).max().unwrap_or(0));
             for _ in 0..20 {
-                let inputs: Vec<f64> = (0..tape.inputs()).map(|_| uniform(&mut state)).collect();
+                let inputs: Vec<f64> =
+                    (0..tape.inputs()).map(|_| rng.uniform(-500.0, 500.0)).collect();
                 // Any inputs do: the comparison is exact, NaN for NaN, reachable or not.
                 let mut values = vec![0.0; symbols];
                 for (s, v) in f.inputs.iter().zip(&inputs) {

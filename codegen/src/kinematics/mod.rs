@@ -104,11 +104,9 @@ pub struct Kinematics {
     pub kinetic_energy: ExprId,
     /// `1e-3 · V` (N·mm).
     pub potential_energy: ExprId,
-    /// How many of `params` (the first ones) are geometric: read by `base`, `proximal`,
-    /// `distal` or `platform`, so they change `θ` (docs/model.md §13).
-    pub geometry_params: usize,
     /// The parameters under the policy the quantities were built with, each with its symbol:
-    /// under [`ParameterPolicy::RuntimeValues`] the first `geometry_params` of `params`, under
+    /// under [`ParameterPolicy::RuntimeValues`] the geometric runtime values (read by `base`,
+    /// `proximal`, `distal` or `platform`, so they change `θ`; the first of `params`), under
     /// [`ParameterPolicy::EveryGeometricValue`] every geometric value (a literal then has a
     /// symbol of its own instead of being a constant).
     pub parameters: Vec<(ExprId, Parameter)>,
@@ -281,7 +279,6 @@ impl Kinematics {
             inverse_dynamics: dynamics.inverse_dynamics,
             kinetic_energy: dynamics.kinetic_energy,
             potential_energy: dynamics.potential_energy,
-            geometry_params,
             parameters,
             ik_parameter_jacobian,
             jacobian_parameter_derivative,

@@ -10,6 +10,7 @@ use super::linear::{min_norm, paper_weighted, weighted_pseudo_inverse};
 use super::min_max::min_max;
 use super::rated::{rated_min_max, utilisation, wrench_inradius, wrench_inradius_at_moment};
 use super::stiffest::{stiffest, StiffnessTarget};
+use super::task::retype;
 use super::{checked_jacobian, Method};
 use crate::task::TaskDim;
 use crate::ParallelRobot;
@@ -224,9 +225,7 @@ where
                 });
                 let a = SVector::<f64, N>::from_fn(|i, _| chains[i].proximal);
                 // M == 2 here: restate J and F as the point task's types.
-                let j2 = SMatrix::<f64, N, 2>::from_fn(|r, k| j[(r, k)]);
-                let f2 = SVector::<f64, 2>::new(w[0], w[1]);
-                geometric(&j2, &f2, &phi, &u, &a)
+                geometric(&retype(&j), &retype(w), &phi, &u, &a)
             }
         };
         self.finish(&j, w, tau, ratings)
@@ -344,12 +343,11 @@ where
         error::finite_input(x, &SVector::zeros())?;
         let tau_max = self.checked_ratings()?.ok_or(DistributionError::NoRatings)?;
         let j = checked_jacobian(self.robot, x)?;
+        // `M` is 2 or 3 (`TaskDim`): restate J as the kernel's type.
         let r = if M == 2 {
-            let j2 = SMatrix::<f64, N, 2>::from_fn(|r, k| j[(r, k)]);
-            wrench_inradius(&j2, &tau_max)
+            wrench_inradius::<f64, N>(&retype(&j), &tau_max)
         } else {
-            let j3 = SMatrix::<f64, N, 3>::from_fn(|r, k| j[(r, k)]);
-            wrench_inradius_at_moment(&j3, &tau_max, mz)
+            wrench_inradius_at_moment::<f64, N>(&retype(&j), &tau_max, mz)
         };
         if r.is_finite() {
             Ok(r)

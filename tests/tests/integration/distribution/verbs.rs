@@ -37,7 +37,7 @@ fn every_method_reports_the_utilisation_under_the_declared_ratings() {
         let u = d.utilisation.expect("Rated declares ratings");
         assert!((u - by_hand(&d.tau, &DECLARED)).abs() <= 1e-15 * u, "{method}");
         assert!((d.margin().unwrap() - 1.0 / u).abs() <= 1e-12 / u, "{method}");
-        assert_eq!(d.peak(), d.tau.amax());
+        assert_eq!(d.peak(), d.tau.iter().fold(0.0, |m: f64, t| m.max(t.abs())));
         assert!(d.stiffness.is_none());
         // The same geometry without ratings gives the same torques and no utilisation.
         if method != Method::RatedMinMax {
